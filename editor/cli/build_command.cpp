@@ -1,0 +1,186 @@
+// `octaray build`: scene -> .svo file, with a progress bar, Ctrl-C cancel and
+// build statistics (a table, or JSON with --json).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "octaray/builder.hpp"
+#include "octaray/svo_file.hpp"
+#include "scene_source.hpp"
+
+namespace octaray::cli {
+namespace {
+
+struct BuildOptions {
+  std::string scene{procgen::default_scene()};
+  std::string output;
+  int depth = 10;
+  long branching = 8;
+  bool dag = false;
+  int threads = 0;
+  bool json = false;
+  std::vector<std::string> params;
+};
+
+// "sphere  radius=0.375 color=1,0.5,0" ; the scene help footer lists these.
+std::string params_text(const editor::SceneSource& scene) {
+  std::string out;
+  for (const procgen::ParamDesc& p : scene.desc->params) {
+    auto it = scene.params.find(p.name);
+    if (it == scene.params.end()) continue;
+    out += (out.empty() ? "" : " ") + p.name + "=" + editor::format_param_value(p, it->second);
+  }
+  return out.empty() ? "(no parameters)" : out;
+}
+
+std::string scenes_footer() {
+  std::string out = "Built-in scenes (--param NAME=VALUE; colours as r,g,b):\n";
+  for (const procgen::SceneDesc& s : procgen::scenes()) {
+    out += "  " + s.name + (s.name == procgen::default_scene() ? " (default)" : "") + ": " + s.help + "\n";
+    for (const procgen::ParamDesc& p : s.params) {
+      out += "      " + p.name + " (" + std::string(editor::param_type_name(p.type)) + ", default " +
+             editor::format_param_value(p, p.default_value) + "): " + p.help + "\n";
+    }
+  }
+  return out;
+}
+
+std::uint64_t total(const std::vector<std::uint64_t>& v) { return std::accumulate(v.begin(), v.end(), std::uint64_t{0}); }
+
+std::string bytes_per_leaf(const BuildStats& stats) {
+  std::uint64_t leaves = total(stats.leaves_per_level);
+  return leaves == 0 ? "-" : fixed(static_cast<double>(stats.bytes) / static_cast<double>(leaves), 2);
+}
+
+Json stats_json(const editor::SceneSource& scene, const BuildOptions& opt, const Svo& svo, const BuildStats& stats,
+                std::uint64_t file_bytes) {
+  Json params = Json::object();
+  for (const procgen::ParamDesc& p : scene.desc->params) {
+    if (auto it = scene.params.find(p.name); it != scene.params.end()) params[p.name] = param_json(p, it->second);
+  }
+  std::uint64_t leaves = total(stats.leaves_per_level);
+  return Json{
+      {"scene", {{"name", scene.name}, {"params", params}}},
+      {"build", {{"depth", svo.depth()}, {"branching", static_cast<std::uint32_t>(svo.branching())},
+                 {"levels", svo.levels()}, {"dag", opt.dag}, {"threads", opt.threads}}},
+      {"output", {{"path", opt.output}, {"file_bytes", file_bytes}}},
+      {"stats",
+       {{"nodes", stats.nodes},
+        {"bytes", stats.bytes},
+        {"leaves", leaves},
+        {"bytes_per_leaf", leaves == 0 ? Json(nullptr) : Json(static_cast<double>(stats.bytes) / leaves)},
+        {"nodes_per_level", stats.nodes_per_level},
+        {"leaves_per_level", stats.leaves_per_level},
+        {"sample_calls", stats.sample_calls},
+        {"classify_calls", stats.classify_calls},
+        {"shared_blocks", stats.shared_blocks},
+        {"wall_ms", stats.wall_ms},
+        {"peak_builder_bytes", stats.peak_builder_bytes},
+        {"peak_rss_bytes", stats.peak_rss_bytes}}},
+  };
+}
+
+void print_stats(const editor::SceneSource& scene, const BuildOptions& opt, const Svo& svo, const BuildStats& stats,
+                 std::uint64_t file_bytes) {
+  std::uint64_t grid = 1ull << svo.depth();
+  print_fields(stdout, {
+      {"scene", scene.name + "  " + params_text(scene)},
+      {"grid", std::to_string(grid) + "^3 voxels (depth " + std::to_string(svo.depth()) + ")"},
+      {"branching", branching_text(svo.branching())},
+      {"levels", std::to_string(svo.levels()) + " below the root"},
+      {"dag", opt.dag ? "on (" + std::to_string(stats.shared_blocks) + " child blocks shared)" : "off"},
+      {"threads", opt.threads == 0 ? "all cores" : std::to_string(opt.threads)},
+      {"output", opt.output + "  " + bytes_with_human(file_bytes)},
+      {"nodes", std::to_string(stats.nodes)},
+      {"node bytes", bytes_with_human(stats.bytes)},
+      {"leaves", std::to_string(total(stats.leaves_per_level))},
+      {"bytes/leaf", bytes_per_leaf(stats)},
+      {"sample() calls", std::to_string(stats.sample_calls)},
+      {"classify() calls", std::to_string(stats.classify_calls)},
+      {"wall", fixed(stats.wall_ms, 1) + " ms"},
+      {"peak builder", bytes_with_human(stats.peak_builder_bytes)},
+      {"peak RSS", bytes_with_human(stats.peak_rss_bytes)},
+  });
+  std::printf("\n");
+  Table table{{"level", "voxel edge", "nodes", "solid leaves"}, {}};
+  int bits = svo.bits();
+  for (std::size_t level = 0; level < stats.nodes_per_level.size(); ++level) {
+    int log2_edge = (svo.levels() - static_cast<int>(level)) * bits;
+    table.rows.push_back({std::to_string(level), std::to_string(1ull << log2_edge), std::to_string(stats.nodes_per_level[level]),
+                          level < stats.leaves_per_level.size() ? std::to_string(stats.leaves_per_level[level]) : "0"});
+  }
+  table.print(stdout);
+}
+
+int run_build(const BuildOptions& opt) {
+  constexpr std::string_view k_cmd = "build";
+  Result<Branching> branching = branching_from_int(opt.branching);
+  if (!branching) return fail(k_cmd, "--branching: " + branching.error().message, k_exit_usage);
+
+  std::filesystem::path output(opt.output);
+  std::filesystem::path dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    return fail(k_cmd, "-o " + opt.output + ": directory " + dir.string() + " does not exist", k_exit_error);
+  }
+
+  Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params);
+  if (!scene) return fail(k_cmd, scene.error().message, k_exit_error);
+
+  SigintCancel cancel;
+  BuildStats stats;
+  Result<Svo> svo = Error{"not built"};
+  {
+    ProgressBar bar(scene->name + " " + std::to_string(1 << opt.depth) + "^3", stderr_is_terminal());
+    BuildDesc desc{
+        .depth = opt.depth,
+        .branching = *branching,
+        .dag = opt.dag,
+        .threads = opt.threads,
+        .on_progress = [&bar](double fraction) { bar.update(fraction); },
+        .cancel = cancel.flag(),
+    };
+    svo = build(*scene->generator, desc, &stats);
+  }
+  if (cancel.requested()) return fail(k_cmd, "cancelled", k_exit_cancelled);
+  if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
+
+  if (Status saved = save_svo(*svo, output); !saved) return fail(k_cmd, saved.error().message, k_exit_error);
+  std::uint64_t file_bytes = std::filesystem::file_size(output, ec);
+  if (ec) file_bytes = 0;
+
+  if (opt.json) {
+    std::printf("%s\n", stats_json(*scene, opt, *svo, stats, file_bytes).dump(2).c_str());
+  } else {
+    print_stats(*scene, opt, *svo, stats, file_bytes);
+  }
+  return k_exit_ok;
+}
+
+}  // namespace
+
+Command add_build_command(CLI::App& app) {
+  auto opt = std::make_shared<BuildOptions>();
+  CLI::App* sub = app.add_subcommand("build", "Build a sparse voxel octree from a scene and save it as an .svo file");
+  sub->add_option("scene", opt->scene, "Built-in scene name (see below)")->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "Output .svo file")->required();
+  sub->add_option("--depth", opt->depth, "2^depth voxels per axis, whatever the branching")
+      ->check(CLI::Range(1, OCTARAY_MAX_DEPTH))
+      ->capture_default_str();
+  sub->add_option("--branching", opt->branching, "Children per node: 8, 64 or 512")->capture_default_str();
+  sub->add_flag("--dag", opt->dag, "Share identical child blocks (a DAG)");
+  sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores, 1 = serial")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print the statistics as JSON");
+  sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);
+  sub->footer(scenes_footer());
+  return {sub, [opt] { return run_build(*opt); }};
+}
+
+}  // namespace octaray::cli

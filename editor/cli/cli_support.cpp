@@ -1,0 +1,146 @@
+#include "cli_support.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <csignal>
+#include <cstdio>
+#include <signal.h>
+#include <unistd.h>
+
+namespace octaray::cli {
+namespace {
+
+// Written by the signal handler: must be a lock-free atomic to be async-signal-safe.
+std::atomic<bool> g_sigint{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+struct sigaction g_previous_sigint {};
+
+extern "C" void on_sigint(int) { g_sigint.store(true); }
+
+bool looks_numeric(const std::string& s) {
+  return !s.empty() && (std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '-' || s.front() == '+');
+}
+
+}  // namespace
+
+int fail(std::string_view command, std::string_view message, int code) {
+  std::fflush(stdout);
+  std::fprintf(stderr, "octaray %.*s: error: %.*s\n", static_cast<int>(command.size()), command.data(),
+               static_cast<int>(message.size()), message.data());
+  return code;
+}
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+std::string fixed(double value, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
+std::string human_bytes(std::uint64_t bytes) {
+  static constexpr const char* k_units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  double v = static_cast<double>(bytes);
+  int unit = 0;
+  while (v >= 1024.0 && unit < 4) {
+    v /= 1024.0;
+    ++unit;
+  }
+  return unit == 0 ? std::to_string(bytes) + " B" : fixed(v, v < 10.0 ? 2 : 1) + " " + k_units[unit];
+}
+
+std::string bytes_with_human(std::uint64_t bytes) {
+  return std::to_string(bytes) + " (" + human_bytes(bytes) + ")";
+}
+
+std::string branching_text(Branching b) {
+  int bits = bits_per_axis(b);
+  return std::to_string(static_cast<std::uint32_t>(b)) + " (" + std::to_string(bits) + " bit" + (bits == 1 ? "" : "s") +
+         " per axis per level)";
+}
+
+void print_fields(std::FILE* out, const std::vector<std::pair<std::string, std::string>>& fields) {
+  std::size_t width = 0;
+  for (const auto& [label, value] : fields) width = std::max(width, label.size());
+  for (const auto& [label, value] : fields) {
+    std::fprintf(out, "%-*s  %s\n", static_cast<int>(width), label.c_str(), value.c_str());
+  }
+}
+
+void Table::print(std::FILE* out) const {
+  std::vector<std::size_t> width(header.size(), 0);
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  auto line = [&](const std::vector<std::string>& cells, bool is_header) {
+    std::string text;
+    for (std::size_t c = 0; c < width.size(); ++c) {
+      const std::string cell = c < cells.size() ? cells[c] : "";
+      std::string pad(width[c] - cell.size(), ' ');
+      text += c == 0 ? "" : "  ";
+      text += (!is_header && looks_numeric(cell)) || (is_header && c > 0) ? pad + cell : cell + pad;
+    }
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    std::fprintf(out, "%s\n", text.c_str());
+  };
+  line(header, true);
+  for (const auto& row : rows) line(row, false);
+}
+
+Json param_json(const procgen::ParamDesc& desc, glm::vec3 value) {
+  switch (desc.type) {
+    case procgen::ParamType::integer: return static_cast<long long>(value.x);
+    case procgen::ParamType::boolean: return value.x != 0.0f;
+    case procgen::ParamType::color: return Json::array({value.x, value.y, value.z});
+    case procgen::ParamType::real: break;
+  }
+  return value.x;
+}
+
+ProgressBar::ProgressBar(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {}
+
+ProgressBar::~ProgressBar() { finish(); }
+
+void ProgressBar::update(double fraction) {
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  Clock::time_point now = Clock::now();
+  if (drawn_ && fraction < 1.0 && now - last_draw_ < std::chrono::milliseconds(100)) return;
+  last_draw_ = now;
+  drawn_ = true;
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  constexpr int k_width = 30;
+  int filled = static_cast<int>(fraction * k_width);
+  double elapsed = std::chrono::duration<double>(now - start_).count();
+  std::string eta = fraction > 0.02 && fraction < 1.0 ? "  eta " + fixed(elapsed * (1.0 - fraction) / fraction, 1) + " s" : "";
+  std::fprintf(stderr, "\r\033[K%s [%s%s] %5.1f%%  %.1f s%s", label_.c_str(), std::string(filled, '#').c_str(),
+               std::string(k_width - filled, '.').c_str(), fraction * 100.0, elapsed, eta.c_str());
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  if (drawn_) std::fprintf(stderr, "\r\033[K");
+  std::fflush(stderr);
+  drawn_ = false;
+  enabled_ = false;
+}
+
+SigintCancel::SigintCancel() {
+  g_sigint.store(false);
+  struct sigaction action {};
+  action.sa_handler = on_sigint;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;  // the second Ctrl-C is not caught: it ends the process
+  sigaction(SIGINT, &action, &g_previous_sigint);
+}
+
+SigintCancel::~SigintCancel() { sigaction(SIGINT, &g_previous_sigint, nullptr); }
+
+const std::atomic<bool>* SigintCancel::flag() const { return &g_sigint; }
+
+bool SigintCancel::requested() const { return g_sigint.load(); }
+
+}  // namespace octaray::cli

@@ -1,0 +1,95 @@
+// octaray CLI: helpers every command uses: error reporting, number and byte
+// formatting, aligned tables, the stderr progress bar and Ctrl-C handling.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "octaray/procgen/scenes.hpp"
+#include "octaray/svo.hpp"
+
+namespace octaray::cli {
+
+// JSON with keys in insertion order, so output reads like the table.
+using Json = nlohmann::ordered_json;
+
+// Prints "octaray <command>: error: <message>" to stderr and returns `code`.
+int fail(std::string_view command, std::string_view message, int code);
+
+// True when stderr is a terminal (progress bars only go there).
+bool stderr_is_terminal();
+
+// "1.50 MiB"-style size; exact bytes are printed beside it where it matters.
+std::string human_bytes(std::uint64_t bytes);
+// "123456 (120.6 KiB)".
+std::string bytes_with_human(std::uint64_t bytes);
+// Fixed-point number with `decimals` digits.
+std::string fixed(double value, int decimals);
+// Human names of a branching: "8 (1 bit per axis per level)".
+std::string branching_text(Branching b);
+
+// Left column of labels, right column of values.
+void print_fields(std::FILE* out, const std::vector<std::pair<std::string, std::string>>& fields);
+
+// A table with a header row; numeric-looking cells are right-aligned.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  void print(std::FILE* out) const;
+};
+
+// A scene parameter as JSON: number, integer, boolean or [r,g,b].
+Json param_json(const procgen::ParamDesc& desc, glm::vec3 value);
+
+// A one-line progress bar on stderr, redrawn at most ~10 times a second.
+// Disabled (every call a no-op) when `enabled` is false, e.g. not a tty.
+// Thread-safety: update() may be called from any thread.
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, bool enabled);
+  ~ProgressBar();
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+
+  // Shows `fraction` (0..1) done.
+  void update(double fraction);
+  // Erases the bar so that later output starts on a clean line.
+  void finish();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  bool enabled_ = false;
+  bool drawn_ = false;
+  std::mutex mutex_;
+  Clock::time_point start_ = Clock::now();
+  Clock::time_point last_draw_{};
+};
+
+// While alive, SIGINT (Ctrl-C) sets flag() instead of killing the process;
+// a second Ctrl-C gets the default action (exit at once). The destructor
+// restores the previous handler. One instance at a time.
+class SigintCancel {
+ public:
+  SigintCancel();
+  ~SigintCancel();
+  SigintCancel(const SigintCancel&) = delete;
+  SigintCancel& operator=(const SigintCancel&) = delete;
+
+  // For BuildDesc::cancel.
+  const std::atomic<bool>* flag() const;
+  // True once Ctrl-C was pressed.
+  bool requested() const;
+};
+
+}  // namespace octaray::cli

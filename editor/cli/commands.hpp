@@ -1,0 +1,29 @@
+// octaray CLI: the subcommands. Each command file adds its CLI11 subcommand
+// and returns how to run it once parsed; main.cpp only lists them.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace octaray::cli {
+
+// Process exit codes shared by every command.
+inline constexpr int k_exit_ok = 0;
+inline constexpr int k_exit_error = 1;       // bad input: unknown scene, unreadable or corrupt file
+inline constexpr int k_exit_usage = 2;       // bad arguments
+inline constexpr int k_exit_cancelled = 130;  // Ctrl-C (128 + SIGINT), as shells report it
+
+// A registered subcommand: its parser and what to do when it was chosen.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// `octaray build SCENE -o FILE.svo ...` (build_command.cpp).
+Command add_build_command(CLI::App& app);
+// `octaray info FILE.svo ...` (info_command.cpp).
+Command add_info_command(CLI::App& app);
+// New commands (render, bench) get an add_*_command here and a line in main.cpp.
+
+}  // namespace octaray::cli

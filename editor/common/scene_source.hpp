@@ -1,0 +1,53 @@
+// octaray editor/CLI: turns what a user typed (a scene name and "name=value"
+// parameter overrides) into a Generator. Shared by the `octaray` CLI and the
+// editor so that both accept exactly the same scenes and parameter syntax.
+//
+// Today a scene source is a built-in procgen scene. Scene files (.json) and
+// glTF meshes will be further SceneKind values resolved by resolve_scene();
+// callers only see a SceneSource either way.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "octaray/generator.hpp"
+#include "octaray/procgen/scenes.hpp"
+#include "octaray/result.hpp"
+
+namespace octaray::editor {
+
+// Where a scene came from.
+enum class SceneKind { builtin };
+
+// A resolved scene: ready to hand to octaray::build().
+struct SceneSource {
+  SceneKind kind = SceneKind::builtin;
+  std::string name;                       // built-in scene name, e.g. "sphere"
+  const procgen::SceneDesc* desc = nullptr;  // the scene's parameter list (built-ins)
+  procgen::Params params;                 // every parameter, defaults filled in
+  std::unique_ptr<Generator> generator;   // never null on success
+};
+
+// Resolves `spec` (a built-in scene name) with `assignments` ("name=value",
+// later ones win). Errors name the scene or parameter: an unknown scene (the
+// message lists the known ones), a malformed assignment, a value that is not
+// a number, or what procgen::make_scene() rejects (unknown name, out of range).
+Result<SceneSource> resolve_scene(std::string_view spec, const std::vector<std::string>& assignments);
+
+// "sphere, menger, ..." : the built-in scene names in procgen's order.
+std::string builtin_scene_names();
+
+// Parses one parameter value as `desc.type` says: real and integer take a
+// number; boolean takes true/false/on/off/yes/no/1/0; color takes "r,g,b"
+// (0..1 each) or one number for grey. Range checks are procgen's job.
+Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_view text);
+
+// A value as parse_param_value() reads it back ("0.375", "7", "true", "1,0.5,0").
+std::string format_param_value(const procgen::ParamDesc& desc, glm::vec3 value);
+
+// Names of a type as the help text shows them ("real", "integer", ...).
+std::string_view param_type_name(procgen::ParamType type);
+
+}  // namespace octaray::editor

@@ -1,0 +1,172 @@
+// octaray::procgen (private): turns a scalar field into a Generator.
+//
+// Every procedural scene is a "field": a function of volume-space position
+// whose value is <= 0 inside the solid (a signed distance, or any function
+// with that sign convention), plus a conservative range of it over a box.
+// FieldGenerator does the voxel-level work once for all of them: voxel
+// centres, hidden-voxel detection, normals, payload packing and the
+// conservative classify(). A field's functions are inlined into it (one
+// template instance per field type), so sample() costs no virtual call beyond
+// the Generator interface itself.
+//
+// The voxel rules, shared by sample() and classify():
+//  - voxel v of a 2^D grid is solid iff eval(centre).value <= 0, with
+//    centre = (v + 0.5) / 2^D computed in double (exact up to depth 52);
+//  - a solid voxel is hidden (interior payload of its material, no normal)
+//    iff all six face neighbours are solid. Neighbours outside the grid count
+//    as empty: a solid cut by the volume border shows its cut face. A field
+//    may declare a Lipschitz-style shortcut, hidden_below(h): a voxel off the
+//    border whose value is below it has only solid neighbours, and is taken
+//    as hidden without looking at them;
+//  - a visible voxel's normal is the field's central-difference gradient over
+//    the face neighbours, or, where only the grid border exposes it, the
+//    outward border direction.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <utility>
+#include <vector>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include "interval.hpp"
+#include "octaray/generator.hpp"
+#include "octaray/payload.hpp"
+
+namespace octaray::procgen {
+
+// What a field says about one point.
+struct FieldSample {
+  double value = 1.0;  // <= 0: solid
+  int material = 0;    // index below material_count()
+  double extra = 0.0;  // a field's own colour input (orbit trap, height...)
+};
+
+// A conservative range of a field over every point of a box.
+struct FieldBound {
+  Interval value{-1.0, 1.0};
+  int material = -1;  // the material of every solid point, or -1 if unknown
+};
+
+// A closed axis-aligned box in volume space.
+struct Box3 {
+  glm::dvec3 lo{0.0};
+  glm::dvec3 hi{0.0};
+  glm::dvec3 center() const { return 0.5 * (lo + hi); }
+  glm::dvec3 half_size() const { return 0.5 * (hi - lo); }
+  // Half of the diagonal: every point lies this close to center().
+  double radius() const { return glm::length(half_size()); }
+};
+
+// What FieldGenerator needs of a field. All members are const and pure.
+template <class F>
+concept VolumeField = requires(const F& f, glm::dvec3 p, const Box3& box, const FieldSample& s,
+                               glm::vec3 normal, int material, double h) {
+  { f.eval(p) } -> std::same_as<FieldSample>;
+  // Covers eval() over every point of the box, rounding included.
+  { f.bound(box) } -> std::same_as<FieldBound>;
+  // value < hidden_below(h) implies every face neighbour (h away) is solid.
+  // -infinity where the field knows no such bound.
+  { f.hidden_below(h) } -> std::convertible_to<double>;
+  { f.surface_color(p, s, normal) } -> std::convertible_to<glm::vec3>;
+  // Constant per material, so interiors merge into large uniform nodes.
+  { f.interior_color(material) } -> std::convertible_to<glm::vec3>;
+  { f.material_count() } -> std::convertible_to<int>;
+};
+
+template <VolumeField F>
+class FieldGenerator final : public Generator {
+ public:
+  explicit FieldGenerator(F field) : field_(std::move(field)) {
+    for (int m = 0; m < field_.material_count(); ++m) {
+      interior_.push_back(make_interior_payload(field_.interior_color(m)));
+    }
+  }
+
+  const F& field() const { return field_; }
+
+  Payload sample(glm::ivec3 v, int depth) const override {
+    const double h = std::ldexp(1.0, -depth);
+    const glm::dvec3 p = (glm::dvec3(v) + 0.5) * h;
+    const FieldSample s = field_.eval(p);
+    if (!(s.value <= 0.0)) return k_empty;  // NaN reads as empty
+    const int last = (1 << depth) - 1;
+    const bool on_border = v.x == 0 || v.y == 0 || v.z == 0 || v.x == last || v.y == last ||
+                           v.z == last;
+    if (!on_border && s.value < field_.hidden_below(h)) return interior_[s.material];
+    return sample_surface(v, last, p, h, s);
+  }
+
+  Classification classify(VoxelBox box, int depth) const override {
+    const std::int64_t n = std::int64_t{1} << depth;
+    const std::int64_t size = std::int64_t{1} << box.log2_size;
+    const double h = std::ldexp(1.0, -depth);
+    Box3 centres;         // the centres of the box's voxels inside the grid
+    bool inner = true;    // the box keeps off the grid's outermost voxel layer
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t first = std::max<std::int64_t>(box.origin[a], 0);
+      const std::int64_t end = std::min<std::int64_t>(box.origin[a] + size, n);
+      if (first >= end) return {Coverage::empty, k_empty};  // wholly outside
+      inner = inner && box.origin[a] >= 1 && box.origin[a] + size <= n - 1;
+      centres.lo[a] = (static_cast<double>(first) + 0.5) * h;
+      centres.hi[a] = (static_cast<double>(end) - 0.5) * h;
+    }
+    const FieldBound b = field_.bound(centres);
+    if (b.value.lo > 0.0) return {Coverage::empty, k_empty};
+    // Uniform needs every voxel hidden: none on the border (those show their
+    // cut face), one material, and either the shortcut for every voxel or
+    // every face neighbour solid (the box grown by one voxel is all solid).
+    if (!inner || b.material < 0 || !(b.value.hi <= 0.0)) return {};
+    const bool hidden = b.value.hi < field_.hidden_below(h) ||
+                        field_.bound({centres.lo - h, centres.hi + h}).value.hi <= 0.0;
+    if (hidden) return {Coverage::uniform, interior_[b.material]};
+    return {};
+  }
+
+ private:
+  // A solid voxel near the surface: hidden unless a face neighbour is open.
+  Payload sample_surface(glm::ivec3 v, int last, glm::dvec3 p, double h,
+                         const FieldSample& s) const {
+    glm::dvec3 gradient(0.0);    // central differences of the field
+    glm::dvec3 open_dir(0.0);    // sum of directions towards open neighbours
+    glm::dvec3 border_dir(0.0);  // the same, for neighbours outside the grid
+    bool any_open = false;       // some neighbour is empty or outside
+    bool field_open = false;     // some neighbour inside the grid is empty
+    for (int a = 0; a < 3; ++a) {
+      std::array<double, 2> side{};
+      for (int k = 0; k < 2; ++k) {
+        const int sign = 2 * k - 1;
+        glm::dvec3 q = p;
+        q[a] += sign * h;
+        side[k] = field_.eval(q).value;
+        const bool outside = v[a] + sign < 0 || v[a] + sign > last;
+        const bool open = outside || !(side[k] <= 0.0);
+        if (outside) border_dir[a] += sign;
+        if (open) open_dir[a] += sign;
+        any_open = any_open || open;
+        field_open = field_open || (open && !outside);
+      }
+      gradient[a] = side[1] - side[0];
+    }
+    if (!any_open) return interior_[s.material];
+    const glm::vec3 normal = pick_normal(field_open ? gradient : border_dir, open_dir);
+    return make_payload(field_.surface_color(p, s, normal), normal);
+  }
+
+  // The first usable direction of: the preferred one, the open faces, up.
+  static glm::vec3 pick_normal(glm::dvec3 preferred, glm::dvec3 open_dir) {
+    for (const glm::dvec3& d : {preferred, open_dir}) {
+      const double len = glm::length(d);
+      if (len > 0.0 && std::isfinite(len)) return glm::vec3(d / len);
+    }
+    return {0.0f, 1.0f, 0.0f};
+  }
+
+  F field_;
+  std::vector<Payload> interior_;  // per material
+};
+
+}  // namespace octaray::procgen

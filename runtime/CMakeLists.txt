@@ -1,0 +1,27 @@
+# octaray::core: SVO format, Morton builder, CPU raycaster, camera, file I/O.
+# Depends on the C++ standard library, GLM and oneTBB only.
+add_library(octaray_core
+  src/payload.cpp
+  src/morton.cpp
+  src/log.cpp
+  src/generator.cpp
+  src/svo.cpp
+  src/svo_file.cpp
+  src/builder.cpp
+  src/camera.cpp
+  src/frame_params.cpp
+  src/cpu_raycaster.cpp
+)
+add_library(octaray::core ALIAS octaray_core)
+target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_link_libraries(octaray_core PUBLIC glm::glm TBB::tbb Threads::Threads PRIVATE octaray_options octaray_shaders)
+target_compile_definitions(octaray_core PUBLIC GLM_FORCE_XYZW_ONLY)
+
+# octaray::import: images (OpenImageIO) and, later, glTF meshes (tinygltf).
+# Debian's OpenImageIO CMake config wants optional tools and OpenCV; pkg-config does not.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+add_library(octaray_import src/import/image_io.cpp)
+add_library(octaray::import ALIAS octaray_import)
+target_include_directories(octaray_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_link_libraries(octaray_import PUBLIC octaray::core PRIVATE PkgConfig::OpenImageIO octaray_options)

@@ -1,0 +1,47 @@
+// octaray: the Morton streaming builder: a Generator in, an Svo out.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "octaray/generator.hpp"
+#include "octaray/result.hpp"
+#include "octaray/svo.hpp"
+
+namespace octaray {
+
+// How to build. Defaults: 256^3 voxels, branching 8, all cores.
+struct BuildDesc {
+  int depth = 8;                         // 2^depth voxels per axis, 1..OCTARAY_MAX_DEPTH
+  Branching branching = Branching::b8;   // children per node
+  bool dag = false;                      // share identical child blocks
+  int threads = 0;                       // worker threads; 0 = all cores, 1 = serial
+  // Called with the fraction (0..1) of the Morton range done; from any
+  // worker thread, never two at once. May be empty.
+  std::function<void(double fraction)> on_progress;
+  // When set and it becomes true, build() stops soon and returns an Error.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// What a build did and made.
+struct BuildStats {
+  std::uint64_t nodes = 0;                  // nodes in the tree, root included
+  std::uint64_t bytes = 0;                  // node buffer bytes
+  std::vector<std::uint64_t> leaves_per_level;  // solid leaves, level 0 = root
+  std::vector<std::uint64_t> nodes_per_level;
+  std::uint64_t sample_calls = 0;           // Generator::sample() calls
+  std::uint64_t classify_calls = 0;         // Generator::classify() calls
+  std::uint64_t shared_blocks = 0;          // child blocks removed by DAG sharing
+  double wall_ms = 0.0;                     // build wall time
+  std::uint64_t peak_builder_bytes = 0;     // the builder's own peak heap (output included)
+  std::uint64_t peak_rss_bytes = 0;         // the process's peak resident set after the build
+};
+
+// Builds a tree of `generator` as `desc` says. The generator must outlive
+// the call. The output is the same byte for byte for every thread count.
+// Errors: bad depth, cancellation, a tree too large for 32-bit offsets.
+Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats* stats = nullptr);
+
+}  // namespace octaray

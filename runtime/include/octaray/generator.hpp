@@ -1,0 +1,57 @@
+// octaray: what the builder consumes. A generator describes a voxel grid of
+// 2^depth voxels per axis over the unit cube [0,1]^3 (volume space).
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+#include "octaray/payload.hpp"
+
+namespace octaray {
+
+// An axis-aligned cube of the finest grid: voxels [origin, origin + 2^log2_size).
+struct VoxelBox {
+  glm::ivec3 origin{0};
+  int log2_size = 0;
+};
+
+enum class Coverage : std::uint8_t {
+  empty,    // every voxel of the box samples to k_empty
+  uniform,  // every voxel samples to `payload` (non-empty)
+  mixed,    // unknown or not uniform: the builder looks closer
+};
+
+struct Classification {
+  Coverage coverage = Coverage::mixed;
+  Payload payload = k_empty;  // meaningful for Coverage::uniform
+};
+
+// A procedural (or imported) voxel source. Implementations must be pure and
+// thread-safe: the builder calls them from several threads at once.
+//
+// Hidden voxels: a generator should return an interior payload (no normal,
+// see make_interior_payload) for voxels it knows cannot be seen, so the
+// inside of a solid merges into a few large nodes (SDFs do it for every voxel
+// deeper than one voxel below the surface).
+class Generator {
+ public:
+  virtual ~Generator() = default;
+
+  // Payload of voxel `v` (0 <= v < 2^depth per axis) of a 2^depth grid.
+  virtual Payload sample(glm::ivec3 v, int depth) const = 0;
+
+  // A conservative answer for a whole box: only empty/uniform when it holds
+  // for every voxel in it. The default says mixed (the builder then samples).
+  virtual Classification classify(VoxelBox box, int depth) const {
+    (void)box;
+    (void)depth;
+    return {};
+  }
+};
+
+// Centre of voxel `v` of a 2^depth grid in volume space.
+glm::vec3 voxel_center(glm::ivec3 v, int depth);
+// Edge length of one voxel of a 2^depth grid in volume space.
+float voxel_size(int depth);
+
+}  // namespace octaray

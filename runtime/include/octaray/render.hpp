@@ -1,0 +1,89 @@
+// octaray: render settings shared by the CPU reference and the GPU renderer,
+// and the CPU raycaster (multithreaded, deterministic).
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "octaray/camera.hpp"
+#include "octaray/result.hpp"
+#include "octaray/svo.hpp"
+
+namespace octaray {
+
+enum class RenderMode {
+  shaded,      // Cook-Torrance, one sun + ambient, optional shadows
+  normals,     // normal * 0.5 + 0.5
+  iterations,  // heat map of loop steps per ray (red at 128)
+  depth,       // 1 - view depth / far
+  lod,         // heat map of the hit node's tree level
+};
+
+// "shaded", "normals", "iterations", "depth", "lod".
+Result<RenderMode> render_mode_from_string(std::string_view name);
+std::string_view to_string(RenderMode mode);
+
+// What a frame looks like. Defaults give a good picture of any scene.
+struct RenderSettings {
+  RenderMode mode = RenderMode::shaded;
+  float lod_bias = 1.0f;        // stop at nodes smaller than lod_bias pixels; 0 = off
+  int max_iterations = 4096;    // loop steps per ray, 1..1<<20; a ray past it is a miss
+  bool shadows = false;         // hard shadow ray to the sun
+  glm::vec3 sun_direction{0.45f, 0.8f, 0.35f};  // towards the sun, world space (normalised)
+  glm::vec3 sun_color{2.6f, 2.45f, 2.2f};       // sun radiance
+  glm::vec3 ambient{0.32f, 0.36f, 0.42f};       // sky radiance
+  float roughness = 0.75f;      // GGX roughness, 0.05..1
+  float exposure = 1.0f;        // scales the shaded colour
+};
+// Errors for NaN or out-of-range settings, naming the field.
+Status check_settings(const RenderSettings& settings);
+
+// Where a volume sits: world = transform * (bounds_min + v * (bounds_max -
+// bounds_min)) for v in the unit cube. Rotation, translation and uniform
+// scale shade correctly.
+struct VolumeTransform {
+  glm::mat4 world_from_volume{1.0f};
+};
+
+// What one pixel's ray found.
+struct PixelHit {
+  bool hit = false;
+  Payload payload = k_empty;
+  float t = 0.0f;               // distance from the camera to the hit, world units (+inf on a miss)
+  float depth = 0.0f;           // view depth of the hit (+inf on a miss)
+  glm::ivec3 node_origin{0};    // hit node's lowest corner, finest voxels
+  int level = 0;                // hit node's tree level (0 = root)
+  int iterations = 0;           // loop steps of the primary ray
+};
+
+// Figures of one frame.
+struct FrameStats {
+  std::uint64_t rays_cast = 0;         // primary + shadow rays
+  std::uint64_t total_iterations = 0;  // over primary rays
+  double mean_iterations = 0.0;        // per primary ray
+  double wall_ms = 0.0;
+  double mrays_per_s = 0.0;            // rays_cast / wall time
+};
+
+struct CpuRenderDesc {
+  int width = 1280;
+  int height = 720;
+  int threads = 0;  // 0 = all cores; the image is the same for any count
+};
+
+// A finished CPU frame: linear RGB per pixel, row 0 at the top.
+struct CpuFrame {
+  int width = 0, height = 0;
+  std::vector<glm::vec3> color;
+  std::vector<PixelHit> hits;
+  FrameStats stats;
+};
+
+// Renders `svo` seen by `camera`. Errors: bad size, bad settings or camera.
+Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSettings& settings,
+                            const CpuRenderDesc& desc, const VolumeTransform& transform = {});
+
+}  // namespace octaray

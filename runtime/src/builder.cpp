@@ -1,0 +1,364 @@
+// The Morton streaming builder (DESIGN section 3).
+//
+// The grid is walked depth-first in Morton order. Each tree level owns one
+// stack of W entries (the children of the node being built at that level):
+// memory is O(levels x W) beside the output. When a level's W entries are
+// complete they either merge into one leaf one level up (all childless and
+// equal) or are written out as a packed child block, so blocks are always
+// written before their parents. classify() lets a uniform cube become one
+// entry at its own level without sampling a voxel of it.
+//
+// Parallel builds split the walk at a level k: the cubes of level k are
+// independent subtrees, built by worker threads into their own buffers, then
+// stitched by replaying the walk above level k in the same order as the
+// serial build, so the output is the same bytes.
+#include "octaray/builder.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <mutex>
+#include <optional>
+#include <unordered_map>
+
+#include <sys/resource.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "octaray/morton.hpp"
+
+namespace octaray {
+namespace {
+
+constexpr std::uint32_t k_max_words = 0xFFFFFFF0u;
+
+// Shared progress in fixed point: the Morton range is `total` units, a cube
+// at level l is worth W^(unit_level - l) units.
+class Progress {
+ public:
+  Progress(const BuildDesc& desc, int unit_level, int bits)
+      : callback_(desc.on_progress), unit_level_(unit_level), bits_(bits),
+        total_(1ull << (3 * bits * unit_level)) {}
+
+  int unit_level() const { return unit_level_; }
+
+  void add_cube(int level) {
+    if (level > unit_level_) return;
+    std::uint64_t done = done_.fetch_add(1ull << (3 * bits_ * (unit_level_ - level))) +
+                         (1ull << (3 * bits_ * (unit_level_ - level)));
+    if (!callback_) return;
+    double fraction = static_cast<double>(done) / static_cast<double>(total_);
+    std::lock_guard lock(mutex_);
+    if (fraction >= reported_ + 0.005 || done == total_) {
+      reported_ = fraction;
+      callback_(fraction);
+    }
+  }
+
+ private:
+  const std::function<void(double)>& callback_;
+  int unit_level_;
+  int bits_;
+  std::uint64_t total_;
+  std::atomic<std::uint64_t> done_{0};
+  std::mutex mutex_;
+  double reported_ = -1.0;
+};
+
+// Rewrites the child offsets of every block in `words` by `delta`.
+void relocate(std::span<std::uint32_t> words, std::uint32_t delta, int bits) {
+  for (std::uint32_t at = 0; at < words.size();) {
+    std::uint32_t end = at + block_word_count(words, at, bits);
+    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits); n < end; n += OCTARAY_NODE_WORDS) {
+      if (words[n + 1] != OCTARAY_LEAF) words[n + 1] += delta;
+    }
+    at = end;
+  }
+}
+
+// One walk over a cube of the grid. Three modes share the same recursion:
+// `full` builds everything below; `discover` stops at the split level and
+// records the cubes there as tasks (and every classify() answer above it);
+// `assemble` replays those answers and splices the finished task buffers.
+class Walker {
+ public:
+  enum class Mode { full, discover, assemble };
+
+  struct Task {
+    glm::ivec3 origin{0};
+    std::vector<std::uint32_t> words;
+    Node root;
+    std::uint64_t samples = 0, classifies = 0;
+  };
+
+  Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, std::vector<std::uint32_t>& out)
+      : gen_(gen), depth_(desc.depth), bits_(bits_per_axis(desc.branching)),
+        levels_(levels_for(desc.depth, desc.branching)), cancel_(desc.cancel), progress_(progress),
+        out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
+
+  void set_split(Mode mode, int split_level, std::vector<Task>* tasks,
+                 std::vector<Classification>* decisions) {
+    mode_ = mode, split_level_ = split_level, tasks_ = tasks, decisions_ = decisions;
+  }
+
+  Node build(int level, glm::ivec3 origin) {
+    int log2_size = (levels_ - level) * bits_;
+    int grid = 1 << depth_;
+    if (origin.x >= grid || origin.y >= grid || origin.z >= grid) return {};  // partial top level
+    if (mode_ != Mode::full && level == split_level_) return split_point(origin);
+    if (level == levels_) {
+      ++samples_;
+      return {gen_.sample(origin, depth_), OCTARAY_LEAF};
+    }
+    if (level <= progress_.unit_level() + 1 && cancelled()) return {};
+    Classification c = classify(VoxelBox{origin, log2_size});
+    if (c.coverage != Coverage::mixed) {
+      progress_.add_cube(level);
+      return {c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
+    }
+    // The children of this node, in Morton order of their sub-cubes; the
+    // slot of a child is its linear index x | y<<b | z<<2b.
+    Node* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
+    std::uint32_t width = 1u << (3 * bits_);
+    int child_log2 = log2_size - bits_;
+    for (std::uint32_t m = 0; m < width; ++m) {
+      glm::uvec3 sub = morton_decode(m);
+      kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = build(level + 1, origin + (glm::ivec3(sub) << child_log2));
+    }
+    if (level == progress_.unit_level()) progress_.add_cube(level);
+    return mode_ == Mode::discover ? Node{} : combine(kids);
+  }
+
+  bool cancelled() const {
+    return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed);
+  }
+  bool overflowed() const { return overflow_; }
+  std::uint64_t samples() const { return samples_; }
+  std::uint64_t classifies() const { return classifies_; }
+
+ private:
+  Classification classify(VoxelBox box) {
+    if (mode_ == Mode::assemble) return (*decisions_)[decision_cursor_++];
+    ++classifies_;
+    Classification c = gen_.classify(box, depth_);
+    if (c.coverage == Coverage::uniform && c.payload == k_empty) c.coverage = Coverage::empty;
+    if (mode_ == Mode::discover) decisions_->push_back(c);
+    return c;
+  }
+
+  Node split_point(glm::ivec3 origin) {
+    if (mode_ == Mode::discover) {
+      tasks_->push_back(Task{origin, {}, {}, 0, 0});
+      return {};
+    }
+    Task& task = (*tasks_)[task_cursor_++];
+    auto base = static_cast<std::uint32_t>(out_.size());
+    if (out_.size() + task.words.size() > k_max_words) {
+      overflow_ = true;
+      return {};
+    }
+    relocate(task.words, base, bits_);
+    out_.insert(out_.end(), task.words.begin(), task.words.end());
+    std::vector<std::uint32_t>().swap(task.words);  // keep peak memory near the output size
+    Node root = task.root;
+    if (!root.is_leaf()) root.child += base;
+    return root;
+  }
+
+  // Merges W finished children into a leaf, or writes them as a block.
+  Node combine(const Node* kids) {
+    std::uint32_t width = 1u << (3 * bits_);
+    bool uniform = true;
+    for (std::uint32_t s = 0; s < width && uniform; ++s) {
+      uniform = kids[s].is_leaf() && kids[s].payload == kids[0].payload;
+    }
+    if (uniform) return {kids[0].payload, OCTARAY_LEAF};
+
+    std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits_);
+    auto offset = static_cast<std::uint32_t>(out_.size());
+    out_.resize(out_.size() + header, 0u);
+    Payload solid[512];
+    int count = 0;
+    for (std::uint32_t s = 0; s < width; ++s) {
+      if (kids[s].payload == k_empty) continue;
+      out_[offset + (s >> 5)] |= 1u << (s & 31u);
+      out_.push_back(kids[s].payload);
+      out_.push_back(kids[s].child);
+      solid[count++] = kids[s].payload;
+    }
+    if (bits_ == 3) {  // 16-bit running counts of set bits before each mask word
+      std::uint32_t running = 0;
+      for (std::uint32_t w = 0; w < 16; ++w) {
+        out_[offset + 16 + (w >> 1)] |= running << ((w & 1u) * 16u);
+        running += std::popcount(out_[offset + w]);
+      }
+    }
+    if (out_.size() > k_max_words) overflow_ = true;
+    return {average_payloads(solid, count), offset};
+  }
+
+  const Generator& gen_;
+  int depth_, bits_, levels_;
+  const std::atomic<bool>* cancel_;
+  Progress& progress_;
+  std::vector<std::uint32_t>& out_;
+  std::vector<Node> stacks_;  // (levels + 1) x W: one stack per level
+  Mode mode_ = Mode::full;
+  int split_level_ = -1;
+  std::vector<Task>* tasks_ = nullptr;
+  std::vector<Classification>* decisions_ = nullptr;
+  std::size_t task_cursor_ = 0, decision_cursor_ = 0;
+  std::uint64_t samples_ = 0, classifies_ = 0;
+  bool overflow_ = false;
+};
+
+// FNV-1a over a block's words, for DAG sharing.
+std::uint64_t hash_words(const std::uint32_t* w, std::uint32_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::uint32_t i = 0; i < n; ++i) h = (h ^ w[i]) * 0x100000001b3ull;
+  return h;
+}
+
+// Shares identical child blocks, in place. Blocks only move towards the
+// front and children precede parents, so one forward pass suffices; the
+// result depends only on the input bytes (serial == parallel).
+std::uint64_t share_blocks(std::vector<std::uint32_t>& words, Node& root, int bits) {
+  std::unordered_multimap<std::uint64_t, std::uint32_t> by_hash;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> moved;  // (old offset, new offset), sorted
+  auto remap = [&](std::uint32_t old) {
+    auto it = std::lower_bound(moved.begin(), moved.end(), std::pair{old, 0u});
+    return it->second;
+  };
+  std::uint64_t shared = 0;
+  std::uint32_t write = 0;
+  for (std::uint32_t read = 0; read < words.size();) {
+    std::uint32_t n = block_word_count(words, read, bits);
+    for (std::uint32_t at = read + OCTARAY_BLOCK_HEADER_WORDS(bits); at < read + n; at += OCTARAY_NODE_WORDS) {
+      if (words[at + 1] != OCTARAY_LEAF) words[at + 1] = remap(words[at + 1]);
+    }
+    std::uint64_t h = hash_words(&words[read], n);
+    std::optional<std::uint32_t> same;
+    for (auto [it, end] = by_hash.equal_range(h); it != end && !same; ++it) {
+      if (std::equal(&words[read], &words[read] + n, &words[it->second])) same = it->second;
+    }
+    if (same) {
+      moved.push_back({read, *same});
+      ++shared;
+    } else {
+      std::copy(&words[read], &words[read] + n, &words[write]);
+      by_hash.insert({h, write});
+      moved.push_back({read, write});
+      write += n;
+    }
+    read += n;
+  }
+  words.resize(write);
+  words.shrink_to_fit();
+  if (!root.is_leaf()) root.child = remap(root.child);
+  return shared;
+}
+
+std::uint64_t peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024ull;
+}
+
+// The level at which a parallel build splits: enough independent cubes to
+// balance uneven surfaces over the workers.
+int split_level_for(int bits, int levels) {
+  int k = bits == 1 ? 3 : bits == 2 ? 2 : 1;
+  return k < levels ? k : -1;
+}
+
+}  // namespace
+
+Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats* stats) {
+  if (desc.depth < 1 || desc.depth > OCTARAY_MAX_DEPTH) {
+    return Error{"depth must be 1.." + std::to_string(OCTARAY_MAX_DEPTH) + " (got " +
+                 std::to_string(desc.depth) + ")"};
+  }
+  if (desc.threads < 0) return Error{"threads must be >= 0 (got " + std::to_string(desc.threads) + ")"};
+  auto start = std::chrono::steady_clock::now();
+  int bits = bits_per_axis(desc.branching);
+  int levels = levels_for(desc.depth, desc.branching);
+  Progress progress(desc, std::min(levels, bits == 1 ? 4 : 2), bits);
+  int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
+  int split = threads > 1 ? split_level_for(bits, levels) : -1;
+
+  std::vector<std::uint32_t> words;
+  Walker top(generator, desc, progress, words);
+  std::uint64_t samples = 0, classifies = 0, peak_bytes = 0;
+  std::atomic<bool> overflow = false;
+  Node root;
+  if (split < 0) {
+    root = top.build(0, glm::ivec3(0));
+    overflow = top.overflowed();
+    peak_bytes = words.capacity() * 4ull;
+  } else {
+    std::vector<Walker::Task> tasks;
+    std::vector<Classification> decisions;
+    top.set_split(Walker::Mode::discover, split, &tasks, &decisions);
+    top.build(0, glm::ivec3(0));
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t i) {
+        Walker::Task& task = tasks[i];
+        Walker walker(generator, desc, progress, task.words);
+        task.root = walker.build(split, task.origin);
+        task.samples = walker.samples(), task.classifies = walker.classifies();
+        if (walker.overflowed()) overflow = true;
+      });
+    });
+    std::size_t total = 0;
+    for (const auto& task : tasks) {
+      total += task.words.size();
+      peak_bytes += task.words.capacity() * 4ull;
+      samples += task.samples, classifies += task.classifies;
+    }
+    if (!top.cancelled() && !overflow && total < k_max_words) {
+      // Room for the blocks above the split level too: at most W^l blocks at level l.
+      std::size_t above = 0;
+      for (int l = 0; l < split; ++l) {
+        above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
+      }
+      words.reserve(total + above);
+      top.set_split(Walker::Mode::assemble, split, &tasks, &decisions);
+      root = top.build(0, glm::ivec3(0));
+      if (top.overflowed()) overflow = true;
+    }
+    peak_bytes = std::max<std::uint64_t>(peak_bytes, words.capacity() * 4ull);
+  }
+  samples += top.samples(), classifies += top.classifies();
+  if (top.cancelled()) return Error{"build cancelled"};
+  if (overflow || words.size() >= k_max_words) {
+    return Error{"tree too large: more than 2^32 node words; use a smaller depth or DAG mode"};
+  }
+
+  std::uint64_t shared = desc.dag ? share_blocks(words, root, bits) : 0;
+  SvoHeader header;
+  header.branching = desc.branching;
+  header.depth = static_cast<std::uint32_t>(desc.depth);
+  header.levels = static_cast<std::uint32_t>(levels);
+  header.root = root;
+  std::uint64_t nodes = 1 + stored_node_count(words, bits);
+  header.node_count = static_cast<std::uint32_t>(nodes);
+  Svo svo(header, std::move(words));
+  LevelCounts counts = svo.level_counts();
+
+  if (stats) {
+    stats->nodes = nodes;
+    stats->bytes = svo.byte_size();
+    stats->nodes_per_level = counts.nodes;
+    stats->leaves_per_level = counts.leaves;
+    stats->sample_calls = samples;
+    stats->classify_calls = classifies;
+    stats->shared_blocks = shared;
+    stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stats->peak_builder_bytes = peak_bytes;
+    stats->peak_rss_bytes = peak_rss_bytes();
+  }
+  return svo;
+}
+
+}  // namespace octaray

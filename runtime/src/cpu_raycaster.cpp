@@ -1,0 +1,116 @@
+// The CPU reference raycaster: the shared traversal (shaders/traverse.glsl)
+// run over 16x16 tiles on oneTBB workers. Each pixel depends only on its own
+// ray, so the image is the same for any thread count.
+#include <chrono>
+#include <cmath>
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "frame_params.hpp"
+#include "octaray/render.hpp"
+
+namespace octaray {
+namespace {
+
+constexpr int k_tile = 16;
+
+struct TileCounts {
+  std::uint64_t rays = 0, iterations = 0;
+};
+
+}  // namespace
+
+Result<RenderMode> render_mode_from_string(std::string_view name) {
+  for (RenderMode m : {RenderMode::shaded, RenderMode::normals, RenderMode::iterations, RenderMode::depth, RenderMode::lod}) {
+    if (name == to_string(m)) return m;
+  }
+  return Error{"unknown render mode '" + std::string(name) + "' (shaded, normals, iterations, depth, lod)"};
+}
+
+std::string_view to_string(RenderMode mode) {
+  switch (mode) {
+    case RenderMode::shaded: return "shaded";
+    case RenderMode::normals: return "normals";
+    case RenderMode::iterations: return "iterations";
+    case RenderMode::depth: return "depth";
+    case RenderMode::lod: return "lod";
+  }
+  return "?";
+}
+
+Status check_settings(const RenderSettings& s) {
+  auto finite3 = [](glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  if (!(s.lod_bias >= 0.0f && s.lod_bias <= 64.0f)) return Error{"lod_bias must be in 0..64"};
+  if (s.max_iterations < 1 || s.max_iterations > (1 << 20)) return Error{"max_iterations must be in 1..1048576"};
+  if (!finite3(s.sun_direction) || glm::dot(s.sun_direction, s.sun_direction) < 1e-12f) {
+    return Error{"sun_direction must be a finite non-zero vector"};
+  }
+  if (!finite3(s.sun_color) || !finite3(s.ambient)) return Error{"sun_color and ambient must be finite"};
+  if (!(s.roughness >= 0.05f && s.roughness <= 1.0f)) return Error{"roughness must be in 0.05..1"};
+  if (!(s.exposure > 0.0f && std::isfinite(s.exposure))) return Error{"exposure must be positive"};
+  if (static_cast<int>(s.mode) < 0 || static_cast<int>(s.mode) > OCTARAY_MODE_LOD) return Error{"unknown render mode"};
+  return {};
+}
+
+Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSettings& settings,
+                            const CpuRenderDesc& desc, const VolumeTransform& transform) {
+  auto setup = make_frame_setup(svo.header(), camera, settings, desc.width, desc.height, transform);
+  if (!setup) return setup.error();
+  if (desc.threads < 0) return Error{"threads must be >= 0"};
+  auto start = std::chrono::steady_clock::now();
+
+  CpuFrame frame;
+  frame.width = desc.width, frame.height = desc.height;
+  std::size_t pixels = static_cast<std::size_t>(desc.width) * static_cast<std::size_t>(desc.height);
+  frame.color.resize(pixels);
+  frame.hits.resize(pixels);
+  const shader::FrameParams& f = setup->params;
+  shader::NodeBuf buf{svo.words().data(), static_cast<std::uint32_t>(svo.words().size())};
+  shader::SvoInfo info = shader::frame_svo(f);
+  bool shadows = f.svo_grid.y != 0 && settings.mode == RenderMode::shaded;
+  tbb::combinable<TileCounts> counts;
+
+  auto render_tile = [&](const tbb::blocked_range2d<int>& r) {
+    TileCounts& c = counts.local();
+    for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
+      for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+        shader::TraceRay ray = shader::frame_camera_ray(f, {x, y});
+        shader::TraceHit hit = shader::svo_trace(buf, info, ray);
+        c.rays += 1, c.iterations += static_cast<std::uint64_t>(hit.iterations);
+        float sun_visible = 1.0f;
+        if (shadows && hit.hit) {
+          shader::TraceRay s = shader::shade_shadow_ray(hit, ray, glm::vec3(f.sun_dir));
+          if (glm::dot(shader::shade_normal(hit, ray), glm::vec3(f.sun_dir)) > 0.0f) {
+            sun_visible = shader::svo_trace(buf, info, s).hit ? 0.0f : 1.0f;
+            c.rays += 1;
+          }
+        }
+        std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(desc.width) + static_cast<std::size_t>(x);
+        frame.color[i] = shader::shade_pixel(f, hit, ray, sun_visible);
+        frame.hits[i] = make_pixel_hit(*setup, hit, ray, x, y);
+      }
+    }
+  };
+  int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, desc.height, k_tile, 0, desc.width, k_tile), render_tile,
+                      tbb::simple_partitioner());
+  });
+
+  TileCounts total = counts.combine([](TileCounts a, TileCounts b) {
+    return TileCounts{a.rays + b.rays, a.iterations + b.iterations};
+  });
+  FrameStats& st = frame.stats;
+  st.rays_cast = total.rays;
+  st.total_iterations = total.iterations;
+  st.mean_iterations = static_cast<double>(total.iterations) / static_cast<double>(pixels);
+  st.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  st.mrays_per_s = st.wall_ms > 0.0 ? static_cast<double>(total.rays) / (st.wall_ms * 1000.0) : 0.0;
+  return frame;
+}
+
+}  // namespace octaray

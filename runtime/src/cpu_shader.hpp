@@ -1,0 +1,35 @@
+// The shared traversal and shading sources (shaders/*.glsl), compiled as
+// C++ for the CPU reference. The GLSL built-ins they use come from GLM.
+#pragma once
+
+#include <cstdint>
+#include <glm/common.hpp>
+#include <glm/exponential.hpp>
+#include <glm/geometric.hpp>
+#include <glm/integer.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "octaray/layout.h"
+
+namespace octaray::shader {
+
+using namespace glm;
+using uint = std::uint32_t;
+
+// The node buffer: reads past the end give 0 (as robust GPU access does).
+struct NodeBuf {
+  const std::uint32_t* words = nullptr;
+  std::uint32_t size = 0;
+};
+inline uint svo_word(NodeBuf buf, uint i) { return i < buf.size ? buf.words[i] : 0u; }
+
+#define OCTARAY_PRECISE
+#include "payload.glsl"
+#include "traverse.glsl"
+#include "frame.glsl"
+#include "shade.glsl"
+#undef OCTARAY_PRECISE
+
+}  // namespace octaray::shader

@@ -1,0 +1,158 @@
+#include "octaray/svo.hpp"
+
+#include <bit>
+#include <cassert>
+#include <map>
+#include <unordered_set>
+
+namespace octaray {
+
+int bits_per_axis(Branching b) {
+  switch (b) {
+    case Branching::b8: return 1;
+    case Branching::b64: return 2;
+    case Branching::b512: return 3;
+  }
+  return 1;
+}
+
+Result<Branching> branching_from_int(long value) {
+  if (value == 8) return Branching::b8;
+  if (value == 64) return Branching::b64;
+  if (value == 512) return Branching::b512;
+  return Error{"branching must be 8, 64 or 512 (got " + std::to_string(value) + ")"};
+}
+
+int levels_for(int depth, Branching b) {
+  int bits = bits_per_axis(b);
+  return (depth + bits - 1) / bits;
+}
+
+std::uint32_t block_rank(std::span<const std::uint32_t> words, std::uint32_t offset, int bits,
+                         std::uint32_t slot) {
+  std::uint32_t w = slot >> 5;
+  std::uint32_t below = std::popcount(words[offset + w] & ((1u << (slot & 31u)) - 1u));
+  if (bits == 3) return below + ((words[offset + 16 + (w >> 1)] >> ((w & 1u) * 16u)) & 0xFFFFu);
+  if (bits == 2 && w == 1) return below + std::popcount(words[offset]);
+  return below;
+}
+
+bool block_has(std::span<const std::uint32_t> words, std::uint32_t offset, int bits, std::uint32_t slot) {
+  (void)bits;
+  return (words[offset + (slot >> 5)] >> (slot & 31u) & 1u) != 0;
+}
+
+std::uint32_t block_word_count(std::span<const std::uint32_t> words, std::uint32_t offset, int bits) {
+  std::uint32_t children = 0;
+  for (std::uint32_t i = 0; i < OCTARAY_MASK_WORDS(bits); ++i) children += std::popcount(words[offset + i]);
+  return OCTARAY_BLOCK_HEADER_WORDS(bits) + children * OCTARAY_NODE_WORDS;
+}
+
+std::uint64_t stored_node_count(std::span<const std::uint32_t> words, int bits) {
+  std::uint64_t nodes = 0;
+  for (std::uint32_t at = 0; at < words.size(); at += block_word_count(words, at, bits)) {
+    nodes += (block_word_count(words, at, bits) - OCTARAY_BLOCK_HEADER_WORDS(bits)) / OCTARAY_NODE_WORDS;
+  }
+  return nodes;
+}
+
+Svo::Svo(SvoHeader header, std::vector<std::uint32_t> words)
+    : header_(header), words_(std::move(words)) {}
+
+Node Svo::child(const Node& node, std::uint32_t slot) const {
+  assert(!node.is_leaf());
+  if (!block_has(words_, node.child, bits(), slot)) return {};
+  std::uint32_t at = node.child + OCTARAY_BLOCK_HEADER_WORDS(bits()) +
+                     block_rank(words_, node.child, bits(), slot) * OCTARAY_NODE_WORDS;
+  return {words_[at], words_[at + 1]};
+}
+
+Payload Svo::payload_at(glm::ivec3 v, int max_level) const {
+  int size = 1 << depth();
+  if (v.x < 0 || v.y < 0 || v.z < 0 || v.x >= size || v.y >= size || v.z >= size) return k_empty;
+  if (max_level < 0 || max_level > levels()) max_level = levels();
+  int b = bits();
+  std::uint32_t sub_mask = (1u << b) - 1u;
+  Node node = root();
+  for (int level = 0; level < max_level && !node.is_leaf(); ++level) {
+    int shift = (levels() - level - 1) * b;
+    glm::uvec3 sub = (glm::uvec3(v) >> static_cast<unsigned>(shift)) & sub_mask;
+    node = child(node, sub.x | sub.y << b | sub.z << 2 * b);
+    if (node.payload == k_empty) return k_empty;
+  }
+  return node.payload;
+}
+
+LevelCounts Svo::level_counts() const {
+  LevelCounts counts;
+  counts.nodes.assign(levels() + 1, 0);
+  counts.leaves.assign(levels() + 1, 0);
+  counts.blocks.assign(levels() + 1, 0);
+  counts.nodes[0] = 1;
+  if (root().is_leaf()) {
+    counts.leaves[0] = root().payload != k_empty;
+    return counts;
+  }
+  // Stored nodes, each counted once: a block shared in DAG mode counts at
+  // the first level it is reached from.
+  std::unordered_set<std::uint32_t> seen;
+  std::vector<std::pair<std::uint32_t, int>> todo{{root().child, 1}};
+  int b = bits();
+  while (!todo.empty()) {
+    auto [block, level] = todo.back();
+    todo.pop_back();
+    if (!seen.insert(block).second) continue;
+    ++counts.blocks[level];
+    std::uint32_t first = block + OCTARAY_BLOCK_HEADER_WORDS(b);
+    std::uint32_t end = block + block_word_count(words_, block, b);
+    for (std::uint32_t at = first; at < end; at += OCTARAY_NODE_WORDS) {
+      ++counts.nodes[level];
+      if (words_[at + 1] == OCTARAY_LEAF) {
+        ++counts.leaves[level];
+      } else {
+        todo.push_back({words_[at + 1], level + 1});
+      }
+    }
+  }
+  return counts;
+}
+
+std::uint64_t Svo::solid_voxels() const {
+  int b = bits();
+  int grid = 1 << depth();
+  std::map<std::pair<std::uint32_t, int>, std::uint64_t> memo;  // blocks wholly inside the grid
+  // Volume of the node at `origin`, level `level`, clipped to the grid.
+  auto volume = [&](auto&& self, const Node& node, glm::ivec3 origin, int level) -> std::uint64_t {
+    int log2_size = (levels() - level) * b;
+    std::uint64_t size = 1ull << log2_size;
+    bool inside = origin.x + size <= static_cast<std::uint64_t>(grid) &&
+                  origin.y + size <= static_cast<std::uint64_t>(grid) &&
+                  origin.z + size <= static_cast<std::uint64_t>(grid);
+    if (node.is_leaf()) {
+      if (node.payload == k_empty) return 0;
+      std::uint64_t v = 1;
+      for (int a = 0; a < 3; ++a) {
+        std::int64_t extent = std::min<std::int64_t>(static_cast<std::int64_t>(size), grid - origin[a]);
+        v *= static_cast<std::uint64_t>(std::max<std::int64_t>(extent, 0));
+      }
+      return v;
+    }
+    if (inside) {
+      auto it = memo.find({node.child, level});
+      if (it != memo.end()) return it->second;
+    }
+    std::uint64_t sum = 0;
+    int child_log2 = log2_size - b;
+    for (std::uint32_t slot = 0; slot < (1u << 3 * b); ++slot) {
+      Node c = child(node, slot);
+      if (c.payload == k_empty) continue;
+      glm::ivec3 sub(slot & ((1u << b) - 1u), (slot >> b) & ((1u << b) - 1u), slot >> 2 * b);
+      sum += self(self, c, origin + (sub << child_log2), level + 1);
+    }
+    if (inside) memo[{node.child, level}] = sum;
+    return sum;
+  };
+  return volume(volume, root(), glm::ivec3(0), 0);
+}
+
+}  // namespace octaray

@@ -1,0 +1,218 @@
+// .svo files and the validator. Layout (little-endian):
+//   0  char[8]  magic "OCTASVO\0"
+//   8  u32      format version (OCTARAY_FORMAT_VERSION)
+//   12 u32      branching (8, 64, 512)
+//   16 u32      depth (2^depth voxels per axis)
+//   20 u32      levels below the root
+//   24 u32 u32  root payload, root child word
+//   32 u32      node count (root included)
+//   36 u32      word count of the node buffer
+//   40 f32[6]   world bounds min xyz, max xyz
+//   64 u32[]    node buffer
+//   .. u64      FNV-1a 64 of every byte before it
+#include "octaray/svo_file.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace octaray {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "octaray files are little-endian");
+
+constexpr char k_magic[8] = {'O', 'C', 'T', 'A', 'S', 'V', 'O', '\0'};
+constexpr std::size_t k_header_bytes = 64;
+constexpr std::size_t k_checksum_bytes = 8;
+
+std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
+  return h;
+}
+
+template <class T>
+void put(std::vector<std::uint8_t>& out, std::size_t at, T value) {
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
+
+template <class T>
+T get(std::span<const std::uint8_t> in, std::size_t at) {
+  T value;
+  std::memcpy(&value, in.data() + at, sizeof(T));
+  return value;
+}
+
+Error fault(const std::string& what, const std::string& message) { return Error{what + ": " + message}; }
+
+std::string str(std::uint64_t v) { return std::to_string(v); }
+
+// Walks the blocks front to back; checks each and returns the height of the
+// deepest block chain, so the caller can bound it by the header's levels.
+Status check_blocks(std::span<const std::uint32_t> words, int bits, std::vector<std::uint32_t>& starts,
+                    std::vector<std::uint8_t>& heights) {
+  std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits);
+  std::size_t at = 0;
+  while (at < words.size()) {
+    std::string where = "block at word " + str(at);
+    if (words.size() - at < header) return Error{where + " is cut off (header)"};
+    std::uint32_t children = 0;
+    for (std::uint32_t w = 0; w < OCTARAY_MASK_WORDS(bits); ++w) {
+      if (bits == 3 && ((words[at + 16 + (w >> 1)] >> ((w & 1u) * 16u)) & 0xFFFFu) != children) {
+        return Error{where + ": prefix count " + str(w) + " does not match its mask"};
+      }
+      children += std::popcount(words[at + w]);
+    }
+    if (bits == 1 && (words[at] & ~0xFFu) != 0) return Error{where + ": mask has bits beyond 8 children"};
+    if (children == 0) return Error{where + ": empty mask"};
+    std::size_t end = at + header + std::size_t{children} * OCTARAY_NODE_WORDS;
+    if (end > words.size()) return Error{where + ": " + str(children) + " children run past the end"};
+    std::uint8_t height = 1;
+    for (std::size_t n = at + header; n < end; n += OCTARAY_NODE_WORDS) {
+      if (words[n] == k_empty) return Error{where + ": stored child with empty payload at word " + str(n)};
+      std::uint32_t child = words[n + 1];
+      if (child == OCTARAY_LEAF) continue;
+      if (child >= at) return Error{where + ": child offset " + str(child) + " is not before its parent"};
+      auto it = std::lower_bound(starts.begin(), starts.end(), child);
+      if (it == starts.end() || *it != child) return Error{where + ": child offset " + str(child) + " is not a block"};
+      height = std::max<std::uint8_t>(height, heights[it - starts.begin()] + 1);
+      if (height > OCTARAY_MAX_LEVELS) return Error{where + ": deeper than " + str(OCTARAY_MAX_LEVELS) + " levels"};
+    }
+    starts.push_back(static_cast<std::uint32_t>(at));
+    heights.push_back(height);
+    at = end;
+  }
+  return {};
+}
+
+}  // namespace
+
+Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
+  auto b = branching_from_int(static_cast<long>(h.branching));
+  if (!b) return b.error();
+  if (h.depth < 1 || h.depth > OCTARAY_MAX_DEPTH) {
+    return Error{"depth " + str(h.depth) + " is outside 1.." + str(OCTARAY_MAX_DEPTH)};
+  }
+  int bits = bits_per_axis(h.branching);
+  if (static_cast<int>(h.levels) != levels_for(static_cast<int>(h.depth), h.branching)) {
+    return Error{"levels " + str(h.levels) + " do not match depth " + str(h.depth) + " at branching " +
+                 str(static_cast<std::uint32_t>(h.branching))};
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(h.bounds_min[a]) || !std::isfinite(h.bounds_max[a]) || !(h.bounds_min[a] < h.bounds_max[a])) {
+      return Error{"bounds are not a finite box with min < max"};
+    }
+  }
+  if (words.size() >= 0xFFFFFFF0u) return Error{"node buffer too large"};
+  std::vector<std::uint32_t> starts;
+  std::vector<std::uint8_t> heights;
+  if (Status s = check_blocks(words, bits, starts, heights); !s) return s;
+  std::uint64_t stored = stored_node_count(words, bits);
+  if (h.node_count != stored + 1) {
+    return Error{"node count " + str(h.node_count) + " does not match the " + str(stored + 1) + " nodes stored"};
+  }
+  if (h.root.is_leaf()) {
+    if (!words.empty()) return Error{"root is a leaf but the node buffer is not empty"};
+    return {};
+  }
+  if (h.root.payload == k_empty) return Error{"root has children but an empty payload"};
+  auto it = std::lower_bound(starts.begin(), starts.end(), h.root.child);
+  if (it == starts.end() || *it != h.root.child) return Error{"root child offset " + str(h.root.child) + " is not a block"};
+  if (heights[it - starts.begin()] > h.levels) {
+    return Error{"tree is " + str(heights[it - starts.begin()]) + " levels deep but the header says " + str(h.levels)};
+  }
+  return {};
+}
+
+std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
+  const SvoHeader& h = svo.header();
+  std::span<const std::uint32_t> words = svo.words();
+  std::vector<std::uint8_t> out(k_header_bytes + words.size() * 4 + k_checksum_bytes, 0);
+  std::memcpy(out.data(), k_magic, sizeof(k_magic));
+  put(out, 8, OCTARAY_FORMAT_VERSION);
+  put(out, 12, static_cast<std::uint32_t>(h.branching));
+  put(out, 16, h.depth);
+  put(out, 20, h.levels);
+  put(out, 24, h.root.payload);
+  put(out, 28, h.root.child);
+  put(out, 32, h.node_count);
+  put(out, 36, static_cast<std::uint32_t>(words.size()));
+  for (int a = 0; a < 3; ++a) put(out, 40 + 4 * a, h.bounds_min[a]), put(out, 52 + 4 * a, h.bounds_max[a]);
+  if (!words.empty()) std::memcpy(out.data() + k_header_bytes, words.data(), words.size() * 4);
+  std::size_t body = out.size() - k_checksum_bytes;
+  put(out, body, fnv1a(out.data(), body));
+  return out;
+}
+
+Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string& what) {
+  if (in.size() < k_header_bytes + k_checksum_bytes) {
+    return fault(what, "too short for an .svo file (" + str(in.size()) + " bytes)");
+  }
+  if (std::memcmp(in.data(), k_magic, sizeof(k_magic)) != 0) return fault(what, "not an .svo file (bad magic)");
+  auto version = get<std::uint32_t>(in, 8);
+  if (version != OCTARAY_FORMAT_VERSION) {
+    return fault(what, "format version " + str(version) + " is not supported (expected " +
+                           str(OCTARAY_FORMAT_VERSION) + ")");
+  }
+  auto word_count = get<std::uint32_t>(in, 36);
+  std::uint64_t expected = k_header_bytes + std::uint64_t{word_count} * 4 + k_checksum_bytes;
+  if (in.size() != expected) {
+    return fault(what, "size " + str(in.size()) + " bytes does not match the " + str(word_count) +
+                           " node words the header declares (" + str(expected) + " bytes)");
+  }
+  std::size_t body = in.size() - k_checksum_bytes;
+  if (fnv1a(in.data(), body) != get<std::uint64_t>(in, body)) return fault(what, "checksum mismatch (file is corrupt)");
+
+  SvoHeader h;
+  h.branching = static_cast<Branching>(get<std::uint32_t>(in, 12));
+  h.depth = get<std::uint32_t>(in, 16);
+  h.levels = get<std::uint32_t>(in, 20);
+  h.root = {get<std::uint32_t>(in, 24), get<std::uint32_t>(in, 28)};
+  h.node_count = get<std::uint32_t>(in, 32);
+  for (int a = 0; a < 3; ++a) h.bounds_min[a] = get<float>(in, 40 + 4 * a), h.bounds_max[a] = get<float>(in, 52 + 4 * a);
+  std::vector<std::uint32_t> words(word_count);
+  if (word_count) std::memcpy(words.data(), in.data() + k_header_bytes, std::size_t{word_count} * 4);
+  if (Status s = validate_svo(h, words); !s) return fault(what, s.error().message);
+  return Svo(h, std::move(words));
+}
+
+Status save_svo(const Svo& svo, const std::filesystem::path& path) {
+  std::vector<std::uint8_t> bytes = serialize_svo(svo);
+  std::filesystem::path tmp = path;
+  tmp += ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) return Error{path.string() + ": cannot open for writing"};
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    f.flush();
+    if (!f) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      return Error{path.string() + ": write failed"};
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};
+  }
+  return {};
+}
+
+Result<Svo> load_svo(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
+  std::streamoff size = f.tellg();
+  if (size < 0) return Error{path.string() + ": cannot read"};
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  f.seekg(0);
+  if (size > 0 && !f.read(reinterpret_cast<char*>(bytes.data()), size)) return Error{path.string() + ": read failed"};
+  return deserialize_svo(bytes, path.string());
+}
+
+}  // namespace octaray

@@ -1,0 +1,1 @@
+# Embedding samples arrive with the GPU renderer.

@@ -1,0 +1,87 @@
+// octaray shading of a traversal result (all render modes), shared by C++
+// and GLSL. Colours are linear; the caller encodes for display.
+#ifndef OCTARAY_SHADE_GLSL
+#define OCTARAY_SHADE_GLSL
+
+const float k_pi = 3.14159265358979f;
+
+// Normal the hit shades with: the payload's, else the entered face's, else
+// facing the ray (a ray that started inside a solid).
+vec3 shade_normal(TraceHit h, TraceRay r) {
+  vec3 n = octahedral_normal(h.payload & OCTARAY_NORMAL_MASK);
+  if (n.x != 0.0f || n.y != 0.0f || n.z != 0.0f) return n;
+  if (h.face >= 0) {
+    vec3 f = vec3(0.0f);
+    f[h.face] = r.dir[h.face] > 0.0f ? -1.0f : 1.0f;
+    return f;
+  }
+  return -normalize(r.dir);
+}
+
+// The shadow ray of a hit: from the entry point, nudged back into the empty
+// cell the primary ray came from, towards the sun.
+TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
+  vec3 p = r.origin + r.dir * h.t;
+  float nudge = 1.0f / 64.0f + max(max(abs(p.x), abs(p.y)), abs(p.z)) * 2.0e-6f;
+  if (h.face >= 0) p[h.face] += r.dir[h.face] > 0.0f ? -nudge : nudge;
+  TraceRay s;
+  s.origin = p;
+  s.dir = sun_dir;
+  s.t_min = 0.0f;
+  s.t_max = 3.0e38f;
+  s.lod_cone = r.lod_cone;
+  s.max_iterations = r.max_iterations;
+  return s;
+}
+
+vec3 shade_sky(vec3 dir) {
+  float up = normalize(dir).y;
+  return mix(vec3(0.60f, 0.66f, 0.74f), vec3(0.22f, 0.36f, 0.62f), clamp(up, 0.0f, 1.0f));
+}
+
+// Cook-Torrance (GGX, Smith-Schlick, Schlick Fresnel) for one sun + ambient.
+vec3 shade_cook_torrance(vec3 albedo, vec3 n, vec3 v, FrameParams f, float sun_visible) {
+  vec3 l = vec3(f.sun_dir.x, f.sun_dir.y, f.sun_dir.z);
+  float rough = f.sun_dir.w;
+  vec3 sun = vec3(f.sun_color.x, f.sun_color.y, f.sun_color.z);
+  vec3 ambient = vec3(f.ambient.x, f.ambient.y, f.ambient.z);
+  float n_l = max(dot(n, l), 0.0f);
+  float n_v = max(dot(n, v), 1.0e-4f);
+  vec3 hv = normalize(l + v);
+  float n_h = max(dot(n, hv), 0.0f);
+  float v_h = max(dot(v, hv), 0.0f);
+  float a = rough * rough;
+  float a2 = a * a;
+  float dd = n_h * n_h * (a2 - 1.0f) + 1.0f;
+  float distribution = a2 / (k_pi * dd * dd);
+  float k = (rough + 1.0f) * (rough + 1.0f) / 8.0f;
+  float geometry = (n_l / (n_l * (1.0f - k) + k)) * (n_v / (n_v * (1.0f - k) + k));
+  float fresnel = 0.04f + 0.96f * pow(1.0f - v_h, 5.0f);
+  float specular = distribution * geometry * fresnel / (4.0f * n_l * n_v + 1.0e-4f);
+  vec3 direct = (albedo * ((1.0f - fresnel) / k_pi) + vec3(specular)) * sun * (n_l * sun_visible);
+  // Ambient from a hemisphere: brighter for normals that face up.
+  float sky = 0.6f + 0.4f * n.y;
+  return direct + albedo * ambient * sky;
+}
+
+// Blue-to-red ramp for 0..1.
+vec3 shade_heat(float x) {
+  x = clamp(x, 0.0f, 1.0f);
+  return clamp(vec3(1.5f * x - 0.25f, 1.0f - abs(2.0f * x - 1.0f) * 1.2f, 1.25f - 1.5f * x), vec3(0.0f), vec3(1.0f));
+}
+
+// The colour of a pixel for the frame's mode; `sun_visible` is 1 unless a
+// shadow ray found the sun blocked.
+vec3 shade_pixel(FrameParams f, TraceHit h, TraceRay r, float sun_visible) {
+  int mode = f.image.z;
+  if (mode == OCTARAY_MODE_ITERATIONS) return shade_heat(float(h.iterations) / 128.0f);
+  if (!h.hit) return mode == OCTARAY_MODE_SHADED ? shade_sky(r.dir) : vec3(0.0f);
+  vec3 n = shade_normal(h, r);
+  if (mode == OCTARAY_MODE_NORMALS) return n * 0.5f + vec3(0.5f);
+  if (mode == OCTARAY_MODE_DEPTH) return vec3(clamp(1.0f - h.t * f.cam_up.w, 0.0f, 1.0f));
+  if (mode == OCTARAY_MODE_LOD) return shade_heat(float(h.level) / float(max(f.svo_root.z, 1)));
+  vec3 v = -normalize(r.dir);
+  return shade_cook_torrance(payload_rgb(h.payload), n, v, f, sun_visible) * f.sun_color.w;
+}
+
+#endif  // OCTARAY_SHADE_GLSL

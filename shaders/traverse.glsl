@@ -1,0 +1,222 @@
+// octaray SVO traversal: the one ray caster, shared by the CPU reference
+// (runtime/src/cpu_shader.hpp includes it as C++) and the GPU compute
+// shaders. It is written in the common subset of GLSL 4.50 and C++20 with
+// GLM: no swizzles, float literals with an f suffix, out-parameters through
+// OCTARAY_INOUT, node words read through svo_word(buf, i), which the
+// including side defines (bounds-checked on both).
+//
+// Rounding is part of the algorithm: every ray-plane parameter is
+// (plane - origin) * inverse_direction, and ties between axes go to the
+// lowest axis, exactly as a voxel DDA steps; positions are re-derived from
+// the ray each step (never accumulated), and integer cells decide what is
+// visited, so no ray leaks through a closed surface at any depth.
+#ifndef OCTARAY_TRAVERSE_GLSL
+#define OCTARAY_TRAVERSE_GLSL
+
+// The tree as the traversal sees it (the header of the node buffer).
+struct SvoInfo {
+  uint root_payload;
+  uint root_child;
+  int levels;  // tree levels below the root
+  int bits;    // bits per axis per level: 1, 2, 3 (branching 8, 64, 512)
+  int depth;   // 2^depth finest voxels per axis
+};
+
+// A ray in grid space (units of finest voxels, the grid is [0, 2^depth)^3).
+struct TraceRay {
+  vec3 origin;
+  vec3 dir;        // need not be unit length: t is in units of |dir|
+  float t_min;     // the ray starts here (e.g. the camera's near distance)
+  float t_max;
+  float lod_cone;  // stop at nodes smaller than lod_cone * t voxels; 0 = off
+  int max_iterations;
+};
+
+struct TraceHit {
+  bool hit;
+  uint payload;    // the hit node's payload (an average for inner nodes)
+  float t;         // where the ray enters the hit node; t_max on a miss
+  ivec3 cell;      // finest voxel where the ray enters the hit node
+  int level;       // tree level of the hit node (0 = root)
+  int face;        // axis of the face entered through; -1: started inside
+  int iterations;  // loop steps: one per level descended or node left
+};
+
+// Log2 of the edge (in voxels) of a node at `level`.
+int svo_node_log2(SvoInfo svo, int level) { return (svo.levels - level) * svo.bits; }
+
+// Slot of the child of a node containing `cell`; children have edge 2^child_log2.
+uint svo_child_slot(ivec3 cell, int child_log2, int bits) {
+  uvec3 sub = (uvec3(cell) >> uint(child_log2)) & uvec3(uint((1 << bits) - 1));
+  return sub.x | (sub.y << uint(bits)) | (sub.z << uint(2 * bits));
+}
+
+// Word offset of child `slot` in the block at `block`, or OCTARAY_LEAF when absent.
+uint svo_child_at(NodeBuf buf, uint block, int bits, uint slot) {
+  uint w = slot >> 5u;
+  uint mask = svo_word(buf, block + w);
+  uint bit = slot & 31u;
+  if (((mask >> bit) & 1u) == 0u) return OCTARAY_LEAF;
+  uint rank = uint(bitCount(mask & ((1u << bit) - 1u)));
+  if (bits == 3) {
+    rank += (svo_word(buf, block + 16u + (w >> 1u)) >> ((w & 1u) * 16u)) & 0xFFFFu;
+  } else if (bits == 2 && w == 1u) {
+    rank += uint(bitCount(svo_word(buf, block)));
+  }
+  return block + OCTARAY_BLOCK_HEADER_WORDS(bits) + rank * OCTARAY_NODE_WORDS;
+}
+
+// 1/d per axis without infinities: a zero component becomes 1e-20 (the ray
+// then moves by less than a rounding step per voxel along that axis).
+vec3 svo_inverse_dir(vec3 d) {
+  vec3 inv = vec3(0.0f);
+  for (int a = 0; a < 3; ++a) {
+    float m = max(abs(d[a]), 1e-20f);
+    inv[a] = (d[a] < 0.0f ? -1.0f : 1.0f) / m;
+  }
+  return inv;
+}
+
+// Has the ray crossed a plane reached at t_plane by the time t_now? Ties
+// count for axes below `first_axis` only: a DDA steps the lowest axis first.
+bool svo_crossed(float t_plane, float t_now, int axis, int first_axis) {
+  return t_plane < t_now || (t_plane == t_now && axis < first_axis);
+}
+
+// The ray's cell on one axis at t_now, within [lo, hi): floor() of the
+// position, corrected by one where rounding put it across a plane.
+int svo_settle_axis(float o, float d, float inv, float t_now, int axis, int first_axis, int lo, int hi) {
+  OCTARAY_PRECISE float p = o + d * t_now;
+  int c = clamp(int(floor(p)), lo, hi - 1);
+  if (inv > 0.0f) {
+    if (c > lo && !svo_crossed((float(c) - o) * inv, t_now, axis, first_axis)) {
+      c -= 1;
+    } else if (c < hi - 1 && svo_crossed((float(c + 1) - o) * inv, t_now, axis, first_axis)) {
+      c += 1;
+    }
+  } else {
+    if (c < hi - 1 && !svo_crossed((float(c + 1) - o) * inv, t_now, axis, first_axis)) {
+      c += 1;
+    } else if (c > lo && svo_crossed((float(c) - o) * inv, t_now, axis, first_axis)) {
+      c -= 1;
+    }
+  }
+  return c;
+}
+
+TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
+  TraceHit h;
+  h.hit = false;
+  h.payload = 0u;
+  h.t = ray.t_max;
+  h.cell = ivec3(0);
+  h.level = 0;
+  h.face = -1;
+  h.iterations = 0;
+
+  int grid = 1 << svo.depth;
+  vec3 o = ray.origin;
+  vec3 inv = svo_inverse_dir(ray.dir);
+
+  // Clip to the grid box; remember the axis of the entry face.
+  float t_enter = -3.0e38f;
+  float t_exit = 3.0e38f;
+  int entry_axis = -1;
+  for (int a = 0; a < 3; ++a) {
+    OCTARAY_PRECISE float t0 = (0.0f - o[a]) * inv[a];
+    OCTARAY_PRECISE float t1 = (float(grid) - o[a]) * inv[a];
+    float t_lo = min(t0, t1);
+    if (t_lo > t_enter) {
+      t_enter = t_lo;
+      entry_axis = a;
+    }
+    t_exit = min(t_exit, max(t0, t1));
+  }
+  if (t_enter < ray.t_min) {
+    t_enter = ray.t_min;
+    entry_axis = -1;
+  }
+  float t_end = min(t_exit, ray.t_max);
+  if (t_enter > t_end) return h;
+
+  ivec3 cell = ivec3(0);
+  for (int a = 0; a < 3; ++a) {
+    if (a == entry_axis) {
+      cell[a] = inv[a] > 0.0f ? 0 : grid - 1;
+    } else {
+      cell[a] = svo_settle_axis(o[a], ray.dir[a], inv[a], t_enter, a, entry_axis < 0 ? 3 : entry_axis, 0, grid);
+    }
+  }
+
+  // The ancestors of the current node: stack[level] is the node at level.
+  uint stack_payload[OCTARAY_MAX_LEVELS + 1];
+  uint stack_child[OCTARAY_MAX_LEVELS + 1];
+  stack_payload[0] = svo.root_payload;
+  stack_child[0] = svo.root_child;
+  int level = 0;
+  float t = t_enter;
+  int face = entry_axis;
+
+  while (h.iterations < ray.max_iterations) {
+    h.iterations += 1;
+    int node_log2 = svo_node_log2(svo, level);
+    uint payload = stack_payload[level];
+    uint child = stack_child[level];
+    int exit_log2 = node_log2;
+    bool is_leaf = child == OCTARAY_LEAF || level >= svo.levels;
+    if ((is_leaf && payload != 0u) || (!is_leaf && float(1 << node_log2) < ray.lod_cone * t)) {
+      h.hit = true;
+      h.payload = payload;
+      h.t = t;
+      h.cell = cell;
+      h.level = level;
+      h.face = face;
+      return h;
+    }
+    if (!is_leaf) {
+      int child_log2 = node_log2 - svo.bits;
+      uint at = svo_child_at(buf, child, svo.bits, svo_child_slot(cell, child_log2, svo.bits));
+      if (at != OCTARAY_LEAF) {
+        level += 1;
+        stack_payload[level] = svo_word(buf, at);
+        stack_child[level] = svo_word(buf, at + 1u);
+        continue;
+      }
+      exit_log2 = child_log2;  // an empty child: skip its whole cube
+    }
+
+    // Leave the empty cube [lo, hi) that holds `cell`.
+    ivec3 lo = cell & ivec3(~((1 << exit_log2) - 1));
+    ivec3 hi = lo + ivec3(1 << exit_log2);
+    int axis = 0;
+    float t_next = 3.0e38f;
+    for (int a = 0; a < 3; ++a) {
+      OCTARAY_PRECISE float t_plane = ((inv[a] > 0.0f ? float(hi[a]) : float(lo[a])) - o[a]) * inv[a];
+      if (t_plane < t_next) {
+        t_next = t_plane;
+        axis = a;
+      }
+    }
+    if (t_next > t_end) return h;
+    ivec3 next = cell;
+    for (int a = 0; a < 3; ++a) {
+      if (a == axis) {
+        next[a] = inv[a] > 0.0f ? hi[a] : lo[a] - 1;
+      } else {
+        next[a] = svo_settle_axis(o[a], ray.dir[a], inv[a], t_next, a, axis, lo[a], hi[a]);
+      }
+    }
+    if (next[axis] < 0 || next[axis] >= grid) return h;
+
+    // Re-enter from the deepest common ancestor of the old and new cells:
+    // the highest differing bit says how large a node holds them both.
+    int top = findMSB((next.x ^ cell.x) | (next.y ^ cell.y) | (next.z ^ cell.z));
+    level = min(level, svo.levels - (top + svo.bits) / svo.bits);
+    cell = next;
+    t = max(t, t_next);
+    face = axis;
+  }
+  return h;  // iteration bound reached: reported as a miss
+}
+
+#endif  // OCTARAY_TRAVERSE_GLSL

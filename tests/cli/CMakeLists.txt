@@ -1,0 +1,88 @@
+# CLI smoke tests: run the `octaray` executable as a user would and check exit
+# codes and output. Drivers are cmake -P scripts; cli_test_tool computes the
+# expected answers without octaray code and makes damaged files.
+if(NOT TARGET octaray)
+  return()  # OCTARAY_BUILD_APPS=OFF
+endif()
+
+add_executable(cli_test_tool cli_test_tool.cpp)
+target_link_libraries(cli_test_tool PRIVATE octaray_options)
+
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${work})
+set(cli $<TARGET_FILE:octaray>)
+
+# cli_expect(NAME RC "arg|arg|..." [EXPECT regex] [REJECT regex] [ABSENT path])
+function(cli_expect name rc args)
+  cmake_parse_arguments(PARSE_ARGV 3 opt "" "EXPECT;REJECT;ABSENT;FIXTURE" "")
+  set(defs -DARGS=${args} -DEXPECT_RC=${rc})
+  foreach(key EXPECT REJECT ABSENT)
+    if(DEFINED opt_${key})
+      list(APPEND defs "-D${key}=${opt_${key}}")
+    endif()
+  endforeach()
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120)
+  if(DEFINED opt_FIXTURE)
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED ${opt_FIXTURE})
+  endif()
+endfunction()
+
+# Build the sphere and check `info` against an independent count, at every
+# branching and with DAG sharing.
+foreach(variant "8;OFF" "64;OFF" "512;OFF" "8;ON")
+  list(GET variant 0 branching)
+  list(GET variant 1 dag)
+  set(name cli.sphere_roundtrip.b${branching})
+  if(dag)
+    string(APPEND name .dag)
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DTOOL=$<TARGET_FILE:cli_test_tool> -DDEPTH=6
+                                -DBRANCHING=${branching} -DDAG=${dag} -DOUT=${work}/sphere_b${branching}_${dag}.svo
+                                -P ${CMAKE_CURRENT_SOURCE_DIR}/sphere_roundtrip.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 120)
+endforeach()
+
+# Help and version.
+cli_expect(help 0 "${cli}|--help" EXPECT "build.*info")
+cli_expect(build_help 0 "${cli}|build|--help" EXPECT "sphere.*menger.*terrain.*mandelbulb.*csg")
+cli_expect(version 0 "${cli}|--version" EXPECT "octaray ${PROJECT_VERSION}")
+
+# Bad arguments: a clear message and a non-zero exit, never a crash.
+cli_expect(no_command nonzero "${cli}" EXPECT "subcommand")
+cli_expect(unknown_command nonzero "${cli}|frobnicate" EXPECT "frobnicate")
+cli_expect(unknown_scene nonzero "${cli}|build|nosuch|-o|${work}/nosuch.svo"
+           EXPECT "unknown scene 'nosuch'.*sphere, menger" ABSENT ${work}/nosuch.svo)
+cli_expect(missing_output nonzero "${cli}|build|sphere" EXPECT "--output")
+cli_expect(depth_zero nonzero "${cli}|build|sphere|--depth|0|-o|${work}/d0.svo" EXPECT "--depth" ABSENT ${work}/d0.svo)
+cli_expect(depth_too_big nonzero "${cli}|build|sphere|--depth|21|-o|${work}/d21.svo" EXPECT "--depth")
+cli_expect(depth_not_number nonzero "${cli}|build|sphere|--depth|ten|-o|${work}/dx.svo" EXPECT "--depth")
+cli_expect(branching_seven nonzero "${cli}|build|sphere|--branching|7|-o|${work}/b7.svo"
+           EXPECT "branching.*7" ABSENT ${work}/b7.svo)
+cli_expect(threads_negative nonzero "${cli}|build|sphere|--threads|-1|-o|${work}/t.svo" EXPECT "--threads")
+cli_expect(unknown_param nonzero "${cli}|build|sphere|--param|wobble=1|-o|${work}/p.svo" EXPECT "wobble")
+cli_expect(param_not_name_value nonzero "${cli}|build|sphere|--param|wobble|-o|${work}/p.svo" EXPECT "name=value")
+cli_expect(param_not_number nonzero "${cli}|build|sphere|--param|radius=big|-o|${work}/p.svo" EXPECT "radius.*not a number")
+cli_expect(param_out_of_range nonzero "${cli}|build|sphere|--param|radius=1e9|-o|${work}/p.svo" EXPECT "radius")
+cli_expect(output_dir_missing nonzero "${cli}|build|sphere|--depth|4|-o|${work}/no/such/dir/x.svo" EXPECT "does not exist")
+cli_expect(info_no_file nonzero "${cli}|info" EXPECT "file")
+
+# Unreadable and corrupt files: `info` names the file and the fault.
+add_test(NAME cli.make_damaged_files COMMAND ${CMAKE_COMMAND} -E chdir ${work} sh -c
+         "\"$1\" build sphere --depth 5 -o valid.svo >/dev/null && \"$2\" corrupt valid.svo ." sh ${cli} $<TARGET_FILE:cli_test_tool>)
+set_tests_properties(cli.make_damaged_files PROPERTIES LABELS cli FIXTURES_SETUP cli_damaged)
+cli_expect(info_valid 0 "${cli}|info|${work}/valid.svo" EXPECT "valid" FIXTURE cli_damaged)
+cli_expect(info_missing nonzero "${cli}|info|${work}/does_not_exist.svo" EXPECT "does_not_exist.svo: cannot open")
+cli_expect(info_empty nonzero "${cli}|info|${work}/empty.svo" EXPECT "empty.svo: too short" FIXTURE cli_damaged)
+cli_expect(info_truncated nonzero "${cli}|info|${work}/truncated.svo" EXPECT "truncated.svo: .*does not match" FIXTURE cli_damaged)
+cli_expect(info_flipped nonzero "${cli}|info|${work}/flipped.svo" EXPECT "flipped.svo: checksum mismatch" FIXTURE cli_damaged)
+cli_expect(info_bad_magic nonzero "${cli}|info|${work}/bad_magic.svo" EXPECT "bad_magic.svo: not an .svo file" FIXTURE cli_damaged)
+cli_expect(info_bad_version nonzero "${cli}|info|${work}/bad_version.svo" EXPECT "bad_version.svo: format version 99" FIXTURE cli_damaged)
+
+# Ctrl-C: SIGINT during a long build exits 130 with "cancelled" and writes nothing.
+find_program(OCTARAY_TIMEOUT timeout)
+if(OCTARAY_TIMEOUT)
+  cli_expect(cancel_sigint 130
+             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|1.5|${cli}|build|mandelbulb|--depth|16|-o|${work}/cancel.svo"
+             EXPECT "cancelled" ABSENT ${work}/cancel.svo)
+endif()

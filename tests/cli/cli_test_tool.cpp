@@ -1,0 +1,75 @@
+// Helper for the CLI smoke tests; uses no octaray code so that it checks the
+// CLI independently.
+//
+//   cli_test_tool sphere-count D        solid voxels of the default sphere scene
+//   cli_test_tool corrupt IN.svo DIR    writes damaged copies of IN.svo into DIR
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace {
+
+// Voxel (i,j,k) of a 2^D grid is solid iff its centre c = ((i,j,k)+0.5)/2^D
+// satisfies |c - 0.5| <= 0.375. In integers, with d = 2i+1-2^D per axis:
+// |c - 0.5| = |d| / 2^(D+1), so the test is 64 * sum(d^2) <= 9 * 4^(D+1). Exact.
+std::uint64_t sphere_count(int depth) {
+  const std::int64_t n = std::int64_t{1} << depth;
+  const std::int64_t limit = 9 * (std::int64_t{1} << (2 * depth + 2));
+  std::uint64_t count = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    std::int64_t di = 2 * i + 1 - n;
+    for (std::int64_t j = 0; j < n; ++j) {
+      std::int64_t dj = 2 * j + 1 - n;
+      for (std::int64_t k = 0; k < n; ++k) {
+        std::int64_t dk = 2 * k + 1 - n;
+        if (64 * (di * di + dj * dj + dk * dk) <= limit) ++count;
+      }
+    }
+  }
+  return count;
+}
+
+bool write(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return static_cast<bool>(f);
+}
+
+int corrupt(const std::string& in, const std::string& dir) {
+  std::ifstream f(in, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 80) {
+    std::fprintf(stderr, "%s: too small to corrupt (%zu bytes)\n", in.c_str(), bytes.size());
+    return 1;
+  }
+  std::vector<char> truncated(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2));
+  std::vector<char> flipped = bytes;
+  flipped[64 + (bytes.size() - 72) / 2] ^= 0x10;  // inside the node words: only the checksum notices
+  std::vector<char> bad_magic = bytes;
+  bad_magic[0] = 'X';
+  std::vector<char> bad_version = bytes;
+  bad_version[8] = 99;  // little-endian u32 version at offset 8
+  bool ok = write(dir + "/truncated.svo", truncated) && write(dir + "/flipped.svo", flipped) &&
+            write(dir + "/bad_magic.svo", bad_magic) && write(dir + "/bad_version.svo", bad_version) &&
+            write(dir + "/empty.svo", {});
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "sphere-count") == 0) {
+    int depth = std::atoi(argv[2]);
+    if (depth < 1 || depth > 10) return 2;
+    std::printf("%llu\n", static_cast<unsigned long long>(sphere_count(depth)));
+    return 0;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "corrupt") == 0) return corrupt(argv[2], argv[3]);
+  std::fprintf(stderr, "usage: cli_test_tool sphere-count D | corrupt IN.svo DIR\n");
+  return 2;
+}

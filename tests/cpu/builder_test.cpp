@@ -1,0 +1,223 @@
+// Builder against brute force (DESIGN section 3): every voxel's looked-up
+// payload equals sample(), the tree is canonical, and every way of building
+// (branching, threads, DAG) describes the same grid.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "octaray/builder.hpp"
+#include "octaray/svo_file.hpp"
+#include "octaray/procgen/scenes.hpp"
+#include "test_generators.hpp"
+
+namespace octaray {
+namespace {
+
+constexpr Branching k_branchings[] = {Branching::b8, Branching::b64, Branching::b512};
+
+Svo build_ok(const Generator& gen, BuildDesc desc, BuildStats* stats = nullptr) {
+  auto svo = build(gen, desc, stats);
+  EXPECT_TRUE(svo.ok()) << (svo.ok() ? "" : svo.error().message);
+  return svo.ok() ? std::move(*svo) : Svo{};
+}
+
+void expect_matches_generator(const Svo& svo, const Generator& gen, int depth) {
+  int n = 1 << depth;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        glm::ivec3 v(x, y, z);
+        ASSERT_EQ(svo.payload_at(v), gen.sample(v, depth)) << "voxel " << x << "," << y << "," << z;
+      }
+  EXPECT_EQ(svo.payload_at({-1, 0, 0}), k_empty);
+  EXPECT_EQ(svo.payload_at({n, 0, 0}), k_empty);
+}
+
+// Walks every block: no W equal childless siblings (they would have merged),
+// and every inner payload is the average of its children.
+void expect_canonical(const Svo& svo) {
+  int b = svo.bits();
+  std::uint32_t width = 1u << (3 * b);
+  std::vector<Node> todo;
+  if (!svo.root().is_leaf()) todo.push_back(svo.root());
+  while (!todo.empty()) {
+    Node node = todo.back();
+    todo.pop_back();
+    std::vector<Payload> kids;
+    bool all_equal_leaves = true;
+    for (std::uint32_t s = 0; s < width; ++s) {
+      Node c = svo.child(node, s);
+      all_equal_leaves = all_equal_leaves && c.is_leaf() && c.payload == svo.child(node, 0).payload;
+      if (c.payload == k_empty) continue;
+      kids.push_back(c.payload);
+      if (!c.is_leaf()) todo.push_back(c);
+    }
+    ASSERT_FALSE(all_equal_leaves) << "unmerged siblings under block " << node.child;
+    ASSERT_FALSE(kids.empty());
+    ASSERT_EQ(node.payload, average_payloads(kids.data(), static_cast<int>(kids.size())));
+  }
+}
+
+std::vector<std::unique_ptr<Generator>> random_generators(std::uint32_t seed, int depth) {
+  std::vector<std::unique_ptr<Generator>> gens;
+  gens.push_back(std::make_unique<test::BoxesGenerator>(seed, depth, 6, 3));
+  gens.push_back(std::make_unique<test::BoxesGenerator>(seed + 1, depth, 20, 1));
+  gens.push_back(std::make_unique<test::NoiseGenerator>(seed, 0.3f, 2));
+  gens.push_back(std::make_unique<test::NoiseGenerator>(seed, 0.97f, 1));
+  gens.push_back(std::make_unique<test::BlobGenerator>(seed, depth));
+  return gens;
+}
+
+TEST(Builder, MatchesBruteForceAndIsCanonical) {
+  for (int depth = 1; depth <= 7; ++depth) {
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+      for (auto& gen : random_generators(seed * 31 + depth, depth)) {
+        for (Branching br : k_branchings) {
+          SCOPED_TRACE("depth " + std::to_string(depth) + " seed " + std::to_string(seed) + " branching " +
+                       std::to_string(static_cast<int>(br)));
+          Svo svo = build_ok(*gen, {.depth = depth, .branching = br, .threads = 1});
+          expect_matches_generator(svo, *gen, depth);
+          expect_canonical(svo);
+          EXPECT_TRUE(validate_svo(svo.header(), svo.words()).ok());
+        }
+      }
+    }
+  }
+}
+
+TEST(Builder, BranchingsAgreeOnEveryLevelCount) {
+  test::BlobGenerator gen(5, 6);
+  std::uint64_t solid = 0;
+  for (Branching br : k_branchings) {
+    Svo svo = build_ok(gen, {.depth = 6, .branching = br});
+    if (br == Branching::b8) solid = svo.solid_voxels();
+    EXPECT_EQ(svo.solid_voxels(), solid);
+    EXPECT_EQ(svo.levels(), levels_for(6, br));
+  }
+  EXPECT_GT(solid, 0u);
+}
+
+TEST(Builder, ParallelIsByteIdenticalToSerial) {
+  for (Branching br : k_branchings) {
+    for (auto& gen : random_generators(99, 7)) {
+      Svo serial = build_ok(*gen, {.depth = 7, .branching = br, .threads = 1});
+      for (int threads : {2, 3, 8}) {
+        for (bool dag : {false, true}) {
+          Svo parallel = build_ok(*gen, {.depth = 7, .branching = br, .dag = dag, .threads = threads});
+          Svo reference = dag ? build_ok(*gen, {.depth = 7, .branching = br, .dag = true, .threads = 1}) : Svo{};
+          const Svo& expected = dag ? reference : serial;
+          EXPECT_EQ(serialize_svo(parallel), serialize_svo(expected))
+              << "threads " << threads << " dag " << dag << " branching " << static_cast<int>(br);
+        }
+      }
+    }
+  }
+}
+
+TEST(Builder, DagLookupsEqualTreeLookups) {
+  auto scene = procgen::make_scene("menger");
+  ASSERT_TRUE(scene.ok());
+  for (Branching br : {Branching::b8, Branching::b64}) {
+    BuildStats tree_stats, dag_stats;
+    Svo tree = build_ok(**scene, {.depth = 6, .branching = br}, &tree_stats);
+    Svo dag = build_ok(**scene, {.depth = 6, .branching = br, .dag = true}, &dag_stats);
+    EXPECT_TRUE(validate_svo(dag.header(), dag.words()).ok());
+    EXPECT_LT(dag.byte_size(), tree.byte_size());
+    EXPECT_GT(dag_stats.shared_blocks, 0u);
+    EXPECT_EQ(dag.solid_voxels(), tree.solid_voxels());
+    int n = 1 << 6;
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          for (int level : {-1, 1, 2}) ASSERT_EQ(dag.payload_at({x, y, z}, level), tree.payload_at({x, y, z}, level));
+        }
+  }
+}
+
+TEST(Builder, LookupStopsAtMaxLevelWithAverages) {
+  test::NoiseGenerator gen(3, 0.5f, 3);
+  Svo svo = build_ok(gen, {.depth = 4});
+  EXPECT_EQ(svo.payload_at({0, 0, 0}, 0), svo.root().payload);
+  // At level L-1 a voxel reads its parent's payload: the average of the
+  // parent's 8 children.
+  for (int i = 0; i < 16; ++i) {
+    glm::ivec3 parent(i & 7, (i * 3) & 7, (i * 5) & 7);
+    std::vector<Payload> kids;
+    for (int c = 0; c < 8; ++c) {
+      Payload p = gen.sample(parent * 2 + glm::ivec3(c & 1, (c >> 1) & 1, c >> 2), 4);
+      if (p != k_empty) kids.push_back(p);
+    }
+    Payload expected = kids.empty() ? k_empty
+                       : std::all_of(kids.begin(), kids.end(), [&](Payload p) { return p == kids[0]; }) && kids.size() == 8
+                           ? kids[0]
+                           : average_payloads(kids.data(), static_cast<int>(kids.size()));
+    EXPECT_EQ(svo.payload_at(parent * 2, 3), expected);
+  }
+}
+
+TEST(Builder, RegionSkippingSamplesOnlyNearTheSurface) {
+  auto sphere = procgen::make_scene("sphere");
+  ASSERT_TRUE(sphere.ok());
+  BuildStats stats;
+  Svo svo = build_ok(**sphere, {.depth = 10}, &stats);
+  // Only cubes that classify() cannot decide are sampled: those within a few
+  // voxels of the surface. Surface area of the r = 0.375 * 1024 sphere in
+  // voxels, times 8 (a shell of a few voxels' thickness around it).
+  double r = 0.375 * 1024.0;
+  double area = 4.0 * 3.14159265358979 * r * r;
+  EXPECT_LT(static_cast<double>(stats.sample_calls), 8.0 * area);
+  EXPECT_LT(stats.sample_calls, 1ull << 30);
+  EXPECT_GT(stats.classify_calls, 0u);
+  std::printf("sphere depth 10: %llu sample() calls, %llu classify() calls, surface %.0f voxels\n",
+              static_cast<unsigned long long>(stats.sample_calls),
+              static_cast<unsigned long long>(stats.classify_calls), area);
+}
+
+TEST(Builder, ProgressReachesOneAndCancelStops) {
+  test::NoiseGenerator gen(1, 0.5f, 2);
+  double last = 0.0;
+  int calls = 0;
+  bool monotonic = true;
+  BuildDesc desc{.depth = 6, .threads = 2};
+  desc.on_progress = [&](double f) {
+    monotonic = monotonic && f >= last;
+    last = f, ++calls;
+  };
+  build_ok(gen, desc);
+  EXPECT_TRUE(monotonic);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  EXPECT_GT(calls, 1);
+
+  std::atomic<bool> cancel = false;
+  BuildDesc cancelled{.depth = 7, .threads = 1, .cancel = &cancel};
+  cancelled.on_progress = [&](double f) {
+    if (f > 0.2) cancel = true;
+  };
+  auto result = build(gen, cancelled);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.error().message.find("cancel"), std::string::npos);
+}
+
+TEST(Builder, RejectsBadDesc) {
+  test::NoiseGenerator gen(1, 0.5f, 2);
+  for (int depth : {0, -3, OCTARAY_MAX_DEPTH + 1, 1000}) {
+    auto r = build(gen, {.depth = depth});
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("depth"), std::string::npos);
+  }
+  EXPECT_FALSE(build(gen, {.depth = 4, .threads = -1}).ok());
+}
+
+TEST(Builder, DeepUniformVolumeIsOneLeaf) {
+  test::BoxesGenerator gen(1, 1, 0, 1);
+  gen.boxes.push_back({{0, 0, 0}, {(1 << 16) - 1, (1 << 16) - 1, (1 << 16) - 1}, 42});
+  BuildStats stats;
+  Svo svo = build_ok(gen, {.depth = 16}, &stats);
+  EXPECT_TRUE(svo.root().is_leaf());
+  EXPECT_EQ(svo.root().payload, 42u);
+  EXPECT_EQ(stats.sample_calls, 0u);
+  EXPECT_EQ(svo.solid_voxels(), 1ull << 48);
+}
+
+}  // namespace
+}  // namespace octaray

@@ -1,0 +1,184 @@
+// .svo files: round trip, and every corruption is an error, never a crash.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "octaray/builder.hpp"
+#include "octaray/svo_file.hpp"
+#include "test_generators.hpp"
+
+namespace octaray {
+namespace {
+
+Svo small_tree(Branching br = Branching::b8, int depth = 3) {
+  test::BlobGenerator gen(11, depth);
+  auto svo = build(gen, {.depth = depth, .branching = br, .threads = 1});
+  EXPECT_TRUE(svo.ok());
+  return *svo;
+}
+
+// Re-serialises a (possibly hostile) header + words with a valid checksum,
+// so only the structural checks stand between it and a traversal.
+std::vector<std::uint8_t> with_valid_checksum(SvoHeader h, std::vector<std::uint32_t> words) {
+  return serialize_svo(Svo(h, std::move(words)));
+}
+
+std::filesystem::path temp_dir() {
+  auto dir = std::filesystem::temp_directory_path() / ("octaray_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(SvoFile, RoundTripThroughDisk) {
+  for (Branching br : {Branching::b8, Branching::b64, Branching::b512}) {
+    Svo svo = small_tree(br, 6);
+    auto path = temp_dir() / "tree.svo";
+    ASSERT_TRUE(save_svo(svo, path).ok());
+    auto loaded = load_svo(path);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    EXPECT_EQ(serialize_svo(*loaded), serialize_svo(svo));
+    EXPECT_EQ(loaded->solid_voxels(), svo.solid_voxels());
+    // No temporary file is left beside it.
+    int files = 0;
+    for (auto& e : std::filesystem::directory_iterator(path.parent_path())) files += e.is_regular_file();
+    EXPECT_EQ(files, 1);
+    std::filesystem::remove_all(path.parent_path());
+  }
+}
+
+TEST(SvoFile, EverySingleByteCorruptionIsRejected) {
+  std::vector<std::uint8_t> bytes = serialize_svo(small_tree());
+  ASSERT_GT(bytes.size(), 100u);
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    for (std::uint8_t flip : {0x01, 0x80, 0xFF}) {
+      std::vector<std::uint8_t> bad = bytes;
+      bad[i] ^= flip;
+      auto r = deserialize_svo(bad, "corrupt.svo");
+      ASSERT_FALSE(r.ok()) << "byte " << i << " ^ " << int(flip) << " accepted";
+      ASSERT_NE(r.error().message.find("corrupt.svo"), std::string::npos);
+    }
+  }
+}
+
+TEST(SvoFile, EveryTruncationIsRejected) {
+  std::vector<std::uint8_t> bytes = serialize_svo(small_tree());
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    auto r = deserialize_svo(std::span(bytes.data(), n));
+    ASSERT_FALSE(r.ok()) << "truncated to " << n;
+  }
+  bytes.push_back(0);
+  EXPECT_FALSE(deserialize_svo(bytes).ok());
+}
+
+TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
+  Svo good = small_tree(Branching::b8, 4);
+  SvoHeader h = good.header();
+  std::vector<std::uint32_t> w(good.words().begin(), good.words().end());
+  ASSERT_FALSE(h.root.is_leaf());
+  ASSERT_TRUE(deserialize_svo(with_valid_checksum(h, w)).ok());
+
+  auto rejected = [](const std::vector<std::uint8_t>& bytes, const char* expect) {
+    auto r = deserialize_svo(bytes, "hostile.svo");
+    ASSERT_FALSE(r.ok()) << "accepted: " << expect;
+    EXPECT_NE(r.error().message.find(expect), std::string::npos) << r.error().message;
+  };
+  // Find the first block whose nodes have children, to point them around.
+  std::uint32_t parent = 0;
+  for (std::uint32_t at = 0; at < w.size(); at += block_word_count(w, at, 1)) {
+    if (w[at + 2] != OCTARAY_LEAF) parent = at;
+  }
+  ASSERT_GT(parent, 0u);
+  {  // a child pointing at its own block: a cycle
+    auto bad = w;
+    bad[parent + 2] = parent;
+    rejected(with_valid_checksum(h, bad), "not before its parent");
+  }
+  {  // a child pointing past the end
+    auto bad = w;
+    bad[parent + 2] = 0xFFFFFF00u;
+    rejected(with_valid_checksum(h, bad), "not before its parent");
+  }
+  {  // a child pointing into the middle of a block
+    auto bad = w;
+    bad[parent + 2] = 1;
+    rejected(with_valid_checksum(h, bad), "is not a block");
+  }
+  {  // a mask claiming more children than are stored
+    auto bad = w;
+    bad.back() = bad.back();
+    bad.resize(bad.size() - 2);
+    SvoHeader hh = h;
+    rejected(with_valid_checksum(hh, bad), "past the end");
+  }
+  {  // mask bits beyond 8 children
+    auto bad = w;
+    bad[0] |= 0x100u;
+    rejected(with_valid_checksum(h, bad), "beyond 8");
+  }
+  {  // stored empty payload
+    auto bad = w;
+    bad[1] = 0;
+    rejected(with_valid_checksum(h, bad), "empty payload");
+  }
+  {  // wrong node count
+    SvoHeader hh = h;
+    hh.node_count += 1;
+    rejected(with_valid_checksum(hh, w), "node count");
+  }
+  {  // deeper than the header's levels
+    SvoHeader hh = h;
+    hh.depth = 2, hh.levels = 2;
+    rejected(with_valid_checksum(hh, w), "levels deep");
+  }
+  {  // absurd depth, bad branching, levels mismatch, bad bounds
+    SvoHeader hh = h;
+    hh.depth = 1000;
+    rejected(with_valid_checksum(hh, w), "depth");
+    hh = h, hh.branching = static_cast<Branching>(7);
+    rejected(with_valid_checksum(hh, w), "branching");
+    hh = h, hh.levels = 9;
+    rejected(with_valid_checksum(hh, w), "levels");
+    hh = h, hh.bounds_max.x = std::numeric_limits<float>::quiet_NaN();
+    rejected(with_valid_checksum(hh, w), "bounds");
+  }
+  {  // root pointing at a non-block
+    SvoHeader hh = h;
+    hh.root.child = 3;
+    rejected(with_valid_checksum(hh, w), "root");
+  }
+}
+
+TEST(SvoFile, Branching512PrefixCountsAreChecked) {
+  Svo good = small_tree(Branching::b512, 6);
+  std::vector<std::uint32_t> w(good.words().begin(), good.words().end());
+  ASSERT_FALSE(w.empty());
+  w[16] ^= 1u << 16;  // second prefix count
+  auto r = deserialize_svo(with_valid_checksum(good.header(), w));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("prefix"), std::string::npos) << r.error().message;
+}
+
+TEST(SvoFile, MissingFileAndBadMagicNameTheProblem) {
+  auto r = load_svo("/nonexistent/dir/none.svo");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("none.svo"), std::string::npos);
+  std::vector<std::uint8_t> junk(200, 'x');
+  auto m = deserialize_svo(junk, "junk");
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().message.find("magic"), std::string::npos);
+}
+
+TEST(SvoFile, SaveDoesNotClobberOnFailure) {
+  auto dir = temp_dir();
+  auto path = dir / "keep.svo";
+  ASSERT_TRUE(save_svo(small_tree(), path).ok());
+  auto before = std::filesystem::file_size(path);
+  // Saving into a missing directory fails without touching anything.
+  EXPECT_FALSE(save_svo(small_tree(), dir / "missing" / "x.svo").ok());
+  EXPECT_EQ(std::filesystem::file_size(path), before);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace octaray
