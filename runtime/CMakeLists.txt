@@ -4,7 +4,6 @@ add_library(octaray_core
   src/payload.cpp
   src/morton.cpp
   src/log.cpp
-  src/generator.cpp
   src/svo.cpp
   src/svo_file.cpp
   src/builder.cpp

@@ -18,7 +18,7 @@ struct FrameParams {
   ivec4 svo_grid;    // x: depth; y: shadows on; zw: unused
 };
 
-SvoInfo frame_svo(FrameParams f) {
+OCTARAY_FN SvoInfo frame_svo(FrameParams f) {
   SvoInfo s;
   s.root_payload = uint(f.svo_root.x);
   s.root_child = uint(f.svo_root.y);
@@ -30,7 +30,7 @@ SvoInfo frame_svo(FrameParams f) {
 
 // The primary ray of pixel (x, y), y = 0 the top row, through the pixel
 // centre. t along it is the view depth in world units.
-TraceRay frame_camera_ray(FrameParams f, ivec2 pixel) {
+OCTARAY_FN TraceRay frame_camera_ray(FrameParams f, ivec2 pixel) {
   OCTARAY_PRECISE float ndc_x = (float(pixel.x) + 0.5f) * f.pixel.x - 1.0f;
   OCTARAY_PRECISE float ndc_y = 1.0f - (float(pixel.y) + 0.5f) * f.pixel.y;
   TraceRay r;

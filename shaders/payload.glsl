@@ -3,13 +3,13 @@
 #define OCTARAY_PAYLOAD_GLSL
 
 // RGB565 colour of a payload, 0..1 per channel (linear).
-vec3 payload_rgb(uint p) {
+OCTARAY_FN vec3 payload_rgb(uint p) {
   uint c = p >> OCTARAY_COLOR_SHIFT;
   return vec3(float(c >> 11u) / 31.0f, float((c >> 5u) & 63u) / 63.0f, float(c & 31u) / 31.0f);
 }
 
 // Unit normal of an octahedral code; (0,0,0) for code 0 (no normal).
-vec3 octahedral_normal(uint code) {
+OCTARAY_FN vec3 octahedral_normal(uint code) {
   if ((code & OCTARAY_NORMAL_MASK) == 0u) return vec3(0.0f);
   float u = float((code >> 8u) & 255u) / 255.0f * 2.0f - 1.0f;
   float v = float(code & 255u) / 255.0f * 2.0f - 1.0f;

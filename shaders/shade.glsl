@@ -7,7 +7,7 @@ const float k_pi = 3.14159265358979f;
 
 // Normal the hit shades with: the payload's, else the entered face's, else
 // facing the ray (a ray that started inside a solid).
-vec3 shade_normal(TraceHit h, TraceRay r) {
+OCTARAY_FN vec3 shade_normal(TraceHit h, TraceRay r) {
   vec3 n = octahedral_normal(h.payload & OCTARAY_NORMAL_MASK);
   if (n.x != 0.0f || n.y != 0.0f || n.z != 0.0f) return n;
   if (h.face >= 0) {
@@ -20,7 +20,7 @@ vec3 shade_normal(TraceHit h, TraceRay r) {
 
 // The shadow ray of a hit: from the entry point, nudged back into the empty
 // cell the primary ray came from, towards the sun.
-TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
+OCTARAY_FN TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
   vec3 p = r.origin + r.dir * h.t;
   float nudge = 1.0f / 64.0f + max(max(abs(p.x), abs(p.y)), abs(p.z)) * 2.0e-6f;
   if (h.face >= 0) p[h.face] += r.dir[h.face] > 0.0f ? -nudge : nudge;
@@ -34,13 +34,13 @@ TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
   return s;
 }
 
-vec3 shade_sky(vec3 dir) {
+OCTARAY_FN vec3 shade_sky(vec3 dir) {
   float up = normalize(dir).y;
   return mix(vec3(0.60f, 0.66f, 0.74f), vec3(0.22f, 0.36f, 0.62f), clamp(up, 0.0f, 1.0f));
 }
 
 // Cook-Torrance (GGX, Smith-Schlick, Schlick Fresnel) for one sun + ambient.
-vec3 shade_cook_torrance(vec3 albedo, vec3 n, vec3 v, FrameParams f, float sun_visible) {
+OCTARAY_FN vec3 shade_cook_torrance(vec3 albedo, vec3 n, vec3 v, FrameParams f, float sun_visible) {
   vec3 l = vec3(f.sun_dir.x, f.sun_dir.y, f.sun_dir.z);
   float rough = f.sun_dir.w;
   vec3 sun = vec3(f.sun_color.x, f.sun_color.y, f.sun_color.z);
@@ -65,14 +65,14 @@ vec3 shade_cook_torrance(vec3 albedo, vec3 n, vec3 v, FrameParams f, float sun_v
 }
 
 // Blue-to-red ramp for 0..1.
-vec3 shade_heat(float x) {
+OCTARAY_FN vec3 shade_heat(float x) {
   x = clamp(x, 0.0f, 1.0f);
   return clamp(vec3(1.5f * x - 0.25f, 1.0f - abs(2.0f * x - 1.0f) * 1.2f, 1.25f - 1.5f * x), vec3(0.0f), vec3(1.0f));
 }
 
 // The colour of a pixel for the frame's mode; `sun_visible` is 1 unless a
 // shadow ray found the sun blocked.
-vec3 shade_pixel(FrameParams f, TraceHit h, TraceRay r, float sun_visible) {
+OCTARAY_FN vec3 shade_pixel(FrameParams f, TraceHit h, TraceRay r, float sun_visible) {
   int mode = f.image.z;
   if (mode == OCTARAY_MODE_ITERATIONS) return shade_heat(float(h.iterations) / 128.0f);
   if (!h.hit) return mode == OCTARAY_MODE_SHADED ? shade_sky(r.dir) : vec3(0.0f);

@@ -1,9 +1,9 @@
 // octaray SVO traversal: the one ray caster, shared by the CPU reference
 // (runtime/src/cpu_shader.hpp includes it as C++) and the GPU compute
 // shaders. It is written in the common subset of GLSL 4.50 and C++20 with
-// GLM: no swizzles, float literals with an f suffix, out-parameters through
-// OCTARAY_INOUT, node words read through svo_word(buf, i), which the
-// including side defines (bounds-checked on both).
+// GLM: no swizzles, float literals with an f suffix,
+// OCTARAY_FN before each function (C++: inline), node words read through
+// svo_word(buf, i), which the including side defines (bounds-checked on both).
 //
 // Rounding is part of the algorithm: every ray-plane parameter is
 // (plane - origin) * inverse_direction, and ties between axes go to the
@@ -43,16 +43,16 @@ struct TraceHit {
 };
 
 // Log2 of the edge (in voxels) of a node at `level`.
-int svo_node_log2(SvoInfo svo, int level) { return (svo.levels - level) * svo.bits; }
+OCTARAY_FN int svo_node_log2(SvoInfo svo, int level) { return (svo.levels - level) * svo.bits; }
 
 // Slot of the child of a node containing `cell`; children have edge 2^child_log2.
-uint svo_child_slot(ivec3 cell, int child_log2, int bits) {
+OCTARAY_FN uint svo_child_slot(ivec3 cell, int child_log2, int bits) {
   uvec3 sub = (uvec3(cell) >> uint(child_log2)) & uvec3(uint((1 << bits) - 1));
   return sub.x | (sub.y << uint(bits)) | (sub.z << uint(2 * bits));
 }
 
 // Word offset of child `slot` in the block at `block`, or OCTARAY_LEAF when absent.
-uint svo_child_at(NodeBuf buf, uint block, int bits, uint slot) {
+OCTARAY_FN uint svo_child_at(NodeBuf buf, uint block, int bits, uint slot) {
   uint w = slot >> 5u;
   uint mask = svo_word(buf, block + w);
   uint bit = slot & 31u;
@@ -68,7 +68,7 @@ uint svo_child_at(NodeBuf buf, uint block, int bits, uint slot) {
 
 // 1/d per axis without infinities: a zero component becomes 1e-20 (the ray
 // then moves by less than a rounding step per voxel along that axis).
-vec3 svo_inverse_dir(vec3 d) {
+OCTARAY_FN vec3 svo_inverse_dir(vec3 d) {
   vec3 inv = vec3(0.0f);
   for (int a = 0; a < 3; ++a) {
     float m = max(abs(d[a]), 1e-20f);
@@ -79,13 +79,13 @@ vec3 svo_inverse_dir(vec3 d) {
 
 // Has the ray crossed a plane reached at t_plane by the time t_now? Ties
 // count for axes below `first_axis` only: a DDA steps the lowest axis first.
-bool svo_crossed(float t_plane, float t_now, int axis, int first_axis) {
+OCTARAY_FN bool svo_crossed(float t_plane, float t_now, int axis, int first_axis) {
   return t_plane < t_now || (t_plane == t_now && axis < first_axis);
 }
 
 // The ray's cell on one axis at t_now, within [lo, hi): floor() of the
 // position, corrected by one where rounding put it across a plane.
-int svo_settle_axis(float o, float d, float inv, float t_now, int axis, int first_axis, int lo, int hi) {
+OCTARAY_FN int svo_settle_axis(float o, float d, float inv, float t_now, int axis, int first_axis, int lo, int hi) {
   OCTARAY_PRECISE float p = o + d * t_now;
   int c = clamp(int(floor(p)), lo, hi - 1);
   if (inv > 0.0f) {
@@ -104,7 +104,7 @@ int svo_settle_axis(float o, float d, float inv, float t_now, int axis, int firs
   return c;
 }
 
-TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
+OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
   TraceHit h;
   h.hit = false;
   h.payload = 0u;

@@ -8,3 +8,4 @@ target_link_libraries(octaray_cpu_tests PRIVATE octaray::core octaray::procgen o
 target_include_directories(octaray_cpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(octaray_cpu_tests PRIVATE OCTARAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(octaray_cpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cpu)
+add_subdirectory(cli)

@@ -79,7 +79,8 @@ void Table::print(std::FILE* out) const {
       const std::string cell = c < cells.size() ? cells[c] : "";
       std::string pad(width[c] - cell.size(), ' ');
       text += c == 0 ? "" : "  ";
-      text += (!is_header && looks_numeric(cell)) || (is_header && c > 0) ? pad + cell : cell + pad;
+      bool right = is_header ? !rows.empty() && c < rows[0].size() && looks_numeric(rows[0][c]) : looks_numeric(cell);
+      text += right ? pad + cell : cell + pad;
     }
     while (!text.empty() && text.back() == ' ') text.pop_back();
     std::fprintf(out, "%s\n", text.c_str());

@@ -1,8 +1,10 @@
 // octaray: the headless command-line tool. Each subcommand lives in its own
 // file (build_command.cpp, info_command.cpp, ...) and registers itself through
 // commands.hpp; this file only parses and dispatches.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
@@ -20,6 +22,15 @@ int run(int argc, char** argv) {
   commands.push_back(octaray::cli::add_info_command(app));
   // commands.push_back(octaray::cli::add_render_command(app));  <- render/bench go here
 
+  // CLI11 only says "a subcommand is required" for a misspelt one: name it.
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(commands.begin(), commands.end(), [&](const auto& c) { return c.app->get_name() == argv[1]; })) {
+    std::string names;
+    for (const octaray::cli::Command& c : commands) names += (names.empty() ? "" : ", ") + c.app->get_name();
+    std::fprintf(stderr, "octaray: error: unknown command '%s' (commands: %s)\nRun with --help for more information.\n",
+                 argv[1], names.c_str());
+    return octaray::cli::k_exit_usage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

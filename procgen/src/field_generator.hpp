@@ -24,6 +24,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -77,6 +78,11 @@ concept VolumeField = requires(const F& f, glm::dvec3 p, const Box3& box, const 
   { f.material_count() } -> std::convertible_to<int>;
 };
 
+// 2^-depth exactly, without a libm call on the hot path.
+inline double voxel_edge(int depth) {
+  return std::bit_cast<double>(static_cast<std::uint64_t>(1023 - depth) << 52);
+}
+
 template <VolumeField F>
 class FieldGenerator final : public Generator {
  public:
@@ -89,21 +95,23 @@ class FieldGenerator final : public Generator {
   const F& field() const { return field_; }
 
   Payload sample(glm::ivec3 v, int depth) const override {
-    const double h = std::ldexp(1.0, -depth);
+    const double h = voxel_edge(depth);
     const glm::dvec3 p = (glm::dvec3(v) + 0.5) * h;
     const FieldSample s = field_.eval(p);
     if (!(s.value <= 0.0)) return k_empty;  // NaN reads as empty
     const int last = (1 << depth) - 1;
     const bool on_border = v.x == 0 || v.y == 0 || v.z == 0 || v.x == last || v.y == last ||
                            v.z == last;
-    if (!on_border && s.value < field_.hidden_below(h)) return interior_[s.material];
+    if (!on_border && (s.value < field_.hidden_below(h) || proves_hidden(p, h))) {
+      return interior_[s.material];
+    }
     return sample_surface(v, last, p, h, s);
   }
 
   Classification classify(VoxelBox box, int depth) const override {
     const std::int64_t n = std::int64_t{1} << depth;
     const std::int64_t size = std::int64_t{1} << box.log2_size;
-    const double h = std::ldexp(1.0, -depth);
+    const double h = voxel_edge(depth);
     Box3 centres;         // the centres of the box's voxels inside the grid
     bool inner = true;    // the box keeps off the grid's outermost voxel layer
     for (int a = 0; a < 3; ++a) {
@@ -141,7 +149,7 @@ class FieldGenerator final : public Generator {
         const int sign = 2 * k - 1;
         glm::dvec3 q = p;
         q[a] += sign * h;
-        side[k] = field_.eval(q).value;
+        side[k] = neighbour(q, a, s).value;
         const bool outside = v[a] + sign < 0 || v[a] + sign > last;
         const bool open = outside || !(side[k] <= 0.0);
         if (outside) border_dir[a] += sign;
@@ -154,6 +162,26 @@ class FieldGenerator final : public Generator {
     if (!any_open) return interior_[s.material];
     const glm::vec3 normal = pick_normal(field_open ? gradient : border_dir, open_dir);
     return make_payload(field_.surface_color(p, s, normal), normal);
+  }
+
+  // Fields whose eval() is costly (fractals) may ask for their bound over
+  // the voxel and its face neighbours before the six neighbour samples.
+  bool proves_hidden(glm::dvec3 p, double h) const {
+    if constexpr (requires { F::k_bound_before_neighbours; }) {
+      return field_.bound({p - h, p + h}).value.hi <= 0.0;
+    } else {
+      return false;
+    }
+  }
+
+  // A face neighbour's sample; a field may reuse the centre's work for it
+  // (terrain: a vertical neighbour has the same ground height).
+  FieldSample neighbour(glm::dvec3 q, int axis, const FieldSample& centre) const {
+    if constexpr (requires { field_.eval_neighbour(q, axis, centre); }) {
+      return field_.eval_neighbour(q, axis, centre);
+    } else {
+      return field_.eval(q);
+    }
   }
 
   // The first usable direction of: the preferred one, the open faces, up.

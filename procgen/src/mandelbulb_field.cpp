@@ -6,19 +6,22 @@
 // escape potential log|z(k)| / n^k > 0; its differences give the normals.
 //
 // bound() is rigorous, not a distance estimate (the usual estimator can
-// overshoot): it follows the orbit of the box centre with a ball of radius
-// rho(k) that holds the orbits of every point of the box. The triplex power's
-// Jacobian has singular values n r^(n-1) (twice) and n r^(n-1)
-// |sin(n theta) / sin(theta)| <= n^2 r^(n-1), so over the ball of radius R
-// around 0 it is n^2 R^(n-1)-Lipschitz, and
-//   rho(k+1) = n^2 (|z(k)| + rho(k))^(n-1) rho(k) + delta + rounding.
-// If |z(k)| - rho(k) > 2 at some k, every point escapes (empty); if
-// |z(k)| + rho(k) <= 2 for every k, none does (solid). The bounding sphere
-// |c| > 2 is the k = 0 case.
+// overshoot). It bounds |z(k)| over every c of the box two ways and keeps
+// the tighter:
+//  - a ball of radius rho(k) around the orbit of the box centre holds every
+//    orbit: the triplex power's Jacobian has singular values n r^(n-1)
+//    (twice) and n r^(n-1) |sin(n theta) / sin(theta)|, which is at most
+//    n r^(n-1) min(n, 1 / sin(theta)), so the ball's image is bounded by the
+//    supremum of that over the ball (tight for small boxes);
+//  - |z(k+1)| is in [|z(k)|^n - |c|, |z(k)|^n + |c|] (tight far out, where
+//    orbits escape, and near the core, where they stay small).
+// If |z(k)| > 2 for all of them at some k, every point escapes (empty; the
+// bounding sphere |c| > 2 is k = 0); if |z(k)| <= 2 for all k, none does.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include "field_generator.hpp"
 #include "scene_entry.hpp"
@@ -30,23 +33,40 @@ constexpr double k_bailout = 2.0;
 // How far the power-8 bulb reaches from its centre; `size` scales this to
 // the volume.
 constexpr double k_extent = 1.2;
-// Rounding of one triplex step relative to its size, generously (double
-// trigonometry is good to a few ulps).
-constexpr double k_step_rounding = 1e-10;
+// Rounding of one triplex step relative to its size, generously (a step is
+// a few dozen roundings of 2^-53): covers both the orbit followed here and
+// the orbits sample() computes.
+constexpr double k_relative_rounding = 1e-10;
 
-// z^n in White-Nylander spherical form, z's polar axis is z.
+// w^n for complex w = (re, im) and n >= 0, by repeated squaring.
+glm::dvec2 complex_power(glm::dvec2 w, int n) {
+  glm::dvec2 result(1.0, 0.0);
+  for (; n > 0; n >>= 1) {
+    if (n & 1) result = {result.x * w.x - result.y * w.y, result.x * w.y + result.y * w.x};
+    w = {w.x * w.x - w.y * w.y, 2.0 * w.x * w.y};
+  }
+  return result;
+}
+
+// z^n in White-Nylander spherical form (radius r^n, polar angle n theta,
+// azimuth n phi; z's polar axis is z), without trigonometry: (cos, sin) of
+// n theta and n phi are the n-th powers of the unit complex numbers of theta
+// and phi. On the polar axis phi is taken as 0, as atan2(0, 0) would.
 glm::dvec3 triplex_power(glm::dvec3 z, int n) {
   const double r = glm::length(z);
   if (r == 0.0) return glm::dvec3(0.0);
-  const double theta = std::acos(std::clamp(z.z / r, -1.0, 1.0)) * n;
-  const double phi = std::atan2(z.y, z.x) * n;
-  const double rn = std::pow(r, n);
-  return rn * glm::dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                         std::cos(theta));
+  const double axis = std::hypot(z.x, z.y);
+  const glm::dvec2 theta = complex_power({z.z / r, axis / r}, n);
+  const glm::dvec2 phi = axis > 0.0 ? complex_power({z.x / axis, z.y / axis}, n) : glm::dvec2(1.0, 0.0);
+  const double rn = complex_power({r, 0.0}, n).x;
+  return rn * glm::dvec3(theta.y * phi.x, theta.y * phi.y, theta.x);
 }
 
 class MandelbulbField {
  public:
+  // One bounded orbit costs less than six neighbour orbits.
+  static constexpr bool k_bound_before_neighbours = true;
+
   MandelbulbField(int power, int iterations, double size, glm::vec3 core_color, glm::vec3 rim_color)
       : power_(power), iterations_(iterations), scale_(2.0 * k_extent / size),
         core_color_(core_color), rim_color_(rim_color) {}
@@ -68,23 +88,23 @@ class MandelbulbField {
 
   FieldBound bound(const Box3& box) const {
     const glm::dvec3 c = to_c(box.center());
-    const double delta = box.radius() * scale_ * (1.0 + 1e-12) + 1e-15;
-    const double n = power_;
-    glm::dvec3 z = c;
-    double rho = delta;
-    bool stays = true;  // every orbit so far within the bailout
+    const double delta = box.radius() * scale_ * (1.0 + k_relative_rounding) + 1e-15;
+    const double c_max = glm::length(c) + delta;
+    glm::dvec3 z = c;      // the centre's orbit
+    double rho = delta;    // every orbit lies within rho of it
+    Interval radius{std::max(glm::length(c) - delta, 0.0), c_max};  // of |z(k)|
+    bool stays = true;     // no orbit has escaped so far
     for (int k = 0;; ++k) {
-      const double r = glm::length(z);
-      if (r - rho > k_bailout) return {{1.0, 1.0}, 0};
-      stays = stays && r + rho <= k_bailout;
-      if (k == iterations_ || (!stays && rho > k_bailout)) break;  // nothing left to prove
-      const double reach = r + rho;
-      const double grown = n * n * std::pow(reach, n - 1.0) * rho;
-      rho = grown + delta + 2.0 * k_step_rounding * (1.0 + std::pow(reach, n));
+      const double r = glm::length(z);  // may overflow once the centre escapes
+      if (std::isfinite(r)) radius = overlap(radius, {r - rho, r + rho});
+      if (radius.lo > k_bailout) return {{1.0, 1.0}, 0};
+      stays = stays && radius.hi <= k_bailout;
+      if (k == iterations_) break;
+      rho = step_spread(z, rho) + delta;
+      radius = step_radius(radius, c_max);
       z = triplex_power(z, power_) + c;
     }
-    if (stays) return {{-1.0, -1.0}, 0};
-    return {{-1.0, 1.0}, 0};
+    return {{-1.0, stays ? -1.0 : 1.0}, 0};
   }
 
   double hidden_below(double) const { return -std::numeric_limits<double>::infinity(); }
@@ -98,6 +118,28 @@ class MandelbulbField {
   int material_count() const { return 1; }
 
  private:
+  // Radius of a ball holding T(w) + c' for every w within rho of z and every
+  // c' of the box, less delta (added by the caller). A point w has
+  // |J(w)| <= n |w|^(n-1) min(n, 1 / sin(theta_w)), and 1 / sin(theta_w) =
+  // |w| / (w's distance to the polar axis), bounded over the ball.
+  double step_spread(glm::dvec3 z, double rho) const {
+    const double n = power_;
+    const double reach = glm::length(z) + rho;
+    const double axis = std::hypot(z.x, z.y) - rho;
+    const double pole_factor = axis > 0.0 ? std::min(n, reach / axis) : n;
+    const double spread = n * std::pow(reach, n - 1.0) * pole_factor * rho;
+    return spread * (1.0 + k_relative_rounding) + k_relative_rounding * (1.0 + std::pow(reach, n));
+  }
+
+  // |z^n + c| lies in [|z|^n - |c|, |z|^n + |c|]: the triplex power raises
+  // the radius to the n exactly.
+  Interval step_radius(Interval radius, double c_max) const {
+    const double lo = std::pow(radius.lo, power_) - c_max;
+    const double hi = std::pow(radius.hi, power_) + c_max;
+    return {std::max(lo * (1.0 - k_relative_rounding) - k_relative_rounding, 0.0),
+            hi * (1.0 + k_relative_rounding) + k_relative_rounding};
+  }
+
   // Volume (y up) to the bulb's space (polar axis z).
   glm::dvec3 to_c(glm::dvec3 p) const {
     const glm::dvec3 q = (p - 0.5) * scale_;

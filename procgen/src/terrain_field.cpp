@@ -78,11 +78,11 @@ class TerrainField {
     cave_seeds_ = {derive_seed(p_.seed, 100), derive_seed(p_.seed, 101)};
   }
 
-  FieldSample eval(glm::dvec3 p) const {
-    const double ground = ground_height({p.x, p.z});
-    double value = p.y - ground;
-    if (tunnel_width_ > 0.0) value = std::max(value, cave(p));
-    return {value, 0, ground};
+  FieldSample eval(glm::dvec3 p) const { return at_ground(p, ground_height({p.x, p.z})); }
+
+  // A vertical neighbour stands on the centre's ground.
+  FieldSample eval_neighbour(glm::dvec3 q, int axis, const FieldSample& centre) const {
+    return axis == 1 ? at_ground(q, centre.extra) : eval(q);
   }
 
   FieldBound bound(const Box3& box) const {
@@ -99,7 +99,20 @@ class TerrainField {
   int material_count() const { return 1; }
 
  private:
-  double shape(double n) const { return p_.ridged ? 2.0 * (1.0 - std::abs(n)) * (1.0 - std::abs(n)) - 1.0 : n; }
+  // Above ground the caves cannot change the sign, so they are skipped there
+  // (the value is then y - H, not the max; bound()'s signs hold for both).
+  FieldSample at_ground(glm::dvec3 p, double ground) const {
+    double value = p.y - ground;
+    if (value <= 0.0 && tunnel_width_ > 0.0) value = std::max(value, cave(p));
+    return {value, 0, ground};
+  }
+
+  // Ridged octaves fold the noise at 0 into crests: 2 (1 - |n|)^2 - 1.
+  double shape(double n) const {
+    if (!p_.ridged) return n;
+    const double fold = 1.0 - std::abs(n);
+    return 2.0 * fold * fold - 1.0;
+  }
 
   Interval shape_range(Interval n) const {
     if (!p_.ridged) return n;

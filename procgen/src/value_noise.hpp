@@ -1,11 +1,13 @@
 // octaray::procgen (private): seeded, hash-based value noise with bounds.
 //
 // Value noise interpolates pseudo-random lattice values in [-1, 1] with a
-// cubic fade. Two properties make it easy to bound, which classify() needs:
-// the interpolation weights are a convex combination (so the noise over a
-// region stays within the lattice values around it), and each partial
-// derivative is at most fade'(max) * (largest lattice step) = 1.5 * 2 = 3
-// per lattice unit. Pure functions: no tables, no global state.
+// cubic fade. It is easy to bound, which classify() needs: within one
+// lattice cell it is multilinear in the faded coordinates, so its exact
+// range over a box in the cell is the range over the box's corners; the
+// interpolation is a convex combination, so over many cells it stays within
+// their lattice values; and each partial derivative is at most
+// fade'(max) * (largest lattice step) = 1.5 * 2 = 3 per lattice unit.
+// Pure functions: no tables, no global state.
 #pragma once
 
 #include <cstdint>

@@ -94,7 +94,13 @@ class Walker {
   Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, std::vector<std::uint32_t>& out)
       : gen_(gen), depth_(desc.depth), bits_(bits_per_axis(desc.branching)),
         levels_(levels_for(desc.depth, desc.branching)), cancel_(desc.cancel), progress_(progress),
-        out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
+        out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {
+    // Morton order of the W children, as (sub-cube offset, slot) pairs.
+    for (std::uint32_t m = 0; m < (1u << (3 * bits_)); ++m) {
+      glm::uvec3 sub = morton_decode(m);
+      order_.push_back({glm::ivec3(sub), sub.x | sub.y << bits_ | sub.z << 2 * bits_});
+    }
+  }
 
   void set_split(Mode mode, int split_level, std::vector<Task>* tasks,
                  std::vector<Classification>* decisions) {
@@ -119,12 +125,8 @@ class Walker {
     // The children of this node, in Morton order of their sub-cubes; the
     // slot of a child is its linear index x | y<<b | z<<2b.
     Node* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
-    std::uint32_t width = 1u << (3 * bits_);
     int child_log2 = log2_size - bits_;
-    for (std::uint32_t m = 0; m < width; ++m) {
-      glm::uvec3 sub = morton_decode(m);
-      kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = build(level + 1, origin + (glm::ivec3(sub) << child_log2));
-    }
+    for (const ChildStep& step : order_) kids[step.slot] = build(level + 1, origin + (step.offset << child_log2));
     if (level == progress_.unit_level()) progress_.add_cube(level);
     return mode_ == Mode::discover ? Node{} : combine(kids);
   }
@@ -203,6 +205,11 @@ class Walker {
   Progress& progress_;
   std::vector<std::uint32_t>& out_;
   std::vector<Node> stacks_;  // (levels + 1) x W: one stack per level
+  struct ChildStep {
+    glm::ivec3 offset;
+    std::uint32_t slot;
+  };
+  std::vector<ChildStep> order_;
   Mode mode_ = Mode::full;
   int split_level_ = -1;
   std::vector<Task>* tasks_ = nullptr;

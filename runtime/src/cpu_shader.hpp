@@ -26,10 +26,12 @@ struct NodeBuf {
 inline uint svo_word(NodeBuf buf, uint i) { return i < buf.size ? buf.words[i] : 0u; }
 
 #define OCTARAY_PRECISE
+#define OCTARAY_FN inline
 #include "payload.glsl"
 #include "traverse.glsl"
 #include "frame.glsl"
 #include "shade.glsl"
 #undef OCTARAY_PRECISE
+#undef OCTARAY_FN
 
 }  // namespace octaray::shader

@@ -11,7 +11,7 @@ namespace {
 
 std::uint32_t quantize(float v, std::uint32_t max) {
   float c = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
-  return static_cast<std::uint32_t>(std::lround(c * static_cast<float>(max)));
+  return static_cast<std::uint32_t>(c * static_cast<float>(max) + 0.5f);
 }
 
 std::uint32_t pack_color(glm::vec3 c) {

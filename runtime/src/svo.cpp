@@ -3,7 +3,6 @@
 #include <bit>
 #include <cassert>
 #include <map>
-#include <unordered_set>
 
 namespace octaray {
 
@@ -95,13 +94,14 @@ LevelCounts Svo::level_counts() const {
   }
   // Stored nodes, each counted once: a block shared in DAG mode counts at
   // the first level it is reached from.
-  std::unordered_set<std::uint32_t> seen;
+  std::vector<bool> seen(words_.size());
   std::vector<std::pair<std::uint32_t, int>> todo{{root().child, 1}};
   int b = bits();
   while (!todo.empty()) {
     auto [block, level] = todo.back();
     todo.pop_back();
-    if (!seen.insert(block).second) continue;
+    if (seen[block]) continue;
+    seen[block] = true;
     ++counts.blocks[level];
     std::uint32_t first = block + OCTARAY_BLOCK_HEADER_WORDS(b);
     std::uint32_t end = block + block_word_count(words_, block, b);

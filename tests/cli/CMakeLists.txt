@@ -68,8 +68,8 @@ cli_expect(output_dir_missing nonzero "${cli}|build|sphere|--depth|4|-o|${work}/
 cli_expect(info_no_file nonzero "${cli}|info" EXPECT "file")
 
 # Unreadable and corrupt files: `info` names the file and the fault.
-add_test(NAME cli.make_damaged_files COMMAND ${CMAKE_COMMAND} -E chdir ${work} sh -c
-         "\"$1\" build sphere --depth 5 -o valid.svo >/dev/null && \"$2\" corrupt valid.svo ." sh ${cli} $<TARGET_FILE:cli_test_tool>)
+add_test(NAME cli.make_damaged_files COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DTOOL=$<TARGET_FILE:cli_test_tool>
+                                             -DDIR=${work} -P ${CMAKE_CURRENT_SOURCE_DIR}/make_damaged_files.cmake)
 set_tests_properties(cli.make_damaged_files PROPERTIES LABELS cli FIXTURES_SETUP cli_damaged)
 cli_expect(info_valid 0 "${cli}|info|${work}/valid.svo" EXPECT "valid" FIXTURE cli_damaged)
 cli_expect(info_missing nonzero "${cli}|info|${work}/does_not_exist.svo" EXPECT "does_not_exist.svo: cannot open")
@@ -83,6 +83,6 @@ cli_expect(info_bad_version nonzero "${cli}|info|${work}/bad_version.svo" EXPECT
 find_program(OCTARAY_TIMEOUT timeout)
 if(OCTARAY_TIMEOUT)
   cli_expect(cancel_sigint 130
-             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|1.5|${cli}|build|mandelbulb|--depth|16|-o|${work}/cancel.svo"
+             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|1|${cli}|build|mandelbulb|--depth|14|-o|${work}/cancel.svo"
              EXPECT "cancelled" ABSENT ${work}/cancel.svo)
 endif()

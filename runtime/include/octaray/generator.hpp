@@ -49,9 +49,9 @@ class Generator {
   }
 };
 
+// Edge length of one voxel of a 2^depth grid in volume space (exactly 2^-depth).
+inline float voxel_size(int depth) { return 1.0f / static_cast<float>(1u << depth); }
 // Centre of voxel `v` of a 2^depth grid in volume space.
-glm::vec3 voxel_center(glm::ivec3 v, int depth);
-// Edge length of one voxel of a 2^depth grid in volume space.
-float voxel_size(int depth);
+inline glm::vec3 voxel_center(glm::ivec3 v, int depth) { return (glm::vec3(v) + 0.5f) * voxel_size(depth); }
 
 }  // namespace octaray

@@ -1,0 +1,280 @@
+#include "scene_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace octaray::editor {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Reads one JSON object field by field, so that every unknown key and bad
+// value is reported with its dotted path.
+class Reader {
+ public:
+  Reader(const Json& object, std::string path) : object_(object), path_(std::move(path)) {}
+
+  Status check_object() const {
+    if (!object_.is_object()) return Error{where("") + "must be an object"};
+    return {};
+  }
+  Status unknown_keys(std::initializer_list<const char*> known) const {
+    for (auto it = object_.begin(); it != object_.end(); ++it) {
+      bool ok = false;
+      for (const char* k : known) ok = ok || it.key() == k;
+      if (!ok) return Error{where(it.key()) + "unknown key"};
+    }
+    return {};
+  }
+  bool has(const char* key) const { return object_.contains(key); }
+  const Json& at(const char* key) const { return object_.at(key); }
+  std::string where(const std::string& key) const {
+    std::string p = path_.empty() ? key : key.empty() ? path_ : path_ + "." + key;
+    return p.empty() ? "" : p + ": ";
+  }
+
+  Status number(const char* key, float& out, double lo, double hi) const {
+    if (!has(key)) return {};
+    const Json& v = at(key);
+    if (!v.is_number()) return Error{where(key) + "must be a number"};
+    double d = v.get<double>();
+    if (!std::isfinite(d) || d < lo || d > hi) return Error{where(key) + "must be in " + num(lo) + ".." + num(hi)};
+    out = static_cast<float>(d);
+    return {};
+  }
+  Status integer(const char* key, int& out, long lo, long hi) const {
+    if (!has(key)) return {};
+    const Json& v = at(key);
+    if (!v.is_number_integer()) return Error{where(key) + "must be an integer"};
+    long i = v.get<long>();
+    if (i < lo || i > hi) return Error{where(key) + "must be in " + std::to_string(lo) + ".." + std::to_string(hi)};
+    out = static_cast<int>(i);
+    return {};
+  }
+  Status boolean(const char* key, bool& out) const {
+    if (!has(key)) return {};
+    if (!at(key).is_boolean()) return Error{where(key) + "must be true or false"};
+    out = at(key).get<bool>();
+    return {};
+  }
+  Status vec3(const char* key, glm::vec3& out, double lo, double hi) const {
+    if (!has(key)) return {};
+    const Json& v = at(key);
+    if (!v.is_array() || v.size() != 3) return Error{where(key) + "must be [x, y, z]"};
+    for (int i = 0; i < 3; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()) || v[i].get<double>() < lo || v[i].get<double>() > hi) {
+        return Error{where(key) + "components must be numbers in " + num(lo) + ".." + num(hi)};
+      }
+      out[i] = v[i].get<float>();
+    }
+    return {};
+  }
+
+ private:
+  static std::string num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  const Json& object_;
+  std::string path_;
+};
+
+#define OCTARAY_TRY(expr)            \
+  if (Status s_ = (expr); !s_) {     \
+    return s_.error();               \
+  }
+
+Status read_generator(const Reader& r, SceneFile& scene) {
+  OCTARAY_TRY(r.check_object());
+  OCTARAY_TRY(r.unknown_keys({"name", "params", "svo"}));
+  if (r.has("name") == r.has("svo")) return Error{r.where("") + "needs exactly one of \"name\" or \"svo\""};
+  if (r.has("svo")) {
+    if (!r.at("svo").is_string()) return Error{r.where("svo") + "must be a path"};
+    scene.svo = r.at("svo").get<std::string>();
+    return {};
+  }
+  if (!r.at("name").is_string()) return Error{r.where("name") + "must be a scene name"};
+  scene.generator = r.at("name").get<std::string>();
+  const procgen::SceneDesc* desc = procgen::find_scene(scene.generator);
+  if (!desc) return Error{r.where("name") + "unknown scene '" + scene.generator + "'"};
+  if (!r.has("params")) return {};
+  const Json& params = r.at("params");
+  if (!params.is_object()) return Error{r.where("params") + "must be an object"};
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    std::string key = r.where("params." + it.key());
+    const procgen::ParamDesc* p = nullptr;
+    for (const auto& d : desc->params) p = d.name == it.key() ? &d : p;
+    if (!p) return Error{key + "unknown parameter of scene '" + scene.generator + "'"};
+    glm::vec3 value(0.0f);
+    if (p->type == procgen::ParamType::color) {
+      Reader one(params, r.where("params").empty() ? "params" : "generator.params");
+      OCTARAY_TRY(one.vec3(it.key().c_str(), value, p->min, p->max));
+    } else if (p->type == procgen::ParamType::boolean) {
+      if (!it->is_boolean()) return Error{key + "must be true or false"};
+      value.x = it->get<bool>() ? 1.0f : 0.0f;
+    } else {
+      if (!it->is_number() || (p->type == procgen::ParamType::integer && !it->is_number_integer())) {
+        return Error{key + "must be " + (p->type == procgen::ParamType::integer ? "an integer" : "a number")};
+      }
+      value.x = it->get<float>();
+    }
+    scene.params[it.key()] = value;
+  }
+  if (Status s = procgen::check_params(*desc, scene.params); !s) return Error{r.where("params") + s.error().message};
+  return {};
+}
+
+Status read_build(const Reader& r, SceneFile& scene) {
+  OCTARAY_TRY(r.check_object());
+  OCTARAY_TRY(r.unknown_keys({"depth", "branching", "dag"}));
+  OCTARAY_TRY(r.integer("depth", scene.depth, 1, OCTARAY_MAX_DEPTH));
+  int branching = static_cast<int>(scene.branching);
+  OCTARAY_TRY(r.integer("branching", branching, 0, 1 << 20));
+  auto b = branching_from_int(branching);
+  if (!b) return Error{r.where("branching") + b.error().message};
+  scene.branching = *b;
+  return r.boolean("dag", scene.dag);
+}
+
+Status read_camera(const Reader& r, SceneFile& scene) {
+  OCTARAY_TRY(r.check_object());
+  OCTARAY_TRY(r.unknown_keys({"position", "target", "fov", "near", "far"}));
+  OCTARAY_TRY(r.vec3("position", scene.camera_position, -1e6, 1e6));
+  OCTARAY_TRY(r.vec3("target", scene.camera_target, -1e6, 1e6));
+  OCTARAY_TRY(r.number("fov", scene.fov_y_degrees, 1.0, 170.0));
+  OCTARAY_TRY(r.number("near", scene.near_plane, 0.0, 1e6));
+  OCTARAY_TRY(r.number("far", scene.far_plane, 1e-6, 1e9));
+  if (!(scene.far_plane > scene.near_plane)) return Error{r.where("far") + "must be greater than near"};
+  return {};
+}
+
+Status read_render(const Reader& r, SceneFile& scene) {
+  OCTARAY_TRY(r.check_object());
+  OCTARAY_TRY(r.unknown_keys({"width", "height", "mode", "lod_bias", "max_iterations", "shadows", "sun_direction",
+                              "sun_color", "ambient", "roughness", "exposure"}));
+  RenderSettings& s = scene.render;
+  OCTARAY_TRY(r.integer("width", scene.width, 1, 16384));
+  OCTARAY_TRY(r.integer("height", scene.height, 1, 16384));
+  if (r.has("mode")) {
+    if (!r.at("mode").is_string()) return Error{r.where("mode") + "must be a string"};
+    auto mode = render_mode_from_string(r.at("mode").get<std::string>());
+    if (!mode) return Error{r.where("mode") + mode.error().message};
+    s.mode = *mode;
+  }
+  OCTARAY_TRY(r.number("lod_bias", s.lod_bias, 0.0, 64.0));
+  OCTARAY_TRY(r.integer("max_iterations", s.max_iterations, 1, 1 << 20));
+  OCTARAY_TRY(r.boolean("shadows", s.shadows));
+  OCTARAY_TRY(r.vec3("sun_direction", s.sun_direction, -1e3, 1e3));
+  OCTARAY_TRY(r.vec3("sun_color", s.sun_color, 0.0, 1e3));
+  OCTARAY_TRY(r.vec3("ambient", s.ambient, 0.0, 1e3));
+  OCTARAY_TRY(r.number("roughness", s.roughness, 0.05, 1.0));
+  OCTARAY_TRY(r.number("exposure", s.exposure, 1e-3, 1e3));
+  if (Status st = check_settings(s); !st) return Error{r.where("") + st.error().message};
+  return {};
+}
+
+Json vec_json(glm::vec3 v) { return Json::array({v.x, v.y, v.z}); }
+
+}  // namespace
+
+Camera scene_camera(const SceneFile& scene) {
+  Camera c = look_at(scene.camera_position, scene.camera_target, scene.fov_y_degrees);
+  c.near_plane = scene.near_plane;
+  c.far_plane = scene.far_plane;
+  return c;
+}
+
+Result<SceneFile> parse_scene_json(const std::string& text, const std::string& what) {
+  Json root = Json::parse(text, nullptr, false);
+  if (root.is_discarded()) return Error{what + ": not valid JSON"};
+  Reader top(root, "");
+  SceneFile scene;
+  scene.generator = std::string(procgen::default_scene());
+  auto fail = [&](const Status& s) { return Error{what + ": " + s.error().message}; };
+  if (Status s = top.check_object(); !s) return fail(s);
+  if (Status s = top.unknown_keys({"octaray_scene", "generator", "build", "camera", "render"}); !s) return fail(s);
+  int version = k_scene_file_version;
+  if (Status s = top.integer("octaray_scene", version, k_scene_file_version, k_scene_file_version); !s) return fail(s);
+  if (top.has("generator")) {
+    scene.generator.clear();
+    if (Status s = read_generator(Reader(top.at("generator"), "generator"), scene); !s) return fail(s);
+  }
+  if (top.has("build")) {
+    if (Status s = read_build(Reader(top.at("build"), "build"), scene); !s) return fail(s);
+  }
+  if (top.has("camera")) {
+    if (Status s = read_camera(Reader(top.at("camera"), "camera"), scene); !s) return fail(s);
+  }
+  if (top.has("render")) {
+    if (Status s = read_render(Reader(top.at("render"), "render"), scene); !s) return fail(s);
+  }
+  return scene;
+}
+
+Result<SceneFile> load_scene_file(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
+  std::stringstream text;
+  text << f.rdbuf();
+  auto scene = parse_scene_json(text.str(), path.string());
+  if (scene && !scene->svo.empty() && scene->svo.is_relative()) scene->svo = path.parent_path() / scene->svo;
+  return scene;
+}
+
+std::string scene_to_json(const SceneFile& scene) {
+  Json root;
+  root["octaray_scene"] = k_scene_file_version;
+  Json generator;
+  if (!scene.svo.empty()) {
+    generator["svo"] = scene.svo.string();
+  } else {
+    generator["name"] = scene.generator;
+    Json params = Json::object();
+    if (const procgen::SceneDesc* desc = procgen::find_scene(scene.generator)) {
+      for (const auto& p : desc->params) {
+        auto it = scene.params.find(p.name);
+        glm::vec3 v = it != scene.params.end() ? it->second : p.default_value;
+        if (p.type == procgen::ParamType::color) params[p.name] = vec_json(v);
+        else if (p.type == procgen::ParamType::boolean) params[p.name] = v.x != 0.0f;
+        else if (p.type == procgen::ParamType::integer) params[p.name] = static_cast<long>(std::lround(v.x));
+        else params[p.name] = v.x;
+      }
+    }
+    generator["params"] = params;
+  }
+  root["generator"] = generator;
+  root["build"] = {{"depth", scene.depth}, {"branching", static_cast<int>(scene.branching)}, {"dag", scene.dag}};
+  root["camera"] = {{"position", vec_json(scene.camera_position)}, {"target", vec_json(scene.camera_target)},
+                    {"fov", scene.fov_y_degrees}, {"near", scene.near_plane}, {"far", scene.far_plane}};
+  const RenderSettings& s = scene.render;
+  root["render"] = {{"width", scene.width}, {"height", scene.height}, {"mode", std::string(to_string(s.mode))},
+                    {"lod_bias", s.lod_bias}, {"max_iterations", s.max_iterations}, {"shadows", s.shadows},
+                    {"sun_direction", vec_json(s.sun_direction)}, {"sun_color", vec_json(s.sun_color)},
+                    {"ambient", vec_json(s.ambient)}, {"roughness", s.roughness}, {"exposure", s.exposure}};
+  return root.dump(2) + "\n";
+}
+
+Status save_scene_file(const SceneFile& scene, const std::filesystem::path& path) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    if (!f) return Error{path.string() + ": cannot open for writing"};
+    f << scene_to_json(scene);
+    if (!f.flush()) return Error{path.string() + ": write failed"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};
+  }
+  return {};
+}
+
+}  // namespace octaray::editor

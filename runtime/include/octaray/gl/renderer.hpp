@@ -1,0 +1,134 @@
+// octaray::gl: the GPU raycaster, a guest in the host's OpenGL 4.5 context.
+//
+// Embed it in five steps:
+//   1. Make a GL 4.5 core context current: your own, or gl::HeadlessContext.
+//   2. auto renderer = octaray::gl::Renderer::create({});   // compiles the shaders
+//   3. (*renderer)->upload(svo);                            // the node buffer becomes an SSBO
+//   4. Each frame: (*renderer)->render(camera, settings, width, height);
+//   5. (*renderer)->present(0, 0, width, height) into your bound framebuffer,
+//      or sample color_texture() yourself.
+//
+// The image is the CPU reference's (octaray::render_cpu): the same shared
+// traversal and shading run per pixel, so read_hits() equals CpuFrame::hits.
+//
+// GL state: every call saves and restores what it changes, and nothing else
+// is touched:
+//   render():  current program; the SSBO bindings at OCTARAY_BINDING_NODES,
+//              _HITS, _STATS and the UBO binding at OCTARAY_BINDING_FRAME
+//              (indexed and generic); image unit OCTARAY_IMAGE_COLOR.
+//   present(): current program, vertex array, viewport, the GL_TEXTURE_2D
+//              binding and sampler of texture unit 0, the active texture,
+//              GL_BLEND, DEPTH_TEST, STENCIL_TEST, CULL_FACE, SCISSOR_TEST,
+//              FRAMEBUFFER_SRGB, RASTERIZER_DISCARD, COLOR_LOGIC_OP, the
+//              colour mask of draw buffer 0 and the polygon mode. It draws
+//              into the bound draw framebuffer, which it never changes.
+//   read_color(): the pixel pack buffer binding and pack parameters.
+// The objects it creates are its own (buffers, textures, queries, programs,
+// a vertex array, a sampler), made with the DSA entry points.
+//
+// Threading: a Renderer belongs to the context current at create(); call
+// every method (and the destructor) on a thread where that context (or one
+// sharing its objects) is current. Not thread-safe. Errors come back as
+// Status/Result values; GL debug output goes to octaray::log when asked.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+#include <glm/vec3.hpp>
+
+#include "octaray/camera.hpp"
+#include "octaray/render.hpp"
+#include "octaray/result.hpp"
+#include "octaray/svo.hpp"
+
+namespace octaray::gl {
+
+// Format of the colour texture render() owns.
+enum class ColorFormat { rgba16f, rgba32f };
+
+// How to create a Renderer. Every default is what a game wants.
+struct RendererDesc {
+  std::string shader_dir;                          // "" = the shaders embedded at build time; else a folder
+                                                   // holding raycast.comp etc. (missing files: embedded copy)
+  bool gpu_stats = true;                           // count rays and iterations on the GPU (stats()); off
+                                                   // compiles the counting out
+  bool gpu_timers = true;                          // GPU time per pass from timestamp queries (stats())
+  bool write_hits = true;                          // per-pixel hit records for read_hits(); off compiles
+                                                   // the 32 bytes/pixel of writes out
+  ColorFormat color_format = ColorFormat::rgba16f;  // the owned colour texture
+  bool debug_output = false;                       // install a KHR_debug callback that forwards the
+                                                   // context's messages to octaray::log (replaces the
+                                                   // host's callback; HeadlessContext does this itself)
+};
+
+// Figures of one finished GPU frame, from an earlier frame than the one just
+// recorded unless the GPU has caught up. Never stalls to get them.
+struct RendererStats {
+  bool valid = false;                  // false until the GPU has finished a frame
+  std::uint64_t frame_index = 0;       // which render() call (1 = the first) the figures describe
+  FrameStats frame;                    // rays_cast (primary + shadow) and total/mean iterations
+                                       // (0 when gpu_stats is off); wall_ms = raycast_ms; Mrays/s over it
+  double raycast_ms = 0.0;             // GPU time of the raycast pass (0 when gpu_timers is off)
+  double present_ms = 0.0;             // GPU time of that frame's latest present() (0 if none)
+  std::uint64_t node_buffer_bytes = 0;  // GPU memory of the node buffer
+  std::uint64_t frame_buffer_bytes = 0;  // GPU memory of the owned colour texture, hit records, counters
+};
+
+class Renderer {
+ public:
+  // Compiles and links the shaders in the current context. Errors: no GL 4.5
+  // context, a shader that fails (the message names file and line).
+  static Result<std::unique_ptr<Renderer>> create(const RendererDesc& desc = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // The settings it was created with.
+  const RendererDesc& desc() const;
+
+  // Copies the tree's node buffer to the GPU (reallocating it). Errors: a
+  // buffer larger than GL_MAX_SHADER_STORAGE_BLOCK_SIZE.
+  Status upload(const Svo& svo);
+  // Copies words [first_word, first_word + count) of `svo` into the node
+  // buffer and takes its header (root, levels), for edits that changed only
+  // those words. Errors: nothing uploaded, a tree larger than the uploaded
+  // one (upload() it instead), a range outside `svo`.
+  Status update_range(const Svo& svo, std::uint32_t first_word, std::uint32_t count);
+
+  // Raycasts a width x height frame into the texture it owns (reallocated
+  // when the size changes). Errors: nothing uploaded, bad camera/settings/size.
+  Status render(const Camera& camera, const RenderSettings& settings, int width, int height,
+                const VolumeTransform& transform = {});
+  // Raycasts into the host's texture: a complete GL_TEXTURE_2D of format
+  // GL_RGBA8, GL_RGBA16F or GL_RGBA32F; its level-0 size is the frame size.
+  Status render_to_texture(std::uint32_t texture, const Camera& camera, const RenderSettings& settings,
+                           const VolumeTransform& transform = {});
+  // Draws the latest frame, sRGB-encoded, over the viewport rectangle
+  // (x, y, width, height) of the bound draw framebuffer (draw buffer 0).
+  Status present(int x, int y, int width, int height);
+
+  // The texture of the latest frame (owned or the host's); 0 before the
+  // first. Linear RGB, alpha 1; texel row 0 is the image's bottom row (GL).
+  std::uint32_t color_texture() const;
+  int width() const;   // of the latest frame
+  int height() const;
+
+  // The latest frame as linear RGB, row 0 at the top (like CpuFrame::color).
+  // Waits for the GPU: for tools and tests, not per frame.
+  Result<std::vector<glm::vec3>> read_color();
+  // The latest frame's hits, identical in meaning to CpuFrame::hits. Waits
+  // for the GPU. Errors: no frame yet, write_hits off.
+  Result<std::vector<PixelHit>> read_hits();
+
+  // Figures of the newest frame the GPU has finished; never waits.
+  RendererStats stats();
+
+ private:
+  struct Impl;
+  explicit Renderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace octaray::gl
