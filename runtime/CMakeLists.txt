@@ -24,3 +24,25 @@ add_library(octaray_import src/import/image_io.cpp)
 add_library(octaray::import ALIAS octaray_import)
 target_include_directories(octaray_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
 target_link_libraries(octaray_import PUBLIC octaray::core PRIVATE PkgConfig::OpenImageIO octaray_options)
+
+# ---- octaray::gl: GPU raycaster, GPU stats, headless EGL context -----------
+# GL calls live only in this target. It is part of the runtime, so it shares
+# core's private frame setup (src/frame_params.hpp) with the CPU reference,
+# and the shaders embedded by shaders/embed.cmake. libepoxy loads GL and EGL.
+pkg_check_modules(octaray_epoxy REQUIRED IMPORTED_TARGET GLOBAL epoxy)
+add_library(octaray_gl
+  src/gl/debug_output.cpp
+  src/gl/gl_object.cpp
+  src/gl/gl_state.cpp
+  src/gl/gpu_timeline.cpp
+  src/gl/headless_context.cpp
+  src/gl/renderer.cpp
+  src/gl/shader_files.cpp
+  src/gl/shader_program.cpp
+  src/gl/shader_source.cpp
+)
+add_library(octaray::gl ALIAS octaray_gl)
+target_include_directories(octaray_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_link_libraries(octaray_gl PUBLIC octaray::core
+                      PRIVATE PkgConfig::octaray_epoxy octaray_options octaray_shaders octaray_shaders_embedded)
+# ---- end of octaray::gl -----------------------------------------------------

@@ -16,6 +16,8 @@ layout(std430, binding = OCTARAY_BINDING_NODES) readonly buffer Nodes { uint nod
 uint svo_word(NodeBuf buf, uint i) { return i < uint(nodes.length()) ? nodes[i] : 0u; }
 // No multiply-add fusion where rounding decides which cell a ray is in.
 #define OCTARAY_PRECISE precise
+// Function prefix of the shared sources (C++: inline).
+#define OCTARAY_FN
 
 #include "payload.glsl"
 #include "traverse.glsl"

@@ -19,11 +19,13 @@ OCTARAY_FN vec3 shade_normal(TraceHit h, TraceRay r) {
 }
 
 // The shadow ray of a hit: from the entry point, nudged back into the empty
-// cell the primary ray came from, towards the sun.
+// cell the primary ray came from and lifted 1.5 voxels along the shading
+// normal, so the voxel staircase of a smooth surface does not shadow itself.
 OCTARAY_FN TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
   vec3 p = r.origin + r.dir * h.t;
   float nudge = 1.0f / 64.0f + max(max(abs(p.x), abs(p.y)), abs(p.z)) * 2.0e-6f;
   if (h.face >= 0) p[h.face] += r.dir[h.face] > 0.0f ? -nudge : nudge;
+  p = p + shade_normal(h, r) * 1.5f;
   TraceRay s;
   s.origin = p;
   s.dir = sun_dir;

@@ -175,7 +175,7 @@ Command add_build_command(CLI::App& app) {
   sub->add_option("--branching", opt->branching, "Children per node: 8, 64 or 512")->capture_default_str();
   sub->add_flag("--dag", opt->dag, "Share identical child blocks (a DAG)");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores, 1 = serial")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   sub->add_flag("--json", opt->json, "Print the statistics as JSON");
   sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);

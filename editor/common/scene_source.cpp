@@ -91,8 +91,10 @@ Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_
   float x = 0.0f;
   switch (desc.type) {
     case procgen::ParamType::real:
-    case procgen::ParamType::integer:
       if (!parse_float(text, x)) return Error{quoted(text) + " is not a number"};
+      return glm::vec3(x, 0.0f, 0.0f);
+    case procgen::ParamType::integer:
+      if (!parse_float(text, x) || !std::isfinite(x) || x != std::round(x)) return Error{quoted(text) + " is not an integer"};
       return glm::vec3(x, 0.0f, 0.0f);
     case procgen::ParamType::boolean: {
       std::string word = lower(trim(text));

@@ -39,8 +39,8 @@ Result<SceneSource> resolve_scene(std::string_view spec, const std::vector<std::
 // "sphere, menger, ..." : the built-in scene names in procgen's order.
 std::string builtin_scene_names();
 
-// Parses one parameter value as `desc.type` says: real and integer take a
-// number; boolean takes true/false/on/off/yes/no/1/0; color takes "r,g,b"
+// Parses one parameter value as `desc.type` says: real takes a number,
+// integer a whole number, boolean true/false/on/off/yes/no/1/0, color "r,g,b"
 // (0..1 each) or one number for grey. Range checks are procgen's job.
 Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_view text);
 

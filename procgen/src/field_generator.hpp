@@ -63,6 +63,10 @@ struct Box3 {
 };
 
 // What FieldGenerator needs of a field. All members are const and pure.
+// Optional speed-ups a field may add: eval_neighbour(q, axis, centre) to
+// reuse the centre sample's work for a face neighbour, and a static
+// k_bound_before_neighbours to try bound() over a voxel's neighbourhood
+// before sampling its six neighbours (for costly fields).
 template <class F>
 concept VolumeField = requires(const F& f, glm::dvec3 p, const Box3& box, const FieldSample& s,
                                glm::vec3 normal, int material, double h) {
@@ -100,8 +104,8 @@ class FieldGenerator final : public Generator {
     const FieldSample s = field_.eval(p);
     if (!(s.value <= 0.0)) return k_empty;  // NaN reads as empty
     const int last = (1 << depth) - 1;
-    const bool on_border = v.x == 0 || v.y == 0 || v.z == 0 || v.x == last || v.y == last ||
-                           v.z == last;
+    const bool on_border =
+        v.x == 0 || v.y == 0 || v.z == 0 || v.x == last || v.y == last || v.z == last;
     if (!on_border && (s.value < field_.hidden_below(h) || proves_hidden(p, h))) {
       return interior_[s.material];
     }
@@ -112,8 +116,8 @@ class FieldGenerator final : public Generator {
     const std::int64_t n = std::int64_t{1} << depth;
     const std::int64_t size = std::int64_t{1} << box.log2_size;
     const double h = voxel_edge(depth);
-    Box3 centres;         // the centres of the box's voxels inside the grid
-    bool inner = true;    // the box keeps off the grid's outermost voxel layer
+    Box3 centres;       // the centres of the box's voxels inside the grid
+    bool inner = true;  // the box keeps off the grid's outermost voxel layer
     for (int a = 0; a < 3; ++a) {
       const std::int64_t first = std::max<std::int64_t>(box.origin[a], 0);
       const std::int64_t end = std::min<std::int64_t>(box.origin[a] + size, n);

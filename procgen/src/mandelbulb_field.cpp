@@ -30,6 +30,10 @@ namespace octaray::procgen {
 namespace {
 
 constexpr double k_bailout = 2.0;
+// The escape potential is read after up to this many steps past the bailout,
+// or at this radius (there, |z|^n + c no longer lowers |z|).
+constexpr int k_smoothing_steps = 4;
+constexpr double k_smoothing_radius = 64.0;
 // How far the power-8 bulb reaches from its centre; `size` scales this to
 // the volume.
 constexpr double k_extent = 1.2;
@@ -57,7 +61,8 @@ glm::dvec3 triplex_power(glm::dvec3 z, int n) {
   if (r == 0.0) return glm::dvec3(0.0);
   const double axis = std::hypot(z.x, z.y);
   const glm::dvec2 theta = complex_power({z.z / r, axis / r}, n);
-  const glm::dvec2 phi = axis > 0.0 ? complex_power({z.x / axis, z.y / axis}, n) : glm::dvec2(1.0, 0.0);
+  const glm::dvec2 phi =
+      axis > 0.0 ? complex_power({z.x / axis, z.y / axis}, n) : glm::dvec2(1.0, 0.0);
   const double rn = complex_power({r, 0.0}, n).x;
   return rn * glm::dvec3(theta.y * phi.x, theta.y * phi.y, theta.x);
 }
@@ -68,21 +73,22 @@ class MandelbulbField {
   static constexpr bool k_bound_before_neighbours = true;
 
   MandelbulbField(int power, int iterations, double size, glm::vec3 core_color, glm::vec3 rim_color)
-      : power_(power), iterations_(iterations), scale_(2.0 * k_extent / size),
-        core_color_(core_color), rim_color_(rim_color) {}
+      : power_(power),
+        iterations_(iterations),
+        scale_(2.0 * k_extent / size),
+        core_color_(core_color),
+        rim_color_(rim_color) {}
 
   FieldSample eval(glm::dvec3 p) const {
     const glm::dvec3 c = to_c(p);
     glm::dvec3 z = c;
     double trap = std::numeric_limits<double>::infinity();  // closest orbit approach to 0
-    double weight = 1.0;                                      // n^k
     for (int k = 0;; ++k) {
       const double r = glm::length(z);
-      if (r > k_bailout) return {std::log(r) / weight, 0, trap};
+      if (r > k_bailout) return {escape_potential(z, c, k), 0, trap};
       trap = std::min(trap, r);
       if (k == iterations_) return {0.0, 0, trap};
       z = triplex_power(z, power_) + c;
-      weight *= power_;
     }
   }
 
@@ -90,10 +96,10 @@ class MandelbulbField {
     const glm::dvec3 c = to_c(box.center());
     const double delta = box.radius() * scale_ * (1.0 + k_relative_rounding) + 1e-15;
     const double c_max = glm::length(c) + delta;
-    glm::dvec3 z = c;      // the centre's orbit
-    double rho = delta;    // every orbit lies within rho of it
+    glm::dvec3 z = c;    // the centre's orbit
+    double rho = delta;  // every orbit lies within rho of it
     Interval radius{std::max(glm::length(c) - delta, 0.0), c_max};  // of |z(k)|
-    bool stays = true;     // no orbit has escaped so far
+    bool stays = true;                                              // no orbit has escaped so far
     for (int k = 0;; ++k) {
       const double r = glm::length(z);  // may overflow once the centre escapes
       if (std::isfinite(r)) radius = overlap(radius, {r - rho, r + rho});
@@ -109,15 +115,27 @@ class MandelbulbField {
 
   double hidden_below(double) const { return -std::numeric_limits<double>::infinity(); }
 
-  // Orbit trap colouring: orbits that stay near 0 are core-coloured.
+  // Orbit trap colouring: orbits that come close to 0 are core-coloured.
   glm::vec3 surface_color(glm::dvec3, const FieldSample& s, glm::vec3) const {
-    const double t = std::clamp(s.extra / k_bailout, 0.0, 1.0);
-    return glm::mix(core_color_, rim_color_, static_cast<float>(std::sqrt(t)));
+    const float t = glm::smoothstep(0.15f, 1.1f, static_cast<float>(s.extra));
+    return glm::mix(core_color_, rim_color_, t);
   }
   glm::vec3 interior_color(int) const { return glm::mix(core_color_, rim_color_, 0.5f); }
   int material_count() const { return 1; }
 
  private:
+  // log|z(k)| / n^k (> 0) after a few more steps towards a large radius:
+  // with bailout 2 alone the potential jumps between escape counts, and its
+  // differences (the normals) would be noisy. Only the sign decides solidity.
+  double escape_potential(glm::dvec3 z, glm::dvec3 c, int k) const {
+    double weight = std::pow(static_cast<double>(power_), k);
+    for (int extra = 0; extra < k_smoothing_steps && glm::length(z) < k_smoothing_radius; ++extra) {
+      z = triplex_power(z, power_) + c;
+      weight *= power_;
+    }
+    return std::log(glm::length(z)) / weight;
+  }
+
   // Radius of a ball holding T(w) + c' for every w within rho of z and every
   // c' of the box, less delta (added by the caller). A point w has
   // |J(w)| <= n |w|^(n-1) min(n, 1 / sin(theta_w)), and 1 / sin(theta_w) =
@@ -162,16 +180,17 @@ std::unique_ptr<Generator> make_mandelbulb(const Params& params) {
 }  // namespace
 
 SceneEntry mandelbulb_scene() {
-  return {{"mandelbulb",
-           "Power-n Mandelbulb (escape time, bailout 2), axis vertical.",
-           {
-               integer_param("power", 2, 16, 8, "Exponent n of z -> z^n + c"),
-               integer_param("iterations", 1, 32, 10, "Orbit steps before a point counts as inside"),
-               real_param("size", 0.2f, 1.0f, 0.9f, "Bulb diameter in volume units (power 8)"),
-               color_param("core_color", {0.2f, 0.35f, 0.8f}, "Colour where orbits stay near 0"),
-               color_param("rim_color", {0.95f, 0.75f, 0.4f}, "Colour where orbits wander out"),
-           }},
-          &make_mandelbulb};
+  return {
+      {"mandelbulb",
+       "Power-n Mandelbulb (escape time, bailout 2), axis vertical.",
+       {
+           integer_param("power", 2, 16, 8, "Exponent n of z -> z^n + c"),
+           integer_param("iterations", 1, 32, 10, "Orbit steps before a point counts as inside"),
+           real_param("size", 0.2f, 1.0f, 0.9f, "Bulb diameter in volume units (power 8)"),
+           color_param("core_color", {0.75f, 0.22f, 0.1f}, "Colour where orbits come close to 0"),
+           color_param("rim_color", {0.98f, 0.85f, 0.55f}, "Colour where orbits stay far out"),
+       }},
+      &make_mandelbulb};
 }
 
 }  // namespace octaray::procgen

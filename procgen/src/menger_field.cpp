@@ -26,8 +26,11 @@ constexpr double k_margin = 1e-9;  // in local units, far above rounding
 class MengerField {
  public:
   MengerField(int iterations, double size, glm::vec3 low_color, glm::vec3 high_color)
-      : iterations_(iterations), size_(size), corner_(0.5 - 0.5 * size),
-        low_color_(low_color), high_color_(high_color) {}
+      : iterations_(iterations),
+        size_(size),
+        corner_(0.5 - 0.5 * size),
+        low_color_(low_color),
+        high_color_(high_color) {}
 
   FieldSample eval(glm::dvec3 p) const { return {contains(local(p)) ? -1.0 : 1.0, 0, 0.0}; }
 
@@ -39,7 +42,8 @@ class MengerField {
       seen.empty = true;
     }
     const Box3 inside{glm::max(q.lo, 0.0), glm::min(q.hi, 1.0)};
-    if (glm::all(glm::lessThanEqual(inside.lo, inside.hi))) visit(inside, glm::dvec3(0.0), 1.0, 0, seen);
+    if (glm::all(glm::lessThanEqual(inside.lo, inside.hi)))
+      visit(inside, glm::dvec3(0.0), 1.0, 0, seen);
     return {{seen.solid ? -1.0 : 1.0, seen.empty ? 1.0 : -1.0}, 0};
   }
 
@@ -62,7 +66,8 @@ class MengerField {
   glm::dvec3 local(glm::dvec3 p) const { return (p - corner_) / size_; }
 
   bool contains(glm::dvec3 q) const {
-    if (glm::any(glm::lessThan(q, glm::dvec3(0.0))) || glm::any(glm::greaterThan(q, glm::dvec3(1.0)))) {
+    if (glm::any(glm::lessThan(q, glm::dvec3(0.0))) ||
+        glm::any(glm::greaterThan(q, glm::dvec3(1.0)))) {
       return false;
     }
     for (int level = 0; level < iterations_; ++level) {

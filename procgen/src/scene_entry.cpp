@@ -17,17 +17,23 @@ glm::vec3 lookup(const Params& params, std::string_view name) {
 }  // namespace
 
 ParamDesc real_param(std::string name, float min, float max, float value, std::string help) {
-  return {std::move(name), ParamType::real, min, max, glm::vec3(value, 0.0f, 0.0f), std::move(help)};
+  return {std::move(name), ParamType::real, min, max, glm::vec3(value, 0.0f, 0.0f),
+          std::move(help)};
 }
 
 ParamDesc integer_param(std::string name, int min, int max, int value, std::string help) {
-  return {std::move(name), ParamType::integer, static_cast<float>(min), static_cast<float>(max),
-          glm::vec3(static_cast<float>(value), 0.0f, 0.0f), std::move(help)};
+  return {std::move(name),
+          ParamType::integer,
+          static_cast<float>(min),
+          static_cast<float>(max),
+          glm::vec3(static_cast<float>(value), 0.0f, 0.0f),
+          std::move(help)};
 }
 
 ParamDesc boolean_param(std::string name, bool value, std::string help) {
-  return {std::move(name), ParamType::boolean, 0.0f, 1.0f,
-          glm::vec3(value ? 1.0f : 0.0f, 0.0f, 0.0f), std::move(help)};
+  return {
+      std::move(name), ParamType::boolean, 0.0f, 1.0f, glm::vec3(value ? 1.0f : 0.0f, 0.0f, 0.0f),
+      std::move(help)};
 }
 
 ParamDesc color_param(std::string name, glm::vec3 value, std::string help) {

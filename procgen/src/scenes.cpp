@@ -67,8 +67,8 @@ std::span<const SceneDesc> scenes() { return descs(); }
 
 const SceneDesc* find_scene(std::string_view name) {
   const auto& list = descs();
-  const auto it = std::find_if(list.begin(), list.end(),
-                               [&](const SceneDesc& d) { return d.name == name; });
+  const auto it =
+      std::find_if(list.begin(), list.end(), [&](const SceneDesc& d) { return d.name == name; });
   return it == list.end() ? nullptr : &*it;
 }
 

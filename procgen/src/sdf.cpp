@@ -58,8 +58,7 @@ glm::dvec3 vec_at(const SdfInstr& in, int i) { return {in.arg[i], in.arg[i + 1],
 double primitive_distance(const SdfInstr& in, glm::dvec3 p) {
   const glm::dvec3 c = vec_at(in, 0);
   switch (in.op) {
-    case SdfOp::sphere:
-      return glm::length(p - c) - in.arg[3];
+    case SdfOp::sphere: return glm::length(p - c) - in.arg[3];
     case SdfOp::box: {
       const glm::dvec3 q = glm::abs(p - c) - (vec_at(in, 3) - in.arg[6]);
       const double inside = std::min(std::max(q.x, std::max(q.y, q.z)), 0.0);
@@ -76,10 +75,8 @@ double primitive_distance(const SdfInstr& in, glm::dvec3 p) {
       const double t = len2 > 0.0 ? std::clamp(glm::dot(pa, ba) / len2, 0.0, 1.0) : 0.0;
       return glm::length(pa - ba * t) - in.arg[6];
     }
-    case SdfOp::plane:
-      return glm::dot(c, p) - in.arg[3];
-    default:
-      return 0.0;  // not a primitive
+    case SdfOp::plane: return glm::dot(c, p) - in.arg[3];
+    default: return 0.0;  // not a primitive
   }
 }
 
@@ -143,16 +140,19 @@ Point combine(SdfOp op, Point a, Point b, double k) {
   return {blend(op, a.d, b.d, k), take_b ? b.material : a.material};
 }
 
+// The material of a nearer-operand blend over a range: a's where a is the
+// nearer everywhere (a wins ties, as in the Point version), b's where b is.
+int nearer_material(const Range& a, const Range& b) {
+  if (a.d.hi <= b.d.lo) return a.material;
+  if (b.d.hi < a.d.lo) return b.material;
+  return a.material == b.material ? a.material : -1;
+}
+
 Range combine(SdfOp op, Range a, Range b, double k) {
   const bool flip = decreasing_in_b(op);
   const Interval d{blend(op, a.d.lo, flip ? b.d.hi : b.d.lo, k),
                    blend(op, a.d.hi, flip ? b.d.lo : b.d.hi, k)};
-  int material = a.material;
-  if (picks_nearer(op)) {  // mirrors Point: a wins ties
-    if (a.d.hi <= b.d.lo) material = a.material;
-    else if (b.d.hi < a.d.lo) material = b.material;
-    else if (a.material != b.material) material = -1;
-  }
+  const int material = picks_nearer(op) ? nearer_material(a, b) : a.material;
   return {widen(d, k_op_rounding), material};
 }
 
@@ -239,8 +239,7 @@ std::string instr_problem(const SdfInstr& in, int material_count) {
   }
   if (!is_primitive(in.op)) return in.arg[0] < 0.0 ? "has a negative blend radius" : "";
   if (in.material < 0 || in.material >= material_count) {
-    return "uses material " + std::to_string(in.material) + " of " +
-           std::to_string(material_count);
+    return "uses material " + std::to_string(in.material) + " of " + std::to_string(material_count);
   }
   const glm::dvec3 v = vec_at(in, 3);
   switch (in.op) {
@@ -258,9 +257,9 @@ std::string instr_problem(const SdfInstr& in, int material_count) {
 }
 
 const char* op_name(SdfOp op) {
-  constexpr const char* k_names[] = {"sphere", "box", "torus", "capsule", "plane", "unite",
-                                     "subtract", "intersect", "smooth_unite", "smooth_subtract",
-                                     "smooth_intersect"};
+  constexpr const char* k_names[] = {
+      "sphere",   "box",       "torus",        "capsule",         "plane",           "unite",
+      "subtract", "intersect", "smooth_unite", "smooth_subtract", "smooth_intersect"};
   return k_names[static_cast<int>(op)];
 }
 
@@ -271,8 +270,8 @@ Sdf Sdf::sphere(glm::vec3 center, float radius, int material) {
 }
 
 Sdf Sdf::box(glm::vec3 center, glm::vec3 half_size, float rounding, int material) {
-  return primitive(SdfOp::box, material, {center.x, center.y, center.z, half_size.x, half_size.y,
-                                          half_size.z, rounding});
+  return primitive(SdfOp::box, material,
+                   {center.x, center.y, center.z, half_size.x, half_size.y, half_size.z, rounding});
 }
 
 Sdf Sdf::torus(glm::vec3 center, float major, float minor, int material) {
@@ -289,7 +288,8 @@ Sdf Sdf::plane(glm::vec3 normal, float offset, int material) {
   const glm::dvec3 n(normal);
   const double len = glm::length(n);
   const glm::dvec3 unit = len > 0.0 ? n / len : n;
-  return primitive(SdfOp::plane, material, {unit.x, unit.y, unit.z, len > 0.0 ? offset / len : offset});
+  return primitive(SdfOp::plane, material,
+                   {unit.x, unit.y, unit.z, len > 0.0 ? offset / len : offset});
 }
 
 double Sdf::distance(glm::dvec3 p) const { return run_any(*code_, p).d; }

@@ -31,13 +31,13 @@ constexpr double k_rounding = 1e-10;  // covers the sums of O(1) noise values
 struct TerrainParams {
   std::uint32_t seed = 1;
   int octaves = 7;
-  double frequency = 2.5;  // features across the volume, first octave
-  double height = 0.3;     // relief: H spans base +- height
-  double base = 0.35;
+  double frequency = 2.0;  // features across the volume, first octave
+  double height = 0.4;     // relief: H spans base +- height
+  double base = 0.3;
   bool ridged = false;
-  double caves = 0.4;      // 0 = none, 1 = wide tunnels
+  double caves = 0.4;  // 0 = none, 1 = wide tunnels
   double cave_frequency = 5.0;
-  double snow_line = 0.7;  // fraction of the relief range
+  double snow_line = 0.62;  // fraction of the relief range
 };
 
 struct TerrainPalette {
@@ -169,18 +169,24 @@ class TerrainField {
 };
 
 // Grass on gentle slopes, dry grass higher up, rock on steep faces, snow
-// above the snow line; banded dirt on cave walls and cut faces.
+// above the snow line; banded dirt on cave walls and cut faces. The blends
+// are smooth, so per-voxel normal noise does not speckle the colours.
 glm::vec3 TerrainField::surface_color(glm::dvec3 p, const FieldSample& s, glm::vec3 normal) const {
   const double below = s.extra - p.y;  // depth under the ground surface
   if (below > 0.01) {
     const float band = static_cast<float>(0.5 + 0.5 * std::sin(p.y * 90.0));
     return glm::mix(palette_.dirt, palette_.dark_dirt, band);
   }
-  if (normal.y < 0.55f) return palette_.rock;
   const double span = std::max(2.0 * p_.height, 1e-6);
-  const float level = static_cast<float>(std::clamp((p.y - (p_.base - p_.height)) / span, 0.0, 1.0));
-  if (level > p_.snow_line && normal.y > 0.7f) return palette_.snow;
-  return glm::mix(palette_.grass, palette_.dry_grass, glm::smoothstep(0.3f, 0.8f, level));
+  const float level =
+      static_cast<float>(std::clamp((p.y - (p_.base - p_.height)) / span, 0.0, 1.0));
+  const float snow_line = static_cast<float>(p_.snow_line);
+  glm::vec3 color =
+      glm::mix(palette_.grass, palette_.dry_grass, glm::smoothstep(0.3f, 0.8f, level));
+  color = glm::mix(color, palette_.rock, 1.0f - glm::smoothstep(0.45f, 0.8f, normal.y));
+  const float snow = glm::smoothstep(snow_line - 0.04f, snow_line + 0.04f, level) *
+                     glm::smoothstep(0.5f, 0.75f, normal.y);
+  return glm::mix(color, palette_.snow, snow);
 }
 
 std::unique_ptr<Generator> make_terrain(const Params& params) {
@@ -201,20 +207,24 @@ std::unique_ptr<Generator> make_terrain(const Params& params) {
 
 SceneEntry terrain_scene() {
   const TerrainParams d;
-  return {{"terrain",
-           "Seeded fBm heightfield (value noise, optionally ridged) with noise caves.",
-           {
-               integer_param("seed", 0, 16777215, static_cast<int>(d.seed), "Random seed"),
-               integer_param("octaves", 1, k_max_octaves, d.octaves, "Noise octaves (detail levels)"),
-               real_param("frequency", 0.5f, 16.0f, float(d.frequency), "Hills across the volume (first octave)"),
-               real_param("height", 0.0f, 0.5f, float(d.height), "Relief: ground spans base +- height"),
-               real_param("base", 0.0f, 1.0f, float(d.base), "Mean ground height (volume units, y up)"),
-               boolean_param("ridged", d.ridged, "Ridged noise: sharp crests instead of round hills"),
-               real_param("caves", 0.0f, 1.0f, float(d.caves), "Cave tunnel width (0 = no caves)"),
-               real_param("cave_frequency", 1.0f, 32.0f, float(d.cave_frequency), "Cave turns across the volume"),
-               real_param("snow_line", 0.0f, 1.0f, float(d.snow_line), "Snow above this fraction of the relief"),
-           }},
-          &make_terrain};
+  return {
+      {"terrain",
+       "Seeded fBm heightfield (value noise, optionally ridged) with noise caves.",
+       {
+           integer_param("seed", 0, 16777215, static_cast<int>(d.seed), "Random seed"),
+           integer_param("octaves", 1, k_max_octaves, d.octaves, "Noise octaves (detail levels)"),
+           real_param("frequency", 0.5f, 16.0f, float(d.frequency),
+                      "Hills across the volume (first octave)"),
+           real_param("height", 0.0f, 0.5f, float(d.height), "Relief: ground spans base +- height"),
+           real_param("base", 0.0f, 1.0f, float(d.base), "Mean ground height (volume units, y up)"),
+           boolean_param("ridged", d.ridged, "Ridged noise: sharp crests instead of round hills"),
+           real_param("caves", 0.0f, 1.0f, float(d.caves), "Cave tunnel width (0 = no caves)"),
+           real_param("cave_frequency", 1.0f, 32.0f, float(d.cave_frequency),
+                      "Cave turns across the volume"),
+           real_param("snow_line", 0.0f, 1.0f, float(d.snow_line),
+                      "Snow above this fraction of the relief"),
+       }},
+      &make_terrain};
 }
 
 }  // namespace octaray::procgen

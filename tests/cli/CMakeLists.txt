@@ -63,7 +63,11 @@ cli_expect(threads_negative nonzero "${cli}|build|sphere|--threads|-1|-o|${work}
 cli_expect(unknown_param nonzero "${cli}|build|sphere|--param|wobble=1|-o|${work}/p.svo" EXPECT "wobble")
 cli_expect(param_not_name_value nonzero "${cli}|build|sphere|--param|wobble|-o|${work}/p.svo" EXPECT "name=value")
 cli_expect(param_not_number nonzero "${cli}|build|sphere|--param|radius=big|-o|${work}/p.svo" EXPECT "radius.*not a number")
+cli_expect(param_not_integer nonzero "${cli}|build|menger|--param|iterations=2.5|-o|${work}/p.svo" EXPECT "iterations.*not an integer")
+cli_expect(param_not_colour nonzero "${cli}|build|sphere|--param|color=1,2|-o|${work}/p.svo" EXPECT "color.*not a colour")
 cli_expect(param_out_of_range nonzero "${cli}|build|sphere|--param|radius=1e9|-o|${work}/p.svo" EXPECT "radius")
+cli_expect(params_applied 0 "${cli}|build|sphere|--depth|4|-p|radius=0.25|--param|color=0.1,0.2,0.3|-o|${work}/p.svo"
+           EXPECT "radius=0.25 .*color=0.1,0.2,0.3")
 cli_expect(output_dir_missing nonzero "${cli}|build|sphere|--depth|4|-o|${work}/no/such/dir/x.svo" EXPECT "does not exist")
 cli_expect(info_no_file nonzero "${cli}|info" EXPECT "file")
 
@@ -80,9 +84,12 @@ cli_expect(info_bad_magic nonzero "${cli}|info|${work}/bad_magic.svo" EXPECT "ba
 cli_expect(info_bad_version nonzero "${cli}|info|${work}/bad_version.svo" EXPECT "bad_version.svo: format version 99" FIXTURE cli_damaged)
 
 # Ctrl-C: SIGINT during a long build exits 130 with "cancelled" and writes nothing.
+# Depth 10 keeps the builder's cancel checks (every cube two levels below its
+# progress unit) close together while the whole build still takes far longer
+# than the 1 s before the signal.
 find_program(OCTARAY_TIMEOUT timeout)
 if(OCTARAY_TIMEOUT)
   cli_expect(cancel_sigint 130
-             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|1|${cli}|build|mandelbulb|--depth|14|-o|${work}/cancel.svo"
+             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|1|${cli}|build|mandelbulb|--depth|10|-o|${work}/cancel.svo"
              EXPECT "cancelled" ABSENT ${work}/cancel.svo)
 endif()

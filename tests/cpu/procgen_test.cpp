@@ -29,12 +29,15 @@ std::unique_ptr<Generator> make(std::string_view name, const Params& params = {}
 class SampleCache {
  public:
   SampleCache(const Generator& gen, int depth)
-      : gen_(gen), depth_(depth), n_(1 << depth),
+      : gen_(gen),
+        depth_(depth),
+        n_(1 << depth),
         cache_(static_cast<std::size_t>(n_) * n_ * n_, k_unset) {}
 
   int size() const { return n_; }
   bool inside(glm::ivec3 v) const {
-    return glm::all(glm::greaterThanEqual(v, glm::ivec3(0))) && glm::all(glm::lessThan(v, glm::ivec3(n_)));
+    return glm::all(glm::greaterThanEqual(v, glm::ivec3(0))) &&
+           glm::all(glm::lessThan(v, glm::ivec3(n_)));
   }
   Payload at(glm::ivec3 v) {
     std::uint64_t& slot = cache_[(static_cast<std::size_t>(v.z) * n_ + v.y) * n_ + v.x];
@@ -90,16 +93,17 @@ ClassifyCounts check_classify(const Generator& gen, int depth, std::uint32_t see
       (uniform ? counts.uniform : counts.empty)++;
       if (uniform) {
         EXPECT_NE(c.payload, k_empty);
-        EXPECT_TRUE(cache.inside(origin) && cache.inside(origin + s - 1)) << "uniform over the border";
+        EXPECT_TRUE(cache.inside(origin) && cache.inside(origin + s - 1))
+            << "uniform over the border";
       }
       const Payload expected = uniform ? c.payload : k_empty;
       const glm::ivec3 lo = glm::clamp(origin, 0, n), hi = glm::clamp(origin + s, 0, n);
       int wrong = 0;
       for_each_voxel(lo, hi, [&](glm::ivec3 v) { wrong += cache.at(v) != expected; });
       if (wrong > 0) {
-        ADD_FAILURE() << (uniform ? "uniform" : "empty") << " box at " << origin.x << "," << origin.y
-                      << "," << origin.z << " size " << s << " depth " << depth << ": " << wrong
-                      << " voxels differ";
+        ADD_FAILURE() << (uniform ? "uniform" : "empty") << " box at " << origin.x << ","
+                      << origin.y << "," << origin.z << " size " << s << " depth " << depth << ": "
+                      << wrong << " voxels differ";
         return counts;
       }
     }
@@ -121,8 +125,14 @@ std::vector<SceneCase> scene_cases() {
       {"menger", {{"iterations", glm::vec3(2.0f)}}, 7, true},
       {"menger", {{"iterations", glm::vec3(3.0f)}, {"size", glm::vec3(1.0f)}}, 6, false},
       {"terrain", {}, 6, true},
-      {"terrain", {{"seed", glm::vec3(7.0f)}, {"ridged", glm::vec3(1.0f)}, {"caves", glm::vec3(1.0f)}}, 7, true},
-      {"terrain", {{"seed", glm::vec3(123.0f)}, {"octaves", glm::vec3(12.0f)}, {"height", glm::vec3(0.5f)}}, 5, true},
+      {"terrain",
+       {{"seed", glm::vec3(7.0f)}, {"ridged", glm::vec3(1.0f)}, {"caves", glm::vec3(1.0f)}},
+       7,
+       true},
+      {"terrain",
+       {{"seed", glm::vec3(123.0f)}, {"octaves", glm::vec3(12.0f)}, {"height", glm::vec3(0.5f)}},
+       6,
+       true},
       {"mandelbulb", {{"iterations", glm::vec3(6.0f)}}, 5, false},
       {"mandelbulb", {{"power", glm::vec3(3.0f)}, {"iterations", glm::vec3(5.0f)}}, 5, false},
       {"csg", {}, 7, true},
@@ -142,8 +152,8 @@ TEST(ProcgenClassify, IsConservativeForEveryScene) {
       EXPECT_GT(counts.uniform, 0);
     }
     // Not trivially mixed: random boxes are decided often enough to matter.
-    EXPECT_GT(counts.decided(), 0.15) << counts.empty << " empty, " << counts.uniform << " uniform of "
-                                      << counts.boxes;
+    EXPECT_GT(counts.decided(), 0.15)
+        << counts.empty << " empty, " << counts.uniform << " uniform of " << counts.boxes;
   }
 }
 
@@ -151,7 +161,7 @@ TEST(ProcgenClassify, SphereFarOutsideIsEmptyAndCentreIsUniform) {
   const auto gen = make("sphere");
   ASSERT_TRUE(gen);
   EXPECT_EQ(gen->classify({{0, 0, 0}, 4}, 7).coverage, Coverage::empty);
-  EXPECT_EQ(gen->classify({{128, 0, 0}, 5}, 7).coverage, Coverage::empty);   // outside the grid
+  EXPECT_EQ(gen->classify({{128, 0, 0}, 5}, 7).coverage, Coverage::empty);  // outside the grid
   EXPECT_EQ(gen->classify({{-32, 0, 0}, 5}, 7).coverage, Coverage::empty);
   const Classification centre = gen->classify({{48, 48, 48}, 5}, 7);
   EXPECT_EQ(centre.coverage, Coverage::uniform);
@@ -227,9 +237,8 @@ TEST(ProcgenDeterminism, SameParamsGiveSamePayloads) {
 int count_differences(const Generator& a, const Generator& b, int depth) {
   int differ = 0;
   const int n = 1 << depth;
-  for_each_voxel(glm::ivec3(0), glm::ivec3(n), [&](glm::ivec3 v) {
-    differ += a.sample(v, depth) != b.sample(v, depth);
-  });
+  for_each_voxel(glm::ivec3(0), glm::ivec3(n),
+                 [&](glm::ivec3 v) { differ += a.sample(v, depth) != b.sample(v, depth); });
   return differ;
 }
 
@@ -295,10 +304,12 @@ TEST(ProcgenScenes, ParameterDescriptionsAreComplete) {
   }
 }
 
-void expect_error(std::string_view scene, const Params& params, std::initializer_list<std::string> words) {
+void expect_error(std::string_view scene, const Params& params,
+                  std::initializer_list<std::string> words) {
   const auto made = make_scene(scene, params);
   ASSERT_FALSE(made) << scene;
-  for (const std::string& w : words) EXPECT_NE(made.error().message.find(w), std::string::npos) << made.error().message;
+  for (const std::string& w : words)
+    EXPECT_NE(made.error().message.find(w), std::string::npos) << made.error().message;
 }
 
 TEST(ProcgenScenes, BadParametersGiveErrorsNamingSceneAndParameter) {
@@ -322,11 +333,11 @@ TEST(ProcgenScenes, FractalsHaveTheirKnownShape) {
   const auto cube = make("menger", {{"iterations", glm::vec3(0.0f)}, {"size", glm::vec3(1.0f)}});
   const auto bulb = make("mandelbulb");
   ASSERT_TRUE(menger && cube && bulb);
-  EXPECT_EQ(menger->sample({32, 32, 32}, 6), k_empty);   // the removed middle
-  EXPECT_EQ(menger->sample({32, 32, 1}, 6), k_empty);    // the face tunnel
-  EXPECT_NE(menger->sample({1, 1, 1}, 6), k_empty);      // a corner cube
+  EXPECT_EQ(menger->sample({32, 32, 32}, 6), k_empty);  // the removed middle
+  EXPECT_EQ(menger->sample({32, 32, 1}, 6), k_empty);   // the face tunnel
+  EXPECT_NE(menger->sample({1, 1, 1}, 6), k_empty);     // a corner cube
   EXPECT_NE(cube->sample({32, 32, 32}, 6), k_empty);
-  EXPECT_NE(bulb->sample({32, 32, 32}, 6), k_empty);     // c = 0 never escapes
+  EXPECT_NE(bulb->sample({32, 32, 32}, 6), k_empty);  // c = 0 never escapes
   EXPECT_EQ(bulb->sample({0, 0, 0}, 6), k_empty);
   EXPECT_EQ(bulb->classify({{0, 0, 0}, 3}, 6).coverage, Coverage::empty);
 }
@@ -350,13 +361,16 @@ TEST(ProcgenSdf, CombinatorsPickMaterialsAndStayLipschitz) {
   EXPECT_EQ(unite(a, b).material({0.2, 0.5, 0.5}), 0);
   EXPECT_EQ(unite(a, b).material({0.8, 0.5, 0.5}), 1);
   EXPECT_EQ(subtract(a, b).material({0.45, 0.5, 0.5}), 0);
-  EXPECT_LT(smooth_unite(a, b, 0.1f).distance({0.5, 0.5, 0.5}), unite(a, b).distance({0.5, 0.5, 0.5}));
-  const Sdf shape = smooth_subtract(smooth_unite(a, b, 0.1f), Sdf::box(glm::vec3(0.5f), glm::vec3(0.1f)), 0.05f);
+  EXPECT_LT(smooth_unite(a, b, 0.1f).distance({0.5, 0.5, 0.5}),
+            unite(a, b).distance({0.5, 0.5, 0.5}));
+  const Sdf shape =
+      smooth_subtract(smooth_unite(a, b, 0.1f), Sdf::box(glm::vec3(0.5f), glm::vec3(0.1f)), 0.05f);
   const Sdf blob = smooth_intersect(shape, Sdf::plane({0.3f, 1.0f, 0.0f}, 0.6f), 0.08f);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 2000; ++i) {
-    const glm::dvec3 p(u(rng), u(rng), u(rng)), q = p + 0.05 * (glm::dvec3(u(rng), u(rng), u(rng)) - 0.5);
+    const glm::dvec3 p(u(rng), u(rng), u(rng)),
+        q = p + 0.05 * (glm::dvec3(u(rng), u(rng), u(rng)) - 0.5);
     EXPECT_LE(std::abs(blob.distance(p) - blob.distance(q)), glm::distance(p, q) * (1.0 + 1e-9));
   }
 }
@@ -371,8 +385,8 @@ TEST(ProcgenSdf, GeneratorChecksItsInput) {
   // Chains grow the operand stack only when nested on the right.
   Sdf left = Sdf::sphere(glm::vec3(0.5f), 0.01f), right = left;
   for (int i = 1; i <= 70; ++i) {
-    left = unite(left, Sdf::sphere(glm::vec3(0.5f), 0.005f * i));
-    right = unite(Sdf::sphere(glm::vec3(0.5f), 0.005f * i), right);
+    left = unite(left, Sdf::sphere(glm::vec3(0.5f), 0.005f * static_cast<float>(i)));
+    right = unite(Sdf::sphere(glm::vec3(0.5f), 0.005f * static_cast<float>(i)), right);
   }
   EXPECT_TRUE(make_sdf_generator(left, {SdfMaterial{}}));
   const auto too_deep = make_sdf_generator(right, {SdfMaterial{}});

@@ -27,13 +27,17 @@ const char* type_name(GLenum type) {
   }
 }
 
-void GLAPIENTRY forward(GLenum, GLenum type, GLuint id, GLenum severity, GLsizei length, const GLchar* message,
+void GLAPIENTRY forward(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei length, const GLchar* message,
                         const void*) {
   // Our own debug groups echo back as push/pop messages: noise.
   if (type == GL_DEBUG_TYPE_PUSH_GROUP || type == GL_DEBUG_TYPE_POP_GROUP) return;
+  // Compiler messages are logged by ShaderProgram, with real file names.
+  if (source == GL_DEBUG_SOURCE_SHADER_COMPILER) return;
   std::string text = "GL ";
   text += type_name(type);
-  text += " " + std::to_string(id) + ": ";
+  text += ' ';
+  text += std::to_string(id);  // appended piecewise: GCC 12 warns (-Wrestrict) on " " + std::string
+  text += ": ";
   text.append(message, length >= 0 ? static_cast<std::size_t>(length) : std::char_traits<char>::length(message));
   log(level_of(severity), text);
 }

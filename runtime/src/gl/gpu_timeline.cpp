@@ -21,12 +21,13 @@ GpuTimeline::~GpuTimeline() {
   }
 }
 
-void GpuTimeline::begin_frame() {
+void GpuTimeline::begin_frame(std::uint64_t pixels) {
   frame_ += 1;
   Slot& s = slots_[frame_ % k_slots];
   if (s.fence) glDeleteSync(s.fence);
   s.fence = nullptr;
   s.frame = frame_;
+  s.pixels = pixels;
   s.stamped = {};
   if (counters_) {
     // Ordered before the dispatch that counts into it: no GPU hazard.
@@ -69,6 +70,7 @@ bool GpuTimeline::finished(const Slot& s) const {
 GpuFrameFigures GpuTimeline::read(const Slot& s) const {
   GpuFrameFigures f;
   f.frame = s.frame;
+  f.pixels = s.pixels;
   for (std::size_t p = 0; timers_ && p < static_cast<std::size_t>(k_gpu_passes); ++p) {
     if (!s.stamped[p]) continue;
     GLuint64 begin = 0, end = 0;

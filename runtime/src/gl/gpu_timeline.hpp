@@ -17,6 +17,7 @@ inline constexpr int k_gpu_passes = 2;
 
 struct GpuFrameFigures {
   std::uint64_t frame = 0;                // 1 = the first frame
+  std::uint64_t pixels = 0;               // primary rays
   std::uint64_t rays = 0, iterations = 0;  // 0 without counters
   std::array<double, k_gpu_passes> ms{};   // 0 when not measured
 };
@@ -33,7 +34,7 @@ class GpuTimeline {
 
   // Starts the next frame in the oldest slot (its figures are dropped if the
   // GPU has not finished it yet) and zeroes its counters.
-  void begin_frame();
+  void begin_frame(std::uint64_t pixels);
   // The current frame's counter buffer; 0 without counters.
   GLuint counter_buffer() const;
   // A timestamp at the start or end of `pass` of the current frame.
@@ -49,7 +50,7 @@ class GpuTimeline {
     std::array<bool, k_gpu_passes> stamped{};
     GlObject counters;
     GLsync fence = nullptr;
-    std::uint64_t frame = 0;
+    std::uint64_t frame = 0, pixels = 0;
   };
   bool finished(const Slot& slot) const;
   GpuFrameFigures read(const Slot& slot) const;

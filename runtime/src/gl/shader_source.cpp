@@ -20,9 +20,15 @@ std::optional<std::string_view> include_target(std::string_view line) {
   return line.substr(open + 1, close - open - 1);
 }
 
+// Line numbers carry the file too: file k's line L is k * k_file_stride + L.
+// Mesa 22 drops the source-string number of "#line L S" from semantic
+// errors (it keeps it for syntax and preprocessor errors), so the number
+// alone must say which file a message is about.
+constexpr long k_file_stride = 100000;
+
 std::string line_directive(int line, std::size_t file) {
   // GLSL >= 3.30: the line after "#line L S" is line L of source string S.
-  return "#line " + std::to_string(line) + " " + std::to_string(file) + "\n";
+  return "#line " + std::to_string(static_cast<long>(file) * k_file_stride + line) + " " + std::to_string(file) + "\n";
 }
 
 class Expander {
@@ -95,9 +101,13 @@ std::string ShaderSource::translate_log(std::string_view log) const {
     std::string line(rest.substr(0, end));
     rest = end == std::string_view::npos ? std::string_view{} : rest.substr(end + 1);
     std::smatch m;
-    if (std::regex_search(line, m, location) && m[2].length() < 9) {
-      std::size_t number = std::stoul(m[2].str());
-      if (number < files.size()) line = m[1].str() + files[number] + m[3].str() + m[4].str() + m.suffix().str();
+    if (std::regex_search(line, m, location) && m[4].length() < 12) {
+      long number = std::stol(m[4].str());
+      std::size_t file = number >= k_file_stride ? static_cast<std::size_t>(number / k_file_stride)
+                                                 : static_cast<std::size_t>(std::stol(m[2].str()));
+      if (m[2].length() < 9 && file < files.size()) {
+        line = m[1].str() + files[file] + m[3].str() + std::to_string(number % k_file_stride) + m.suffix().str();
+      }
     }
     out += line;
     if (end != std::string_view::npos) out += "\n";

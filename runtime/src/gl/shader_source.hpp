@@ -1,6 +1,7 @@
 // One shader's GLSL text with its #include lines expanded, and the map from
 // GLSL source-string numbers (set by #line) back to file names, so that
-// compiler messages name the real file and line.
+// compiler messages name the real file and line. Included files are numbered
+// from 1; their #line numbers are file * 100000 + line (see shader_source.cpp).
 #pragma once
 
 #include <string>

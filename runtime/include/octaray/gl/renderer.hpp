@@ -50,7 +50,7 @@ enum class ColorFormat { rgba16f, rgba32f };
 
 // How to create a Renderer. Every default is what a game wants.
 struct RendererDesc {
-  std::string shader_dir;                          // "" = the shaders embedded at build time; else a folder
+  std::string shader_dir{};                        // "" = the shaders embedded at build time; else a folder
                                                    // holding raycast.comp etc. (missing files: embedded copy)
   bool gpu_stats = true;                           // count rays and iterations on the GPU (stats()); off
                                                    // compiles the counting out

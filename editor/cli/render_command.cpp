@@ -1,0 +1,201 @@
+// `octaray render`: a built-in scene, a scene file (.json) or an .svo file
+// -> a PNG/EXR image, with optional per-pixel hit data (--aov) and frame
+// statistics (--stats-json). Command-line options override the scene file.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "octaray/builder.hpp"
+#include "octaray/image_io.hpp"
+#include "octaray/render.hpp"
+#include "octaray/svo_file.hpp"
+#include "scene_file.hpp"
+#include "scene_source.hpp"
+
+namespace octaray::cli {
+namespace {
+
+struct RenderOptions {
+  std::string scene{procgen::default_scene()};
+  std::string output;
+  std::optional<int> width, height, depth, max_iterations, threads_opt;
+  std::optional<long> branching;
+  std::optional<float> fov, lod_bias;
+  std::optional<std::string> camera_pos, camera_target, mode;
+  std::optional<bool> shadows;
+  std::vector<std::string> params;
+  std::string aov, stats_json;
+  int threads = 0;
+};
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Result<glm::vec3> parse_vec3(const std::string& option, const std::string& text) {
+  glm::vec3 v;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &v.x, &v.y, &v.z, &tail) != 3 || !std::isfinite(v.x) ||
+      !std::isfinite(v.y) || !std::isfinite(v.z)) {
+    return Error{option + ": expected x,y,z (three finite numbers), got '" + text + "'"};
+  }
+  return v;
+}
+
+// The scene file the options describe: a .json file read as it is, or the
+// defaults around a built-in scene name or an .svo path; then the options.
+Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
+  editor::SceneFile scene;
+  if (ends_with(opt.scene, ".json")) {
+    auto loaded = editor::load_scene_file(opt.scene);
+    if (!loaded) return loaded.error();
+    scene = std::move(*loaded);
+  } else if (ends_with(opt.scene, ".svo")) {
+    scene.svo = opt.scene;
+    scene.generator.clear();
+  } else {
+    scene.generator = opt.scene;
+  }
+  if (opt.width) scene.width = *opt.width;
+  if (opt.height) scene.height = *opt.height;
+  if (opt.depth) scene.depth = *opt.depth;
+  if (opt.branching) {
+    auto b = branching_from_int(*opt.branching);
+    if (!b) return Error{"--branching: " + b.error().message};
+    scene.branching = *b;
+  }
+  if (opt.fov) scene.fov_y_degrees = *opt.fov;
+  if (opt.lod_bias) scene.render.lod_bias = *opt.lod_bias;
+  if (opt.max_iterations) scene.render.max_iterations = *opt.max_iterations;
+  if (opt.shadows) scene.render.shadows = *opt.shadows;
+  if (opt.mode) {
+    auto m = render_mode_from_string(*opt.mode);
+    if (!m) return Error{"--mode: " + m.error().message};
+    scene.render.mode = *m;
+  }
+  if (opt.camera_pos) {
+    auto v = parse_vec3("--camera-pos", *opt.camera_pos);
+    if (!v) return v.error();
+    scene.camera_position = *v;
+  }
+  if (opt.camera_target) {
+    auto v = parse_vec3("--camera-target", *opt.camera_target);
+    if (!v) return v.error();
+    scene.camera_target = *v;
+  }
+  return scene;
+}
+
+// The tree to render: loaded from the .svo, or built from the generator
+// (scene-file parameters first, then --param overrides).
+Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, std::string& label) {
+  if (!scene.svo.empty()) {
+    if (!opt.params.empty()) return Error{"--param applies to generated scenes, not to " + scene.svo.string()};
+    label = scene.svo.string();
+    return load_svo(scene.svo);
+  }
+  std::vector<std::string> assignments;
+  if (const procgen::SceneDesc* desc = procgen::find_scene(scene.generator)) {
+    for (const auto& [name, value] : scene.params) {
+      for (const auto& p : desc->params) {
+        if (p.name == name) assignments.push_back(name + "=" + editor::format_param_value(p, value));
+      }
+    }
+  }
+  assignments.insert(assignments.end(), opt.params.begin(), opt.params.end());
+  auto source = editor::resolve_scene(scene.generator, assignments);
+  if (!source) return source.error();
+  label = source->name + " " + std::to_string(1 << scene.depth) + "^3";
+  SigintCancel cancel;
+  ProgressBar bar("building " + label, stderr_is_terminal());
+  BuildDesc desc{.depth = scene.depth, .branching = scene.branching, .dag = scene.dag, .threads = opt.threads,
+                 .on_progress = [&bar](double f) { bar.update(f); }, .cancel = cancel.flag()};
+  auto svo = build(*source->generator, desc);
+  bar.finish();
+  if (cancel.requested()) return Error{"cancelled"};
+  return svo;
+}
+
+Status write_stats_json(const std::string& path, const editor::SceneFile& scene, const FrameStats& s) {
+  Json j{{"width", scene.width},
+         {"height", scene.height},
+         {"mode", std::string(to_string(scene.render.mode))},
+         {"backend", "cpu"},
+         {"rays_cast", s.rays_cast},
+         {"total_iterations", s.total_iterations},
+         {"mean_iterations", s.mean_iterations},
+         {"wall_ms", s.wall_ms},
+         {"mrays_per_s", s.mrays_per_s}};
+  std::filesystem::path tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f.flush()) return Error{path + ": cannot write"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Error{path + ": cannot write (" + ec.message() + ")"};
+  return {};
+}
+
+int run_render(const RenderOptions& opt) {
+  constexpr std::string_view k_cmd = "render";
+  auto scene = scene_for(opt);
+  if (!scene) return fail(k_cmd, scene.error().message, k_exit_usage);
+  std::string label;
+  auto svo = tree_for(*scene, opt, label);
+  if (!svo) return fail(k_cmd, svo.error().message, svo.error().message == "cancelled" ? k_exit_cancelled : k_exit_error);
+
+  auto frame = render_cpu(*svo, editor::scene_camera(*scene), scene->render,
+                          {.width = scene->width, .height = scene->height, .threads = opt.threads});
+  if (!frame) return fail(k_cmd, frame.error().message, k_exit_usage);
+  std::string output = opt.output.empty() ? std::filesystem::path(opt.scene).stem().string() + ".png" : opt.output;
+  if (Status s = save_image(output, frame->width, frame->height, frame->color); !s) return fail(k_cmd, s.error().message, k_exit_error);
+  if (!opt.aov.empty()) {
+    if (Status s = save_aov_exr(opt.aov, frame->width, frame->height, frame->hits); !s) return fail(k_cmd, s.error().message, k_exit_error);
+  }
+  if (!opt.stats_json.empty()) {
+    if (Status s = write_stats_json(opt.stats_json, *scene, frame->stats); !s) return fail(k_cmd, s.error().message, k_exit_error);
+  }
+  const FrameStats& st = frame->stats;
+  std::printf("%s: %dx%d %s, %s, %llu rays, %.2f iterations/ray, %.1f ms, %.2f Mrays/s\n", output.c_str(), frame->width,
+              frame->height, std::string(to_string(scene->render.mode)).c_str(), label.c_str(),
+              static_cast<unsigned long long>(st.rays_cast), st.mean_iterations, st.wall_ms, st.mrays_per_s);
+  return k_exit_ok;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto opt = std::make_shared<RenderOptions>();
+  CLI::App* sub = app.add_subcommand("render", "Render a scene (built-in name, scene .json or .svo) to a PNG or EXR");
+  sub->add_option("scene", opt->scene, "Built-in scene name, scene file (.json) or tree (.svo)")->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "Output image (.png 8-bit sRGB, .exr float); default SCENE.png");
+  sub->add_option("--width", opt->width, "Image width in pixels (default 1280)")->check(CLI::Range(1, 16384));
+  sub->add_option("--height", opt->height, "Image height in pixels (default 720)")->check(CLI::Range(1, 16384));
+  sub->add_option("--camera-pos", opt->camera_pos, "Camera position x,y,z (world; the volume is the unit cube)");
+  sub->add_option("--camera-target", opt->camera_target, "Point the camera looks at, x,y,z");
+  sub->add_option("--fov", opt->fov, "Vertical field of view in degrees (default 50)")->check(CLI::Range(1.0f, 170.0f));
+  sub->add_option("--mode", opt->mode, "shaded, normals, iterations, depth or lod");
+  sub->add_option("--branching", opt->branching, "Children per node when building: 8, 64 or 512");
+  sub->add_option("--depth", opt->depth, "Build depth: 2^depth voxels per axis (default 10)")
+      ->check(CLI::Range(1, OCTARAY_MAX_DEPTH));
+  sub->add_option("--lod-bias", opt->lod_bias, "Stop at nodes smaller than this many pixels; 0 = off (default 1)")
+      ->check(CLI::Range(0.0f, 64.0f));
+  sub->add_option("--max-iterations", opt->max_iterations, "Loop steps per ray (default 4096)")->check(CLI::Range(1, 1 << 20));
+  sub->add_flag("--shadows,!--no-shadows", opt->shadows, "Hard shadows from the sun (default on)");
+  sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores")->check(CLI::Range(0, 1024));
+  sub->add_option("--aov", opt->aov, "Also write hit data as a float EXR (channels t, x, y, z, level, iterations)");
+  sub->add_option("--stats-json", opt->stats_json, "Write rays, iterations, ms and Mrays/s as JSON");
+  sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);
+  return {sub, [opt] { return run_render(*opt); }};
+}
+
+}  // namespace octaray::cli

@@ -1,0 +1,312 @@
+#include "octaray/gl/renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <optional>
+#include <string>
+
+#include "frame_params.hpp"
+#include "gl/debug_output.hpp"
+#include "gl/gl_object.hpp"
+#include "gl/gl_state.hpp"
+#include "gl/gpu_timeline.hpp"
+#include "gl/hit_record.hpp"
+#include "gl/shader_program.hpp"
+
+namespace octaray::gl {
+namespace {
+
+// Everything a later pass, a host pass or a readback may do with the frame.
+constexpr GLbitfield k_after_raycast = GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT |
+                                       GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT |
+                                       GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT;
+
+// Where a frame goes: a level-0 2D texture image.
+struct Target {
+  GLuint texture = 0;
+  GLenum format = GL_RGBA16F;
+  int width = 0, height = 0;
+};
+
+std::string raycast_defines(const RendererDesc& d) {
+  return std::string("#define OCTARAY_GPU_STATS ") + (d.gpu_stats ? "1" : "0") + "\n#define OCTARAY_WRITE_HITS " +
+         (d.write_hits ? "1" : "0") + "\n";
+}
+
+std::string present_defines() { return "#define OCTARAY_PRESENT_UNIT " + std::to_string(k_present_unit) + "\n"; }
+
+std::uint64_t texel_bytes(GLenum format) {
+  return format == GL_RGBA32F ? 16u : format == GL_RGBA16F ? 8u : 4u;
+}
+
+std::uint64_t pixel_count(int width, int height) {
+  return static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+}
+
+GLuint group_count(int pixels, int group) { return static_cast<GLuint>((pixels + group - 1) / group); }
+
+Result<Target> host_target(GLuint texture) {
+  std::string name = "render_to_texture: texture " + std::to_string(texture);
+  if (texture == 0 || !glIsTexture(texture)) return Error{name + " is not a texture"};
+  GLint target = 0, format = 0, width = 0, height = 0;
+  glGetTextureParameteriv(texture, GL_TEXTURE_TARGET, &target);
+  if (target != GL_TEXTURE_2D) return Error{name + " is not a GL_TEXTURE_2D"};
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &width);
+  glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &height);
+  if (format != GL_RGBA8 && format != GL_RGBA16F && format != GL_RGBA32F) {
+    return Error{name + " must be GL_RGBA8, GL_RGBA16F or GL_RGBA32F"};
+  }
+  if (width < 1 || height < 1) return Error{name + " has no level 0 image"};
+  return Target{texture, static_cast<GLenum>(format), width, height};
+}
+
+// The public record of a pixel, through the same function the CPU uses.
+PixelHit to_pixel_hit(const FrameSetup& setup, const HitRecord& r, int x, int y) {
+  shader::TraceHit h;
+  h.hit = r.level >= 0;
+  h.payload = r.payload;
+  h.t = r.t;
+  h.cell = glm::ivec3(r.cell[0], r.cell[1], r.cell[2]);
+  h.level = h.hit ? r.level : 0;
+  h.face = r.face;
+  h.iterations = r.iterations;
+  return make_pixel_hit(setup, h, shader::frame_camera_ray(setup.params, {x, y}), x, y);
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  Impl(const RendererDesc& d, ShaderProgram raycast_program, ShaderProgram present_program);
+
+  Target own_target(int width, int height);
+  void reserve_hits(std::uint64_t pixels);
+  Status raycast(const Target& target, const FrameSetup& frame);
+  std::uint64_t frame_bytes() const;
+
+  RendererDesc desc;
+  ShaderProgram raycast_program, present_program;
+  GpuTimeline timeline;
+  GlObject frame_ubo = make_buffer(), vertex_array = make_vertex_array(), sampler = make_sampler();
+  GlObject nodes, hits, own_color;
+  std::optional<SvoHeader> svo;   // of the uploaded tree
+  std::uint64_t node_words = 0;   // size of the node buffer
+  std::uint64_t hit_capacity = 0;  // records the hit buffer holds
+  Target own{};                   // the owned colour texture
+  Target latest{};                // the latest frame's target
+  std::optional<FrameSetup> setup;  // the latest frame's parameters
+};
+
+Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgram present_p)
+    : desc(d), raycast_program(std::move(raycast_p)), present_program(std::move(present_p)),
+      timeline(d.gpu_timers, d.gpu_stats) {
+  glNamedBufferStorage(frame_ubo.id(), sizeof(shader::FrameParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  label(GL_BUFFER, frame_ubo.id(), "octaray frame");
+  label(GL_VERTEX_ARRAY, vertex_array.id(), "octaray present");
+  label(GL_SAMPLER, sampler.id(), "octaray present");
+  glSamplerParameteri(sampler.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glSamplerParameteri(sampler.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+Target Renderer::Impl::own_target(int width, int height) {
+  GLenum format = desc.color_format == ColorFormat::rgba32f ? GL_RGBA32F : GL_RGBA16F;
+  if (own.texture && own.width == width && own.height == height) return own;
+  own_color = make_texture(GL_TEXTURE_2D);  // immutable storage: a new size is a new texture
+  glTextureStorage2D(own_color.id(), 1, format, width, height);
+  label(GL_TEXTURE, own_color.id(), "octaray color");
+  own = Target{own_color.id(), format, width, height};
+  return own;
+}
+
+void Renderer::Impl::reserve_hits(std::uint64_t pixels) {
+  if (pixels <= hit_capacity) return;
+  hits = make_buffer();
+  glNamedBufferStorage(hits.id(), static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)), nullptr, 0);
+  label(GL_BUFFER, hits.id(), "octaray hits");
+  hit_capacity = pixels;
+}
+
+Status Renderer::Impl::raycast(const Target& target, const FrameSetup& frame) {
+  std::uint64_t pixels = pixel_count(target.width, target.height);
+  if (desc.write_hits) reserve_hits(pixels);
+  ScopedGlState saved(k_compute_state);
+  DebugGroup group("octaray raycast");
+  timeline.begin_frame(pixels);
+  glNamedBufferSubData(frame_ubo.id(), 0, sizeof(shader::FrameParams), &frame.params);
+  glUseProgram(raycast_program.id());
+  glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, nodes.id());
+  if (desc.write_hits) {
+    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
+                      static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
+  }
+  if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
+  glBindImageTexture(OCTARAY_IMAGE_COLOR, target.texture, 0, GL_FALSE, 0, GL_WRITE_ONLY, target.format);
+  timeline.stamp(GpuPass::raycast, false);
+  glDispatchCompute(group_count(target.width, OCTARAY_WORKGROUP_X), group_count(target.height, OCTARAY_WORKGROUP_Y), 1);
+  timeline.stamp(GpuPass::raycast, true);
+  glMemoryBarrier(k_after_raycast);
+  timeline.close_frame();
+  latest = target;
+  setup = frame;
+  return {};
+}
+
+std::uint64_t Renderer::Impl::frame_bytes() const {
+  return pixel_count(own.width, own.height) * texel_bytes(own.format) + hit_capacity * sizeof(HitRecord) +
+         sizeof(shader::FrameParams) + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Renderer::~Renderer() = default;
+
+Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
+  // epoxy_gl_version() is 0 without a current context.
+  if (epoxy_gl_version() < 45) {
+    return Error{"Renderer::create: needs a current OpenGL 4.5 core context (found GL " +
+                 std::to_string(epoxy_gl_version() / 10) + "." + std::to_string(epoxy_gl_version() % 10) + ")"};
+  }
+  if (desc.debug_output) forward_debug_output();
+  ShaderFiles files(desc.shader_dir);
+  auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(desc));
+  if (!raycast) return raycast.error();
+  auto present = ShaderProgram::graphics(files, "present.vert", "present.frag", present_defines());
+  if (!present) return present.error();
+  return std::unique_ptr<Renderer>(new Renderer(std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present))));
+}
+
+const RendererDesc& Renderer::desc() const { return impl_->desc; }
+
+Status Renderer::upload(const Svo& svo) {
+  static const std::uint32_t k_zero = 0;  // an empty tree still binds a buffer
+  std::uint64_t words = std::max<std::uint64_t>(svo.words().size(), 1);
+  GLint64 max_block = 0;
+  glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
+  if (words * 4 > static_cast<std::uint64_t>(max_block)) {
+    return Error{"upload: node buffer of " + std::to_string(words * 4) + " bytes exceeds GL_MAX_SHADER_STORAGE_BLOCK_SIZE (" +
+                 std::to_string(max_block) + ")"};
+  }
+  GlObject buffer = make_buffer();
+  glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(words * 4), svo.words().empty() ? &k_zero : svo.words().data(),
+                       GL_DYNAMIC_STORAGE_BIT);
+  label(GL_BUFFER, buffer.id(), "octaray nodes");
+  impl_->nodes = std::move(buffer);
+  impl_->node_words = words;
+  impl_->svo = svo.header();
+  return {};
+}
+
+Status Renderer::update_range(const Svo& svo, std::uint32_t first_word, std::uint32_t count) {
+  if (!impl_->svo) return Error{"update_range: nothing uploaded (call upload() first)"};
+  std::uint64_t size = svo.words().size();
+  if (size > impl_->node_words) {
+    return Error{"update_range: the tree has " + std::to_string(size) + " words, the node buffer " +
+                 std::to_string(impl_->node_words) + " (upload() it instead)"};
+  }
+  if (first_word > size || count > size - first_word) return Error{"update_range: words outside the tree"};
+  if (count > 0) {
+    glNamedBufferSubData(impl_->nodes.id(), static_cast<GLintptr>(first_word) * 4, static_cast<GLsizeiptr>(count) * 4,
+                         svo.words().data() + first_word);
+  }
+  impl_->svo = svo.header();
+  return {};
+}
+
+Status Renderer::render(const Camera& camera, const RenderSettings& settings, int width, int height,
+                        const VolumeTransform& transform) {
+  if (!impl_->svo) return Error{"render: no volume uploaded (call upload() first)"};
+  auto setup = make_frame_setup(*impl_->svo, camera, settings, width, height, transform);
+  if (!setup) return Error{"render: " + setup.error().message};
+  return impl_->raycast(impl_->own_target(width, height), *setup);
+}
+
+Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, const RenderSettings& settings,
+                                   const VolumeTransform& transform) {
+  if (!impl_->svo) return Error{"render_to_texture: no volume uploaded (call upload() first)"};
+  auto target = host_target(texture);
+  if (!target) return target.error();
+  auto setup = make_frame_setup(*impl_->svo, camera, settings, target->width, target->height, transform);
+  if (!setup) return Error{"render_to_texture: " + setup.error().message};
+  return impl_->raycast(*target, *setup);
+}
+
+Status Renderer::present(int x, int y, int width, int height) {
+  if (!impl_->latest.texture) return Error{"present: nothing rendered yet"};
+  if (width < 1 || height < 1) return Error{"present: empty viewport"};
+  ScopedGlState saved(k_present_state);
+  DebugGroup group("octaray present");
+  set_present_raster_state();
+  glViewport(x, y, width, height);
+  glUseProgram(impl_->present_program.id());
+  glBindVertexArray(impl_->vertex_array.id());
+  glBindTextureUnit(k_present_unit, impl_->latest.texture);
+  glBindSampler(k_present_unit, impl_->sampler.id());
+  impl_->timeline.stamp(GpuPass::present, false);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  impl_->timeline.stamp(GpuPass::present, true);
+  impl_->timeline.close_frame();
+  return {};
+}
+
+std::uint32_t Renderer::color_texture() const { return impl_->latest.texture; }
+int Renderer::width() const { return impl_->latest.width; }
+int Renderer::height() const { return impl_->latest.height; }
+
+Result<std::vector<glm::vec3>> Renderer::read_color() {
+  const Target& t = impl_->latest;
+  if (!t.texture) return Error{"read_color: nothing rendered yet"};
+  std::vector<float> rgba(pixel_count(t.width, t.height) * 4);
+  {
+    ScopedGlState saved(k_pack_state);
+    set_default_pack_state();
+    glGetTextureImage(t.texture, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(float)), rgba.data());
+  }
+  std::vector<glm::vec3> out(pixel_count(t.width, t.height));
+  for (int y = 0; y < t.height; ++y) {
+    const float* row = rgba.data() + static_cast<std::size_t>(t.height - 1 - y) * static_cast<std::size_t>(t.width) * 4;
+    for (int x = 0; x < t.width; ++x) {
+      out[static_cast<std::size_t>(y) * static_cast<std::size_t>(t.width) + static_cast<std::size_t>(x)] =
+          glm::vec3(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
+    }
+  }
+  return out;
+}
+
+Result<std::vector<PixelHit>> Renderer::read_hits() {
+  if (!impl_->setup) return Error{"read_hits: nothing rendered yet"};
+  if (!impl_->desc.write_hits) return Error{"read_hits: the renderer was created with write_hits = false"};
+  int w = impl_->latest.width, h = impl_->latest.height;
+  std::vector<HitRecord> records(pixel_count(w, h));
+  glGetNamedBufferSubData(impl_->hits.id(), 0, static_cast<GLsizeiptr>(records.size() * sizeof(HitRecord)), records.data());
+  std::vector<PixelHit> out(records.size());
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      out[i] = to_pixel_hit(*impl_->setup, records[i], x, y);
+    }
+  }
+  return out;
+}
+
+RendererStats Renderer::stats() {
+  RendererStats s;
+  s.node_buffer_bytes = impl_->node_words * 4;
+  s.frame_buffer_bytes = impl_->frame_bytes();
+  std::optional<GpuFrameFigures> f = impl_->timeline.poll();
+  if (!f) return s;
+  s.valid = true;
+  s.frame_index = f->frame;
+  s.raycast_ms = f->ms[static_cast<int>(GpuPass::raycast)];
+  s.present_ms = f->ms[static_cast<int>(GpuPass::present)];
+  s.frame.rays_cast = f->rays;
+  s.frame.total_iterations = f->iterations;
+  s.frame.mean_iterations = f->pixels ? static_cast<double>(f->iterations) / static_cast<double>(f->pixels) : 0.0;
+  s.frame.wall_ms = s.raycast_ms;
+  s.frame.mrays_per_s = s.raycast_ms > 0.0 ? static_cast<double>(f->rays) / (s.raycast_ms * 1000.0) : 0.0;
+  return s;
+}
+
+}  // namespace octaray::gl

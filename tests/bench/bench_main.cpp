@@ -1,0 +1,74 @@
+// Google Benchmark: builder and CPU raycaster timings (never asserted).
+//   build/release/tests/bench/octaray_bench --benchmark_filter=Build
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "octaray/builder.hpp"
+#include "octaray/procgen/scenes.hpp"
+#include "octaray/render.hpp"
+
+namespace octaray {
+namespace {
+
+const char* const k_scenes[] = {"sphere", "terrain", "csg", "menger", "mandelbulb"};
+
+const Generator& scene_generator(int index) {
+  static std::map<int, std::unique_ptr<Generator>> cache;
+  auto& g = cache[index];
+  if (!g) g = std::move(*procgen::make_scene(k_scenes[index]));
+  return *g;
+}
+
+Branching branching_arg(std::int64_t b) { return b == 64 ? Branching::b64 : b == 512 ? Branching::b512 : Branching::b8; }
+
+// Args: scene index, depth, branching, threads.
+void BM_Build(benchmark::State& state) {
+  const Generator& gen = scene_generator(static_cast<int>(state.range(0)));
+  BuildDesc desc{.depth = static_cast<int>(state.range(1)), .branching = branching_arg(state.range(2)),
+                 .threads = static_cast<int>(state.range(3))};
+  BuildStats stats;
+  for (auto _ : state) {
+    auto svo = build(gen, desc, &stats);
+    benchmark::DoNotOptimize(svo);
+  }
+  state.SetLabel(k_scenes[state.range(0)]);
+  state.counters["nodes"] = static_cast<double>(stats.nodes);
+  state.counters["MiB"] = static_cast<double>(stats.bytes) / (1024.0 * 1024.0);
+  state.counters["samples"] = static_cast<double>(stats.sample_calls);
+}
+BENCHMARK(BM_Build)
+    ->ArgsProduct({{0, 1, 2}, {9, 10}, {8, 64}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Args: scene index, branching, lod bias x10, threads. 640x360 at depth 10.
+void BM_RenderCpu(benchmark::State& state) {
+  static std::map<std::pair<int, int>, Svo> trees;
+  auto key = std::pair{static_cast<int>(state.range(0)), static_cast<int>(state.range(1))};
+  if (!trees.count(key)) {
+    trees[key] = *build(scene_generator(key.first), {.depth = 10, .branching = branching_arg(key.second)});
+  }
+  RenderSettings settings{.lod_bias = static_cast<float>(state.range(2)) / 10.0f};
+  CpuRenderDesc desc{.width = 640, .height = 360, .threads = static_cast<int>(state.range(3))};
+  FrameStats stats;
+  for (auto _ : state) {
+    auto frame = render_cpu(trees[key], Camera{}, settings, desc);
+    stats = frame->stats;
+    benchmark::DoNotOptimize(frame);
+  }
+  state.SetLabel(k_scenes[state.range(0)]);
+  state.counters["Mrays/s"] = benchmark::Counter(static_cast<double>(stats.rays_cast) * static_cast<double>(state.iterations()) / 1e6,
+                                                 benchmark::Counter::kIsRate);
+  state.counters["iter/ray"] = stats.mean_iterations;
+}
+BENCHMARK(BM_RenderCpu)
+    ->ArgsProduct({{0, 1}, {8, 64, 512}, {0, 10}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace octaray
+
+BENCHMARK_MAIN();

@@ -1,0 +1,253 @@
+// The renderer is a polite guest: after every call the host's GL state is
+// exactly what it was, for a host that set a lot of it to odd values.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "gl_test.hpp"
+#include "hit_compare.hpp"
+#include "octaray/builder.hpp"
+#include "octaray/layout.h"
+#include "test_generators.hpp"
+
+namespace octaray::test {
+namespace {
+
+using Snapshot = std::map<std::string, std::vector<GLint64>>;
+
+// An independent list (not the renderer's): everything a compute dispatch,
+// a draw or a readback could plausibly leave behind.
+Snapshot snapshot() {
+  Snapshot s;
+  auto get = [&](const char* name, GLenum e, int n = 1) {
+    std::vector<GLint64> v(static_cast<std::size_t>(n), -7);
+    glGetInteger64v(e, v.data());
+    s[name] = v;
+  };
+  auto get_i = [&](const char* name, GLenum e, GLuint count) {
+    for (GLuint i = 0; i < count; ++i) {
+      GLint64 v = -7;
+      glGetInteger64i_v(e, i, &v);
+      s[std::string(name) + "[" + std::to_string(i) + "]"] = {v};
+    }
+  };
+  get("program", GL_CURRENT_PROGRAM);
+  get("vertex_array", GL_VERTEX_ARRAY_BINDING);
+  get("draw_framebuffer", GL_DRAW_FRAMEBUFFER_BINDING);
+  get("read_framebuffer", GL_READ_FRAMEBUFFER_BINDING);
+  get("viewport", GL_VIEWPORT, 4);
+  get("scissor_box", GL_SCISSOR_BOX, 4);
+  get("active_texture", GL_ACTIVE_TEXTURE);
+  get("array_buffer", GL_ARRAY_BUFFER_BINDING);
+  get("ssbo", GL_SHADER_STORAGE_BUFFER_BINDING);
+  get("ubo", GL_UNIFORM_BUFFER_BINDING);
+  get("pack_buffer", GL_PIXEL_PACK_BUFFER_BINDING);
+  get("unpack_buffer", GL_PIXEL_UNPACK_BUFFER_BINDING);
+  get("dispatch_indirect", GL_DISPATCH_INDIRECT_BUFFER_BINDING);
+  get("copy_read", GL_COPY_READ_BUFFER_BINDING);
+  get("copy_write", GL_COPY_WRITE_BUFFER_BINDING);
+  get("polygon_mode", GL_POLYGON_MODE, 2);
+  get("blend_func", GL_BLEND_SRC_RGB);
+  for (GLenum e : {GL_PACK_ALIGNMENT, GL_PACK_ROW_LENGTH, GL_PACK_SKIP_ROWS, GL_PACK_SKIP_PIXELS, GL_PACK_SWAP_BYTES,
+                   GL_PACK_IMAGE_HEIGHT, GL_PACK_SKIP_IMAGES, GL_UNPACK_ALIGNMENT, GL_UNPACK_ROW_LENGTH}) {
+    get(("pixel_store_" + std::to_string(e)).c_str(), e);
+  }
+  get_i("ssbo_binding", GL_SHADER_STORAGE_BUFFER_BINDING, 8);
+  get_i("ssbo_start", GL_SHADER_STORAGE_BUFFER_START, 8);
+  get_i("ssbo_size", GL_SHADER_STORAGE_BUFFER_SIZE, 8);
+  get_i("ubo_binding", GL_UNIFORM_BUFFER_BINDING, 8);
+  get_i("ubo_start", GL_UNIFORM_BUFFER_START, 8);
+  get_i("ubo_size", GL_UNIFORM_BUFFER_SIZE, 8);
+  for (GLenum e : {GL_IMAGE_BINDING_NAME, GL_IMAGE_BINDING_LEVEL, GL_IMAGE_BINDING_LAYERED, GL_IMAGE_BINDING_LAYER,
+                   GL_IMAGE_BINDING_ACCESS, GL_IMAGE_BINDING_FORMAT}) {
+    get_i(("image_" + std::to_string(e)).c_str(), e, 4);
+  }
+  for (GLenum e : {GL_BLEND, GL_DEPTH_TEST, GL_STENCIL_TEST, GL_CULL_FACE, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB,
+                   GL_RASTERIZER_DISCARD, GL_COLOR_LOGIC_OP, GL_DEBUG_OUTPUT, GL_DEBUG_OUTPUT_SYNCHRONOUS}) {
+    s["enabled_" + std::to_string(e)] = {glIsEnabled(e)};
+  }
+  for (GLuint i = 0; i < 2; ++i) {
+    GLboolean mask[4];
+    glGetBooleani_v(GL_COLOR_WRITEMASK, i, mask);
+    s["color_mask[" + std::to_string(i) + "]"] = {mask[0], mask[1], mask[2], mask[3]};
+  }
+  GLint active = 0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  for (GLuint unit = 0; unit < 4; ++unit) {
+    glActiveTexture(GL_TEXTURE0 + unit);
+    for (GLenum e : {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_3D, GL_TEXTURE_BINDING_CUBE_MAP, GL_SAMPLER_BINDING}) {
+      GLint v = -7;
+      glGetIntegerv(e, &v);
+      s["unit" + std::to_string(unit) + "_" + std::to_string(e)] = {v};
+    }
+  }
+  glActiveTexture(static_cast<GLenum>(active));
+  return s;
+}
+
+// Host objects with every binding the renderer uses set to something odd.
+class HostState {
+ public:
+  HostState() {
+    glCreateBuffers(4, buffers_);
+    for (GLuint b : buffers_) glNamedBufferData(b, 4096, nullptr, GL_STATIC_DRAW);
+    glCreateTextures(GL_TEXTURE_2D, 2, textures_);
+    glTextureStorage2D(textures_[0], 1, GL_RGBA8, 16, 16);
+    glTextureStorage2D(textures_[1], 1, GL_R32F, 8, 8);
+    glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &cube_);
+    glTextureStorage2D(cube_, 1, GL_RGBA8, 4, 4);
+    glCreateSamplers(1, &sampler_);
+    glCreateVertexArrays(1, &vertex_array_);
+    glCreateFramebuffers(1, &framebuffer_);
+    glNamedFramebufferTexture(framebuffer_, GL_COLOR_ATTACHMENT0, textures_[0], 0);
+    compile_program();
+    bind_everything();
+  }
+  ~HostState() {
+    glUseProgram(0);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindVertexArray(0);
+    glDeleteProgram(program_);
+    glDeleteFramebuffers(1, &framebuffer_);
+    glDeleteVertexArrays(1, &vertex_array_);
+    glDeleteSamplers(1, &sampler_);
+    glDeleteTextures(2, textures_);
+    glDeleteTextures(1, &cube_);
+    glDeleteBuffers(4, buffers_);
+  }
+
+ private:
+  void compile_program() {
+    const char* src = "#version 450 core\nlayout(local_size_x = 1) in;\nvoid main() {}\n";
+    GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+    glShaderSource(shader, 1, &src, nullptr);
+    glCompileShader(shader);
+    program_ = glCreateProgram();
+    glAttachShader(program_, shader);
+    glLinkProgram(program_);
+    glDeleteShader(shader);
+  }
+
+  void bind_everything() {
+    GLint align = 256;
+    glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &align);
+    glUseProgram(program_);
+    glBindVertexArray(vertex_array_);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    for (GLuint slot = 0; slot < 4; ++slot) {
+      glBindBufferRange(GL_SHADER_STORAGE_BUFFER, slot, buffers_[slot], align * (slot % 2), 512);
+    }
+    glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, buffers_[2]);
+    glBindBufferRange(GL_UNIFORM_BUFFER, 0, buffers_[3], 0, 256);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[1]);
+    glBindBuffer(GL_UNIFORM_BUFFER, buffers_[0]);
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, buffers_[3]);
+    glBindImageTexture(OCTARAY_IMAGE_COLOR, textures_[1], 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32F);
+    glBindImageTexture(1, textures_[0], 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA8);
+    glBindTextureUnit(0, textures_[1]);
+    glBindTextureUnit(0, cube_);
+    glBindTextureUnit(3, textures_[0]);
+    glBindSampler(0, sampler_);
+    glActiveTexture(GL_TEXTURE2);
+    glViewport(1, 2, 13, 11);
+    glScissor(2, 3, 4, 5);
+    for (GLenum e : {GL_BLEND, GL_DEPTH_TEST, GL_STENCIL_TEST, GL_CULL_FACE, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glEnable(e);
+    glColorMaski(0, GL_TRUE, GL_FALSE, GL_TRUE, GL_FALSE);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glPixelStorei(GL_PACK_ROW_LENGTH, 7);
+    glPixelStorei(GL_PACK_SKIP_ROWS, 2);
+    glPixelStorei(GL_PACK_SKIP_PIXELS, 3);
+  }
+
+  GLuint buffers_[4] = {}, textures_[2] = {}, cube_ = 0, sampler_ = 0, vertex_array_ = 0, framebuffer_ = 0,
+         program_ = 0;
+};
+
+std::string differences(const Snapshot& before, const Snapshot& after) {
+  std::string out;
+  for (const auto& [name, value] : before) {
+    if (after.at(name) == value) continue;
+    out += name + ": before";
+    for (GLint64 v : value) out += " " + std::to_string(v);
+    out += ", after";
+    for (GLint64 v : after.at(name)) out += " " + std::to_string(v);
+    out += "\n";
+  }
+  return out;
+}
+
+class GlStateTest : public GlTest {};
+
+TEST_F(GlStateTest, EveryCallRestoresTheHostState) {
+  BoxesGenerator generator(3u, 6, 8, 4);
+  auto svo = build(generator, build_desc(6));
+  ASSERT_TRUE(svo.ok());
+  auto renderer = make_renderer();
+  ASSERT_NE(renderer, nullptr);
+  HostState host;
+  Snapshot before = snapshot();
+  Camera camera = look_at({1.6f, 1.2f, 1.8f}, glm::vec3(0.5f));
+  RenderSettings settings;
+  settings.shadows = true;
+
+  ASSERT_TRUE(renderer->upload(*svo).ok());
+  EXPECT_EQ(differences(before, snapshot()), "") << "after upload()";
+  ASSERT_TRUE(renderer->update_range(*svo, 0, static_cast<std::uint32_t>(svo->words().size())).ok());
+  EXPECT_EQ(differences(before, snapshot()), "") << "after update_range()";
+  ASSERT_TRUE(renderer->render(camera, settings, 40, 24).ok());
+  EXPECT_EQ(differences(before, snapshot()), "") << "after render()";
+  ASSERT_TRUE(renderer->present(0, 0, 16, 16).ok());
+  EXPECT_EQ(differences(before, snapshot()), "") << "after present()";
+  auto color = renderer->read_color();
+  ASSERT_TRUE(color.ok());
+  EXPECT_EQ(differences(before, snapshot()), "") << "after read_color()";
+  ASSERT_TRUE(renderer->read_hits().ok());
+  renderer->stats();
+  EXPECT_EQ(differences(before, snapshot()), "") << "after read_hits() and stats()";
+
+  // The host's odd pack state did not disturb the readback.
+  auto clean = render_cpu(*svo, camera, settings, {.width = 40, .height = 24});
+  ASSERT_TRUE(clean.ok());
+  HitDiff diff;
+  compare_colors(*clean, *color, diff);
+  EXPECT_LT(diff.max_color_error, 4e-3f);  // rgba16f rounding
+}
+
+TEST_F(GlStateTest, PresentDrawsTheSrgbEncodedFrameIntoTheHostFramebuffer) {
+  BoxesGenerator generator(5u, 5, 6, 4);
+  auto svo = build(generator, build_desc(5));
+  ASSERT_TRUE(svo.ok());
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(*svo).ok());
+  ASSERT_TRUE(renderer->render(look_at({1.5f, 1.1f, 1.7f}, glm::vec3(0.5f)), {}, 32, 32).ok());
+  auto linear = renderer->read_color();
+  ASSERT_TRUE(linear.ok());
+
+  GLuint texture = 0, framebuffer = 0;
+  glCreateTextures(GL_TEXTURE_2D, 1, &texture);
+  glTextureStorage2D(texture, 1, GL_RGBA32F, 32, 32);
+  glCreateFramebuffers(1, &framebuffer);
+  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, texture, 0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+  ASSERT_TRUE(renderer->present(0, 0, 32, 32).ok());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  std::vector<float> shown(32 * 32 * 4);
+  glGetTextureImage(texture, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(shown.size() * 4), shown.data());
+  glDeleteFramebuffers(1, &framebuffer);
+  glDeleteTextures(1, &texture);
+
+  float worst = 0.0f;
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 32; ++x) {
+      float c = std::clamp((*linear)[static_cast<std::size_t>(y * 32 + x)].x, 0.0f, 1.0f);
+      float srgb = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+      worst = std::max(worst, std::abs(shown[static_cast<std::size_t>(((31 - y) * 32 + x) * 4)] - srgb));
+    }
+  }
+  EXPECT_LT(worst, 1e-3f);
+}
+
+}  // namespace
+}  // namespace octaray::test

@@ -1,0 +1,133 @@
+// GPU hits equal CPU hits: the same shared traversal on both sides, so every
+// pixel's hit flag, payload, node, level, t (exactly) and iteration count
+// must agree, at branching 8, 64 and 512, depths up to 10, with and without
+// LOD, on random cameras. Colours agree within float shading tolerance.
+#include <functional>
+
+#include "gl_test.hpp"
+#include "hit_compare.hpp"
+#include "octaray/builder.hpp"
+#include "octaray/procgen/scenes.hpp"
+#include "test_generators.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace octaray::test {
+namespace {
+
+struct SceneCase {
+  const char* name;
+  std::function<std::unique_ptr<Generator>()> make;
+  int depth;
+  Branching branching;
+  bool dag = false;
+};
+
+std::unique_ptr<Generator> scene(const char* name) {
+  auto g = procgen::make_scene(name);
+  return g ? std::move(*g) : nullptr;
+}
+
+const SceneCase k_cases[] = {
+    {"boxes_d6_b8", [] { return std::make_unique<BoxesGenerator>(11u, 6, 12, 5); }, 6, Branching::b8},
+    {"boxes_d9_b64", [] { return std::make_unique<BoxesGenerator>(12u, 9, 16, 5); }, 9, Branching::b64},
+    {"boxes_d10_b512", [] { return std::make_unique<BoxesGenerator>(13u, 10, 16, 5); }, 10, Branching::b512},
+    {"noise_d5_b8", [] { return std::make_unique<NoiseGenerator>(14u, 0.3f, 4); }, 5, Branching::b8},
+    {"noise_d6_b64", [] { return std::make_unique<NoiseGenerator>(15u, 0.05f, 4); }, 6, Branching::b64},
+    {"blobs_d8_b512", [] { return std::make_unique<BlobGenerator>(16u, 8); }, 8, Branching::b512},
+    {"sphere_d8_b8", [] { return scene("sphere"); }, 8, Branching::b8},
+    {"sphere_d7_b8_dag", [] { return scene("sphere"); }, 7, Branching::b8, true},
+    {"csg_d8_b64", [] { return scene("csg"); }, 8, Branching::b64},
+    {"terrain_d10_b8", [] { return scene("terrain"); }, 10, Branching::b8},
+    {"menger_d9_b512", [] { return scene("menger"); }, 9, Branching::b512},
+};
+
+class GpuMatchesCpu : public GlTest, public ::testing::WithParamInterface<SceneCase> {};
+
+struct View {
+  Camera camera;
+  RenderSettings settings;
+  VolumeTransform transform;
+  int width, height;
+};
+
+// Each camera with LOD off, default and coarse, in shaded mode with shadows;
+// one view through a rotated, scaled volume; odd sizes exercise partial workgroups.
+std::vector<View> views(std::uint32_t seed) {
+  std::vector<View> out;
+  std::vector<Camera> cameras = random_cameras(seed, 6);
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    View v{cameras[i], {}, {}, 64, 64};
+    v.settings.lod_bias = i % 3 == 0 ? 0.0f : i % 3 == 1 ? 1.0f : 3.0f;
+    v.settings.shadows = i % 2 == 0;
+    if (i == 2) v.width = 63, v.height = 47;
+    out.push_back(v);
+  }
+  View turned{look_at({1.6f, 1.2f, 2.0f}, {0.5f, 0.4f, 0.5f}), {}, {}, 64, 64};
+  turned.transform.world_from_volume = glm::rotate(glm::scale(glm::mat4(1.0f), glm::vec3(1.3f)), 0.5f, glm::vec3(0.2f, 1.0f, 0.1f));
+  out.push_back(turned);
+  return out;
+}
+
+TEST_P(GpuMatchesCpu, EveryPixelHitsTheSameNode) {
+  const SceneCase& c = GetParam();
+  auto generator = c.make();
+  ASSERT_NE(generator, nullptr);
+  auto svo = build(*generator, build_desc(c.depth, c.branching, c.dag));
+  ASSERT_TRUE(svo.ok()) << svo.error().message;
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  Status uploaded = renderer->upload(*svo);
+  ASSERT_TRUE(uploaded.ok()) << uploaded.error().message;
+
+  HitDiff diff;
+  std::size_t solid = 0;
+  for (const View& v : views(static_cast<std::uint32_t>(c.depth * 131 + static_cast<int>(c.branching)))) {
+    auto cpu = render_cpu(*svo, v.camera, v.settings, {.width = v.width, .height = v.height}, v.transform);
+    ASSERT_TRUE(cpu.ok()) << cpu.error().message;
+    ASSERT_TRUE(renderer->render(v.camera, v.settings, v.width, v.height, v.transform).ok());
+    auto hits = renderer->read_hits();
+    auto color = renderer->read_color();
+    ASSERT_TRUE(hits.ok() && color.ok());
+    compare_hits(*cpu, *hits, diff);
+    compare_colors(*cpu, *color, diff);
+    for (const PixelHit& h : cpu->hits) solid += h.hit ? 1 : 0;
+  }
+  std::printf("[ HITS     ] %s (%.1f MB): %zu pixels compared (%zu hits), %zu differ; max colour error %.3g\n",
+              c.name, static_cast<double>(svo->byte_size()) / 1e6, diff.compared, solid, diff.differing,
+              diff.max_color_error);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+  EXPECT_GT(solid, 0u) << "no camera saw the scene: the test proves little";
+  // Shading runs the same code; only libm vs driver pow/normalize rounding differs.
+  EXPECT_LT(diff.max_color_error, 1e-4f);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu, ::testing::ValuesIn(k_cases),
+                         [](const ::testing::TestParamInfo<SceneCase>& i) { return std::string(i.param.name); });
+
+// Every render mode shades the same hits the same way.
+TEST_F(GlTest, EveryRenderModeMatchesTheCpuImage) {
+  BoxesGenerator generator(21u, 7, 10, 6);
+  auto svo = build(generator, build_desc(7, Branching::b64));
+  ASSERT_TRUE(svo.ok());
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(*svo).ok());
+  Camera camera = look_at({1.7f, 1.3f, 1.9f}, {0.5f, 0.45f, 0.5f});
+  for (RenderMode mode : {RenderMode::shaded, RenderMode::normals, RenderMode::iterations, RenderMode::depth, RenderMode::lod}) {
+    RenderSettings settings;
+    settings.mode = mode;
+    settings.shadows = true;
+    auto cpu = render_cpu(*svo, camera, settings, {.width = 48, .height = 40});
+    ASSERT_TRUE(cpu.ok());
+    ASSERT_TRUE(renderer->render(camera, settings, 48, 40).ok());
+    HitDiff diff;
+    compare_hits(*cpu, *renderer->read_hits(), diff);
+    compare_colors(*cpu, *renderer->read_color(), diff);
+    EXPECT_EQ(diff.differing, 0u) << to_string(mode) << ": " << diff.first;
+    EXPECT_LT(diff.max_color_error, 1e-4f) << to_string(mode);
+  }
+}
+
+}  // namespace
+}  // namespace octaray::test

@@ -1,0 +1,101 @@
+// The CPU and GPU agree on every block layout: the driver's offsets for the
+// Frame uniform block and the hit records equal C++ offsetof, and bindings
+// and the workgroup shape are those of layout.h.
+#include <cstddef>
+
+#include "cpu_shader.hpp"
+#include "gl/hit_record.hpp"
+#include "gl/shader_program.hpp"
+#include "gl_test.hpp"
+#include "octaray/layout.h"
+
+namespace octaray::test {
+namespace {
+
+struct Member {
+  const char* name;
+  std::size_t offset;
+};
+
+#define OCTARAY_MEMBER(type, m) Member{#m, offsetof(type, m)}
+const Member k_frame_members[] = {
+    OCTARAY_MEMBER(shader::FrameParams, cam_origin), OCTARAY_MEMBER(shader::FrameParams, cam_forward),
+    OCTARAY_MEMBER(shader::FrameParams, cam_right),  OCTARAY_MEMBER(shader::FrameParams, cam_up),
+    OCTARAY_MEMBER(shader::FrameParams, sun_dir),    OCTARAY_MEMBER(shader::FrameParams, sun_color),
+    OCTARAY_MEMBER(shader::FrameParams, ambient),    OCTARAY_MEMBER(shader::FrameParams, pixel),
+    OCTARAY_MEMBER(shader::FrameParams, image),      OCTARAY_MEMBER(shader::FrameParams, svo_root),
+    OCTARAY_MEMBER(shader::FrameParams, svo_grid),
+};
+const Member k_hit_members[] = {
+    OCTARAY_MEMBER(gl::HitRecord, cell),       OCTARAY_MEMBER(gl::HitRecord, level),
+    OCTARAY_MEMBER(gl::HitRecord, t),          OCTARAY_MEMBER(gl::HitRecord, payload),
+    OCTARAY_MEMBER(gl::HitRecord, iterations), OCTARAY_MEMBER(gl::HitRecord, face),
+};
+#undef OCTARAY_MEMBER
+
+GLint resource_int(GLuint program, GLenum interface, GLuint index, GLenum property) {
+  GLint value = -1;
+  glGetProgramResourceiv(program, interface, index, 1, &property, 1, nullptr, &value);
+  return value;
+}
+
+// A property of the named resource; -1 when the driver does not know the name.
+GLint named_int(GLuint program, GLenum interface, const std::string& name, GLenum property) {
+  GLuint index = glGetProgramResourceIndex(program, interface, name.c_str());
+  return index == GL_INVALID_INDEX ? -1 : resource_int(program, interface, index, property);
+}
+
+class LayoutTest : public GlTest {
+ protected:
+  void SetUp() override {
+    GlTest::SetUp();
+    auto p = gl::ShaderProgram::compute(gl::ShaderFiles(), "raycast.comp",
+                                        "#define OCTARAY_GPU_STATS 1\n#define OCTARAY_WRITE_HITS 1\n");
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    program_ = std::make_unique<gl::ShaderProgram>(std::move(*p));
+  }
+  GLuint id() const { return program_->id(); }
+  std::unique_ptr<gl::ShaderProgram> program_;
+};
+
+TEST_F(LayoutTest, FrameBlockOffsetsEqualFrameParams) {
+  for (const Member& m : k_frame_members) {
+    EXPECT_EQ(named_int(id(), GL_UNIFORM, std::string("frame.") + m.name, GL_OFFSET), static_cast<GLint>(m.offset))
+        << "FrameParams::" << m.name;
+  }
+  EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Frame", GL_BUFFER_DATA_SIZE), static_cast<GLint>(sizeof(shader::FrameParams)));
+  // A member added on one side only is caught here.
+  EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Frame", GL_NUM_ACTIVE_VARIABLES), static_cast<GLint>(std::size(k_frame_members)));
+}
+
+TEST_F(LayoutTest, HitRecordOffsetsAndStrideEqualTheCppStruct) {
+  for (const Member& m : k_hit_members) {
+    EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, std::string("hits[0].") + m.name, GL_OFFSET),
+              static_cast<GLint>(m.offset))
+        << "HitRecord::" << m.name;
+  }
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "hits[0].cell", GL_TOP_LEVEL_ARRAY_STRIDE),
+            static_cast<GLint>(sizeof(gl::HitRecord)));
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Hits", GL_NUM_ACTIVE_VARIABLES),
+            static_cast<GLint>(std::size(k_hit_members)));
+}
+
+TEST_F(LayoutTest, BindingsAndWorkgroupAreThoseOfLayoutH) {
+  EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Frame", GL_BUFFER_BINDING), OCTARAY_BINDING_FRAME);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Nodes", GL_BUFFER_BINDING), OCTARAY_BINDING_NODES);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Hits", GL_BUFFER_BINDING), OCTARAY_BINDING_HITS);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Stats", GL_BUFFER_BINDING), OCTARAY_BINDING_STATS);
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "nodes[0]", GL_ARRAY_STRIDE), 4);
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "stats_words[0]", GL_ARRAY_STRIDE), 4);
+  GLint unit = -1;
+  glGetUniformiv(id(), glGetUniformLocation(id(), "color_image"), &unit);
+  EXPECT_EQ(unit, OCTARAY_IMAGE_COLOR);
+  GLint size[3] = {};
+  glGetProgramiv(id(), GL_COMPUTE_WORK_GROUP_SIZE, size);
+  EXPECT_EQ(size[0], OCTARAY_WORKGROUP_X);
+  EXPECT_EQ(size[1], OCTARAY_WORKGROUP_Y);
+  EXPECT_EQ(size[2], 1);
+}
+
+}  // namespace
+}  // namespace octaray::test

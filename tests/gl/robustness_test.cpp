@@ -1,0 +1,116 @@
+// Bad node buffers end every ray within the iteration bound (the frame
+// finishes and reads back), exactly as on the CPU; partial updates land.
+#include <random>
+
+#include "gl_test.hpp"
+#include "hit_compare.hpp"
+#include "octaray/builder.hpp"
+#include "test_generators.hpp"
+
+namespace octaray::test {
+namespace {
+
+Svo with_words(const Svo& svo, std::vector<std::uint32_t> words) { return Svo(svo.header(), std::move(words)); }
+
+std::vector<std::uint32_t> random_words(std::size_t count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint32_t> words(count);
+  for (std::uint32_t& w : words) {
+    // Mostly small values so that offsets land inside the buffer and
+    // traversal wanders instead of stopping at the bounds check.
+    w = rng() % 4 == 0 ? rng() : rng() % static_cast<std::uint32_t>(count + 8);
+  }
+  return words;
+}
+
+class RobustnessTest : public GlTest, public ::testing::WithParamInterface<Branching> {};
+
+TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
+  BoxesGenerator generator(7u, 8, 20, 5);
+  auto valid = build(generator, build_desc(8, GetParam()));
+  ASSERT_TRUE(valid.ok());
+  auto renderer = make_renderer();
+  ASSERT_NE(renderer, nullptr);
+  RenderSettings settings;
+  settings.max_iterations = 300;
+  settings.lod_bias = 0.0f;
+  HitDiff diff;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    Svo corrupt = with_words(*valid, random_words(valid->words().size(), seed));
+    ASSERT_TRUE(renderer->upload(corrupt).ok());
+    for (const Camera& camera : random_cameras(seed, 3)) {
+      ASSERT_TRUE(renderer->render(camera, settings, 48, 48).ok());
+      auto hits = renderer->read_hits();
+      ASSERT_TRUE(hits.ok());
+      for (const PixelHit& h : *hits) ASSERT_LE(h.iterations, settings.max_iterations);
+      auto cpu = render_cpu(corrupt, camera, settings, {.width = 48, .height = 48});
+      ASSERT_TRUE(cpu.ok());
+      compare_hits(*cpu, *hits, diff);
+    }
+  }
+  std::printf("[ CORRUPT  ] %zu pixels compared, %zu differ from the CPU\n", diff.compared, diff.differing);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+}
+
+INSTANTIATE_TEST_SUITE_P(Branchings, RobustnessTest, ::testing::Values(Branching::b8, Branching::b64, Branching::b512),
+                         [](const ::testing::TestParamInfo<Branching>& i) {
+                           return "b" + std::to_string(static_cast<int>(i.param));
+                         });
+
+class UpdateTest : public GlTest {};
+
+TEST_F(UpdateTest, UpdateRangeReplacesTheChangedWords) {
+  BoxesGenerator generator(9u, 7, 12, 5);
+  auto valid = build(generator, build_desc(7, Branching::b8));
+  ASSERT_TRUE(valid.ok());
+  std::uint32_t size = static_cast<std::uint32_t>(valid->words().size());
+  auto renderer = make_renderer();
+  ASSERT_NE(renderer, nullptr);
+  Camera camera = look_at({1.6f, 1.3f, 1.9f}, glm::vec3(0.5f));
+
+  // Garbage first, then the real tree in two partial updates.
+  ASSERT_TRUE(renderer->upload(with_words(*valid, random_words(size, 99u))).ok());
+  ASSERT_TRUE(renderer->update_range(*valid, 0, size / 2).ok());
+  ASSERT_TRUE(renderer->update_range(*valid, size / 2, size - size / 2).ok());
+  ASSERT_TRUE(renderer->render(camera, {}, 40, 40).ok());
+  HitDiff diff;
+  compare_hits(*render_cpu(*valid, camera, {}, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+
+  // Recolour the nodes of the first child block: one small range.
+  std::vector<std::uint32_t> words(valid->words().begin(), valid->words().end());
+  std::uint32_t first = OCTARAY_BLOCK_HEADER_WORDS(1);
+  std::uint32_t count = block_word_count(valid->words(), 0, 1) - first;
+  for (std::uint32_t i = first; i < first + count; i += OCTARAY_NODE_WORDS) words[i] ^= 0xF8000000u;  // red bits
+  Svo edited = with_words(*valid, words);
+  ASSERT_TRUE(renderer->update_range(edited, first, count).ok());
+  ASSERT_TRUE(renderer->render(camera, {}, 40, 40).ok());
+  HitDiff edited_diff;
+  compare_hits(*render_cpu(edited, camera, {}, {.width = 40, .height = 40}), *renderer->read_hits(), edited_diff);
+  EXPECT_EQ(edited_diff.differing, 0u) << edited_diff.first;
+
+  EXPECT_FALSE(renderer->update_range(*valid, size, 1).ok());
+  Svo bigger = with_words(*valid, std::vector<std::uint32_t>(size + 1, 0u));
+  EXPECT_FALSE(renderer->update_range(bigger, 0, 1).ok());
+}
+
+TEST_F(UpdateTest, CallsInTheWrongOrderAreErrorsNotCrashes) {
+  auto renderer = make_renderer();
+  ASSERT_NE(renderer, nullptr);
+  EXPECT_FALSE(renderer->render(Camera{}, {}, 8, 8).ok());
+  EXPECT_FALSE(renderer->present(0, 0, 8, 8).ok());
+  EXPECT_FALSE(renderer->read_color().ok());
+  EXPECT_FALSE(renderer->read_hits().ok());
+  EXPECT_FALSE(renderer->stats().valid);
+  Svo empty;  // an empty tree is a valid upload: every ray misses
+  ASSERT_TRUE(renderer->upload(empty).ok());
+  EXPECT_FALSE(renderer->render(Camera{}, {}, 0, 8).ok());
+  EXPECT_FALSE(renderer->render_to_texture(12345u, Camera{}, {}).ok());
+  ASSERT_TRUE(renderer->render(Camera{}, {}, 8, 8).ok());
+  auto hits = renderer->read_hits();
+  ASSERT_TRUE(hits.ok());
+  for (const PixelHit& h : *hits) EXPECT_FALSE(h.hit);
+}
+
+}  // namespace
+}  // namespace octaray::test
