@@ -27,7 +27,7 @@ find_package(Threads REQUIRED)
 # Warnings and float rules shared by the project's own targets. No FMA
 # contraction: the CPU reference must round like the GPU shader does.
 add_library(octaray_options INTERFACE)
-target_compile_options(octaray_options INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
+target_compile_options(octaray_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers -ffp-contract=off)
 
 add_subdirectory(shaders)
 add_subdirectory(runtime)

@@ -19,13 +19,14 @@ OCTARAY_FN vec3 shade_normal(TraceHit h, TraceRay r) {
 }
 
 // The shadow ray of a hit: from the entry point, nudged back into the empty
-// cell the primary ray came from and lifted 1.5 voxels along the shading
-// normal, so the voxel staircase of a smooth surface does not shadow itself.
+// cell the primary ray came from and lifted 1.5 node edges along the
+// shading normal, so neither the voxel staircase of a smooth surface nor
+// the finer voxels inside a LOD node shadow the hit itself.
 OCTARAY_FN TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
   vec3 p = r.origin + r.dir * h.t;
   float nudge = 1.0f / 64.0f + max(max(abs(p.x), abs(p.y)), abs(p.z)) * 2.0e-6f;
   if (h.face >= 0) p[h.face] += r.dir[h.face] > 0.0f ? -nudge : nudge;
-  p = p + shade_normal(h, r) * 1.5f;
+  p = p + shade_normal(h, r) * (1.5f * float(1 << h.node_log2));
   TraceRay s;
   s.origin = p;
   s.dir = sun_dir;
@@ -84,6 +85,31 @@ OCTARAY_FN vec3 shade_pixel(FrameParams f, TraceHit h, TraceRay r, float sun_vis
   if (mode == OCTARAY_MODE_LOD) return shade_heat(float(h.level) / float(max(f.svo_root.z, 1)));
   vec3 v = -normalize(r.dir);
   return shade_cook_torrance(payload_rgb(h.payload), n, v, f, sun_visible) * f.sun_color.w;
+}
+
+// Everything one pixel does, for the CPU reference and the GPU alike: the
+// primary ray, the shadow ray where it can matter, and the colour.
+struct PixelResult {
+  TraceRay ray;
+  TraceHit hit;
+  vec3 color;
+  int rays;  // rays cast: 1, or 2 with a shadow ray
+};
+
+OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixel) {
+  PixelResult px;
+  SvoInfo info = frame_svo(f);
+  px.ray = frame_camera_ray(f, pixel);
+  px.hit = svo_trace(buf, info, px.ray);
+  px.rays = 1;
+  float sun_visible = 1.0f;
+  vec3 sun = vec3(f.sun_dir.x, f.sun_dir.y, f.sun_dir.z);
+  if (f.svo_grid.y != 0 && f.image.z == OCTARAY_MODE_SHADED && px.hit.hit && dot(shade_normal(px.hit, px.ray), sun) > 0.0f) {
+    sun_visible = svo_trace(buf, info, shade_shadow_ray(px.hit, px.ray, sun)).hit ? 0.0f : 1.0f;
+    px.rays = 2;
+  }
+  px.color = shade_pixel(f, px.hit, px.ray, sun_visible);
+  return px;
 }
 
 #endif  // OCTARAY_SHADE_GLSL

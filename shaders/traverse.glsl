@@ -38,6 +38,7 @@ struct TraceHit {
   float t;         // where the ray enters the hit node; t_max on a miss
   ivec3 cell;      // finest voxel where the ray enters the hit node
   int level;       // tree level of the hit node (0 = root)
+  int node_log2;   // log2 of the hit node's edge in voxels
   int face;        // axis of the face entered through; -1: started inside
   int iterations;  // loop steps: one per level descended or node left
 };
@@ -87,7 +88,9 @@ OCTARAY_FN bool svo_crossed(float t_plane, float t_now, int axis, int first_axis
 // position, corrected by one where rounding put it across a plane.
 OCTARAY_FN int svo_settle_axis(float o, float d, float inv, float t_now, int axis, int first_axis, int lo, int hi) {
   OCTARAY_PRECISE float p = o + d * t_now;
-  int c = clamp(int(floor(p)), lo, hi - 1);
+  int c = int(p);  // floor() without a library call; p is within the grid's range
+  if (float(c) > p) c -= 1;
+  c = clamp(c, lo, hi - 1);
   if (inv > 0.0f) {
     if (c > lo && !svo_crossed((float(c) - o) * inv, t_now, axis, first_axis)) {
       c -= 1;
@@ -111,6 +114,7 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
   h.t = ray.t_max;
   h.cell = ivec3(0);
   h.level = 0;
+  h.node_log2 = 0;
   h.face = -1;
   h.iterations = 0;
 
@@ -170,6 +174,7 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
       h.t = t;
       h.cell = cell;
       h.level = level;
+      h.node_log2 = node_log2;
       h.face = face;
       return h;
     }
@@ -185,33 +190,39 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
       exit_log2 = child_log2;  // an empty child: skip its whole cube
     }
 
-    // Leave the empty cube [lo, hi) that holds `cell`.
+    // Leave the empty cube [lo, hi) that holds `cell` (axes written out:
+    // this is the hot path of every ray).
     ivec3 lo = cell & ivec3(~((1 << exit_log2) - 1));
     ivec3 hi = lo + ivec3(1 << exit_log2);
+    OCTARAY_PRECISE float tx = ((inv.x > 0.0f ? float(hi.x) : float(lo.x)) - o.x) * inv.x;
+    OCTARAY_PRECISE float ty = ((inv.y > 0.0f ? float(hi.y) : float(lo.y)) - o.y) * inv.y;
+    OCTARAY_PRECISE float tz = ((inv.z > 0.0f ? float(hi.z) : float(lo.z)) - o.z) * inv.z;
     int axis = 0;
-    float t_next = 3.0e38f;
-    for (int a = 0; a < 3; ++a) {
-      OCTARAY_PRECISE float t_plane = ((inv[a] > 0.0f ? float(hi[a]) : float(lo[a])) - o[a]) * inv[a];
-      if (t_plane < t_next) {
-        t_next = t_plane;
-        axis = a;
-      }
+    float t_next = tx;
+    if (ty < t_next) {
+      t_next = ty;
+      axis = 1;
+    }
+    if (tz < t_next) {
+      t_next = tz;
+      axis = 2;
     }
     if (t_next > t_end) return h;
-    ivec3 next = cell;
-    for (int a = 0; a < 3; ++a) {
-      if (a == axis) {
-        next[a] = inv[a] > 0.0f ? hi[a] : lo[a] - 1;
-      } else {
-        next[a] = svo_settle_axis(o[a], ray.dir[a], inv[a], t_next, a, axis, lo[a], hi[a]);
-      }
-    }
+    ivec3 next;
+    next.x = axis == 0 ? (inv.x > 0.0f ? hi.x : lo.x - 1)
+                       : svo_settle_axis(o.x, ray.dir.x, inv.x, t_next, 0, axis, lo.x, hi.x);
+    next.y = axis == 1 ? (inv.y > 0.0f ? hi.y : lo.y - 1)
+                       : svo_settle_axis(o.y, ray.dir.y, inv.y, t_next, 1, axis, lo.y, hi.y);
+    next.z = axis == 2 ? (inv.z > 0.0f ? hi.z : lo.z - 1)
+                       : svo_settle_axis(o.z, ray.dir.z, inv.z, t_next, 2, axis, lo.z, hi.z);
     if (next[axis] < 0 || next[axis] >= grid) return h;
 
     // Re-enter from the deepest common ancestor of the old and new cells:
     // the highest differing bit says how large a node holds them both.
+    // ceil((top + 1) / bits) by a multiply: exact for top < 120.
     int top = findMSB((next.x ^ cell.x) | (next.y ^ cell.y) | (next.z ^ cell.z));
-    level = min(level, svo.levels - (top + svo.bits) / svo.bits);
+    int per_bits = svo.bits == 1 ? 256 : (svo.bits == 2 ? 128 : 86);
+    level = min(level, svo.levels - (((top + svo.bits) * per_bits) >> 8));
     cell = next;
     t = max(t, t_next);
     face = axis;

@@ -24,6 +24,8 @@ struct Command {
 Command add_build_command(CLI::App& app);
 // `octaray info FILE.svo ...` (info_command.cpp).
 Command add_info_command(CLI::App& app);
-// New commands (render, bench) get an add_*_command here and a line in main.cpp.
+// `octaray render SCENE -o FILE.png ...` (render_command.cpp).
+Command add_render_command(CLI::App& app);
+// New commands (bench) get an add_*_command here and a line in main.cpp.
 
 }  // namespace octaray::cli

@@ -12,7 +12,7 @@
 namespace {
 
 int run(int argc, char** argv) {
-  CLI::App app{"octaray: build and inspect sparse voxel octrees", "octaray"};
+  CLI::App app{"octaray: build, inspect and render sparse voxel octrees", "octaray"};
   app.set_version_flag("--version", "octaray " OCTARAY_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
@@ -20,7 +20,7 @@ int run(int argc, char** argv) {
   std::vector<octaray::cli::Command> commands;
   commands.push_back(octaray::cli::add_build_command(app));
   commands.push_back(octaray::cli::add_info_command(app));
-  // commands.push_back(octaray::cli::add_render_command(app));  <- render/bench go here
+  commands.push_back(octaray::cli::add_render_command(app));
 
   // CLI11 only says "a subcommand is required" for a misspelt one: name it.
   if (argc > 1 && argv[1][0] != '-' &&

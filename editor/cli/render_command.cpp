@@ -29,7 +29,7 @@ struct RenderOptions {
   std::optional<long> branching;
   std::optional<float> fov, lod_bias;
   std::optional<std::string> camera_pos, camera_target, mode;
-  std::optional<bool> shadows;
+  int shadows = -1;  // -1: as the scene says; 0 off; 1 on
   std::vector<std::string> params;
   std::string aov, stats_json;
   int threads = 0;
@@ -74,7 +74,7 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
   if (opt.fov) scene.fov_y_degrees = *opt.fov;
   if (opt.lod_bias) scene.render.lod_bias = *opt.lod_bias;
   if (opt.max_iterations) scene.render.max_iterations = *opt.max_iterations;
-  if (opt.shadows) scene.render.shadows = *opt.shadows;
+  if (opt.shadows >= 0) scene.render.shadows = opt.shadows == 1;
   if (opt.mode) {
     auto m = render_mode_from_string(*opt.mode);
     if (!m) return Error{"--mode: " + m.error().message};
@@ -190,7 +190,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--lod-bias", opt->lod_bias, "Stop at nodes smaller than this many pixels; 0 = off (default 1)")
       ->check(CLI::Range(0.0f, 64.0f));
   sub->add_option("--max-iterations", opt->max_iterations, "Loop steps per ray (default 4096)")->check(CLI::Range(1, 1 << 20));
-  sub->add_flag("--shadows,!--no-shadows", opt->shadows, "Hard shadows from the sun (default on)");
+  sub->add_flag_callback("--shadows", [opt] { opt->shadows = 1; }, "Hard shadows from the sun (the default)");
+  sub->add_flag_callback("--no-shadows", [opt] { opt->shadows = 0; }, "No shadow rays");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores")->check(CLI::Range(0, 1024));
   sub->add_option("--aov", opt->aov, "Also write hit data as a float EXR (channels t, x, y, z, level, iterations)");
   sub->add_option("--stats-json", opt->stats_json, "Write rays, iterations, ms and Mrays/s as JSON");

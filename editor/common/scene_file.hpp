@@ -5,7 +5,7 @@
 //     "octaray_scene": 1,
 //     "generator": {"name": "terrain", "params": {"seed": 7}},   // or "svo": "file.svo"
 //     "build":  {"depth": 10, "branching": 8, "dag": false},
-//     "camera": {"position": [1.45, 1.05, 1.75], "target": [0.5, 0.3, 0.5],
+//     "camera": {"position": [1.3, 0.95, 1.5], "target": [0.5, 0.3, 0.5],
 //                "fov": 50, "near": 0.001, "far": 100},
 //     "render": {"width": 1280, "height": 720, "mode": "shaded", "lod_bias": 1,
 //                "max_iterations": 4096, "shadows": true, "sun_direction": [0.45, 0.8, 0.35],
@@ -37,7 +37,7 @@ struct SceneFile {
   int depth = 10;                  // build depth, 2^depth voxels per axis
   Branching branching = Branching::b8;
   bool dag = false;
-  glm::vec3 camera_position{1.45f, 1.05f, 1.75f};
+  glm::vec3 camera_position{1.3f, 0.95f, 1.5f};
   glm::vec3 camera_target{0.5f, 0.3f, 0.5f};
   float fov_y_degrees = 50.0f;
   float near_plane = 1e-3f;

@@ -116,7 +116,7 @@ class Walker {
       ++samples_;
       return {gen_.sample(origin, depth_), OCTARAY_LEAF};
     }
-    if (level <= progress_.unit_level() + 1 && cancelled()) return {};
+    if (level + 2 < levels_ && cancelled()) return {};  // a relaxed load: cheap enough for every coarse node
     Classification c = classify(VoxelBox{origin, log2_size});
     if (c.coverage != Coverage::mixed) {
       progress_.add_cube(level);

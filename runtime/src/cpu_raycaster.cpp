@@ -69,28 +69,17 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
   frame.hits.resize(pixels);
   const shader::FrameParams& f = setup->params;
   shader::NodeBuf buf{svo.words().data(), static_cast<std::uint32_t>(svo.words().size())};
-  shader::SvoInfo info = shader::frame_svo(f);
-  bool shadows = f.svo_grid.y != 0 && settings.mode == RenderMode::shaded;
   tbb::combinable<TileCounts> counts;
 
   auto render_tile = [&](const tbb::blocked_range2d<int>& r) {
     TileCounts& c = counts.local();
     for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
       for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
-        shader::TraceRay ray = shader::frame_camera_ray(f, {x, y});
-        shader::TraceHit hit = shader::svo_trace(buf, info, ray);
-        c.rays += 1, c.iterations += static_cast<std::uint64_t>(hit.iterations);
-        float sun_visible = 1.0f;
-        if (shadows && hit.hit) {
-          shader::TraceRay s = shader::shade_shadow_ray(hit, ray, glm::vec3(f.sun_dir));
-          if (glm::dot(shader::shade_normal(hit, ray), glm::vec3(f.sun_dir)) > 0.0f) {
-            sun_visible = shader::svo_trace(buf, info, s).hit ? 0.0f : 1.0f;
-            c.rays += 1;
-          }
-        }
+        shader::PixelResult px = shader::shade_render_pixel(buf, f, {x, y});
+        c.rays += static_cast<std::uint64_t>(px.rays), c.iterations += static_cast<std::uint64_t>(px.hit.iterations);
         std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(desc.width) + static_cast<std::size_t>(x);
-        frame.color[i] = shader::shade_pixel(f, hit, ray, sun_visible);
-        frame.hits[i] = make_pixel_hit(*setup, hit, ray, x, y);
+        frame.color[i] = px.color;
+        frame.hits[i] = make_pixel_hit(*setup, px.hit, px.ray, x, y);
       }
     }
   };

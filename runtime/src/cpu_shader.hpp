@@ -2,6 +2,7 @@
 // C++ for the CPU reference. The GLSL built-ins they use come from GLM.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
@@ -24,6 +25,11 @@ struct NodeBuf {
   std::uint32_t size = 0;
 };
 inline uint svo_word(NodeBuf buf, uint i) { return i < buf.size ? buf.words[i] : 0u; }
+
+// GLSL's bit built-ins on compiler intrinsics (GLM's generic ones loop);
+// declared here, they hide GLM's for the shared sources.
+inline int bitCount(uint v) { return std::popcount(v); }
+inline int findMSB(int v) { return v == 0 ? -1 : 31 - std::countl_zero(static_cast<uint>(v)); }
 
 #define OCTARAY_PRECISE
 #define OCTARAY_FN inline

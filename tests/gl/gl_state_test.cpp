@@ -103,10 +103,21 @@ class HostState {
     compile_program();
     bind_everything();
   }
+  // Back to GL's defaults, for the tests that follow in this process.
   ~HostState() {
     glUseProgram(0);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    glActiveTexture(GL_TEXTURE0);
+    glViewport(0, 0, 1, 1);
+    for (GLenum e : {GL_BLEND, GL_DEPTH_TEST, GL_STENCIL_TEST, GL_CULL_FACE, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glDisable(e);
+    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+    glPixelStorei(GL_PACK_SKIP_ROWS, 0);
+    glPixelStorei(GL_PACK_SKIP_PIXELS, 0);
     glDeleteProgram(program_);
     glDeleteFramebuffers(1, &framebuffer_);
     glDeleteVertexArrays(1, &vertex_array_);
@@ -225,18 +236,13 @@ TEST_F(GlStateTest, PresentDrawsTheSrgbEncodedFrameIntoTheHostFramebuffer) {
   auto linear = renderer->read_color();
   ASSERT_TRUE(linear.ok());
 
-  GLuint texture = 0, framebuffer = 0;
-  glCreateTextures(GL_TEXTURE_2D, 1, &texture);
-  glTextureStorage2D(texture, 1, GL_RGBA32F, 32, 32);
-  glCreateFramebuffers(1, &framebuffer);
-  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, texture, 0);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-  ASSERT_TRUE(renderer->present(0, 0, 32, 32).ok());
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  std::vector<float> shown(32 * 32 * 4);
-  glGetTextureImage(texture, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(shown.size() * 4), shown.data());
-  glDeleteFramebuffers(1, &framebuffer);
-  glDeleteTextures(1, &texture);
+  std::vector<float> shown;
+  {
+    DrawTarget target(32, 32);
+    ASSERT_TRUE(renderer->present(0, 0, 32, 32).ok());
+    shown = target.read();
+  }
+  EXPECT_FALSE(renderer->present(0, 0, 32, 32).ok()) << "no framebuffer bound: an error, not a GL error";
 
   float worst = 0.0f;
   for (int y = 0; y < 32; ++y) {

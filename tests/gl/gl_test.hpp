@@ -51,6 +51,37 @@ inline BuildDesc build_desc(int depth, Branching branching = Branching::b8, bool
   return d;
 }
 
+// An RGBA32F framebuffer bound for drawing while it lives (present() needs one:
+// a headless context has no default framebuffer).
+class DrawTarget {
+ public:
+  DrawTarget(int width, int height) : width_(width), height_(height) {
+    glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+    glTextureStorage2D(texture_, 1, GL_RGBA32F, width, height);
+    glCreateFramebuffers(1, &framebuffer_);
+    glNamedFramebufferTexture(framebuffer_, GL_COLOR_ATTACHMENT0, texture_, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer_);
+  }
+  ~DrawTarget() {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &framebuffer_);
+    glDeleteTextures(1, &texture_);
+  }
+  DrawTarget(const DrawTarget&) = delete;
+  DrawTarget& operator=(const DrawTarget&) = delete;
+
+  // RGBA per pixel, GL order (row 0 at the bottom).
+  std::vector<float> read() const {
+    std::vector<float> rgba(static_cast<std::size_t>(width_ * height_ * 4));
+    glGetTextureImage(texture_, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(float)), rgba.data());
+    return rgba;
+  }
+
+ private:
+  int width_, height_;
+  GLuint texture_ = 0, framebuffer_ = 0;
+};
+
 class GlTest : public ::testing::Test {
  protected:
   void SetUp() override {

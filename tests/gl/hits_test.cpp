@@ -28,18 +28,21 @@ std::unique_ptr<Generator> scene(const char* name) {
   return g ? std::move(*g) : nullptr;
 }
 
+// Sized for llvmpipe: every node buffer fits its 128 MiB SSBO limit
+// (GL_MAX_SHADER_STORAGE_BLOCK_SIZE) and builds in about a second.
 const SceneCase k_cases[] = {
     {"boxes_d6_b8", [] { return std::make_unique<BoxesGenerator>(11u, 6, 12, 5); }, 6, Branching::b8},
     {"boxes_d9_b64", [] { return std::make_unique<BoxesGenerator>(12u, 9, 16, 5); }, 9, Branching::b64},
-    {"boxes_d10_b512", [] { return std::make_unique<BoxesGenerator>(13u, 10, 16, 5); }, 10, Branching::b512},
+    {"boxes_d10_b512", [] { return std::make_unique<BoxesGenerator>(13u, 10, 4, 5); }, 10, Branching::b512},
     {"noise_d5_b8", [] { return std::make_unique<NoiseGenerator>(14u, 0.3f, 4); }, 5, Branching::b8},
     {"noise_d6_b64", [] { return std::make_unique<NoiseGenerator>(15u, 0.05f, 4); }, 6, Branching::b64},
     {"blobs_d8_b512", [] { return std::make_unique<BlobGenerator>(16u, 8); }, 8, Branching::b512},
+    {"sphere_d10_b512", [] { return scene("sphere"); }, 10, Branching::b512},
     {"sphere_d8_b8", [] { return scene("sphere"); }, 8, Branching::b8},
     {"sphere_d7_b8_dag", [] { return scene("sphere"); }, 7, Branching::b8, true},
     {"csg_d8_b64", [] { return scene("csg"); }, 8, Branching::b64},
-    {"terrain_d10_b8", [] { return scene("terrain"); }, 10, Branching::b8},
-    {"menger_d9_b512", [] { return scene("menger"); }, 9, Branching::b512},
+    {"terrain_d9_b64", [] { return scene("terrain"); }, 9, Branching::b64},
+    {"menger_d8_b8", [] { return scene("menger"); }, 8, Branching::b8},
 };
 
 class GpuMatchesCpu : public GlTest, public ::testing::WithParamInterface<SceneCase> {};

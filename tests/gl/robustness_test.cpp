@@ -35,6 +35,7 @@ TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
   settings.max_iterations = 300;
   settings.lod_bias = 0.0f;
   HitDiff diff;
+  std::size_t at_bound = 0;
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     Svo corrupt = with_words(*valid, random_words(valid->words().size(), seed));
     ASSERT_TRUE(renderer->upload(corrupt).ok());
@@ -42,13 +43,17 @@ TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
       ASSERT_TRUE(renderer->render(camera, settings, 48, 48).ok());
       auto hits = renderer->read_hits();
       ASSERT_TRUE(hits.ok());
-      for (const PixelHit& h : *hits) ASSERT_LE(h.iterations, settings.max_iterations);
+      for (const PixelHit& h : *hits) {
+        ASSERT_LE(h.iterations, settings.max_iterations);
+        at_bound += h.iterations == settings.max_iterations ? 1 : 0;
+      }
       auto cpu = render_cpu(corrupt, camera, settings, {.width = 48, .height = 48});
       ASSERT_TRUE(cpu.ok());
       compare_hits(*cpu, *hits, diff);
     }
   }
-  std::printf("[ CORRUPT  ] %zu pixels compared, %zu differ from the CPU\n", diff.compared, diff.differing);
+  std::printf("[ CORRUPT  ] %zu pixels compared, %zu differ from the CPU, %zu rays stopped by the bound\n",
+              diff.compared, diff.differing, at_bound);
   EXPECT_EQ(diff.differing, 0u) << diff.first;
 }
 

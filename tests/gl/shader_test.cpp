@@ -7,6 +7,8 @@
 #include "gl/shader_source.hpp"
 #include "gl_test.hpp"
 
+#include <epoxy/egl.h>
+
 namespace octaray::test {
 namespace {
 
@@ -69,6 +71,16 @@ TEST_F(ShaderTest, RendererCreatesWithEveryOptionCombination) {
       EXPECT_NE(make_renderer({.gpu_stats = stats, .write_hits = hits}), nullptr);
     }
   }
+}
+
+TEST_F(ShaderTest, CreateWithoutACurrentContextIsAnError) {
+  EGLDisplay display = eglGetCurrentDisplay();
+  EGLContext context = eglGetCurrentContext();
+  ASSERT_TRUE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT));
+  auto renderer = gl::Renderer::create();
+  ASSERT_TRUE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context));
+  ASSERT_FALSE(renderer.ok());
+  EXPECT_NE(renderer.error().message.find("4.5"), std::string::npos) << renderer.error().message;
 }
 
 TEST_F(ShaderTest, CompileErrorNamesTheIncludedFileAndLine) {

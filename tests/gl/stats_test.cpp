@@ -2,7 +2,7 @@
 // timer figures arrive from finished frames, and the counters compile out.
 #include "gl_test.hpp"
 #include "octaray/builder.hpp"
-#include "test_generators.hpp"
+#include "octaray/procgen/scenes.hpp"
 
 namespace octaray::test {
 namespace {
@@ -11,8 +11,10 @@ class StatsTest : public GlTest {
  protected:
   void SetUp() override {
     GlTest::SetUp();
-    BlobGenerator generator(4u, 7);
-    auto svo = build(generator, build_desc(7, Branching::b64));
+    // A scene with real normals, so that shadow rays are cast.
+    auto generator = procgen::make_scene("csg");
+    ASSERT_TRUE(generator.ok());
+    auto svo = build(**generator, build_desc(7, Branching::b64));
     ASSERT_TRUE(svo.ok());
     svo_ = std::make_unique<Svo>(std::move(*svo));
   }
@@ -46,6 +48,7 @@ TEST_F(StatsTest, FiguresComeFromTheNewestFinishedFrame) {
   auto renderer = make_renderer();
   ASSERT_NE(renderer, nullptr);
   ASSERT_TRUE(renderer->upload(*svo_).ok());
+  DrawTarget target(32, 32);
   for (int i = 0; i < 6; ++i) {
     ASSERT_TRUE(renderer->render(camera_, {}, 32, 32).ok());
     ASSERT_TRUE(renderer->present(0, 0, 32, 32).ok());

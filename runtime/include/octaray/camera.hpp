@@ -17,7 +17,7 @@
 namespace octaray {
 
 struct Camera {
-  glm::vec3 position{1.45f, 1.05f, 1.75f};  // world units
+  glm::vec3 position{1.3f, 0.95f, 1.5f};  // world units
   // Rotates camera space (looking down -Z, +Y up, +X right) into the world.
   glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};
   float fov_y_degrees = 50.0f;  // vertical field of view

@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -42,6 +43,12 @@ std::uint64_t texel_bytes(GLenum format) {
 
 std::uint64_t pixel_count(int width, int height) {
   return static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+}
+
+std::string hex(GLenum value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%04X", static_cast<unsigned>(value));
+  return text;
 }
 
 GLuint group_count(int pixels, int group) { return static_cast<GLuint>((pixels + group - 1) / group); }
@@ -236,6 +243,11 @@ Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, 
 Status Renderer::present(int x, int y, int width, int height) {
   if (!impl_->latest.texture) return Error{"present: nothing rendered yet"};
   if (width < 1 || height < 1) return Error{"present: empty viewport"};
+  // A headless context has no default framebuffer: say so instead of a GL error.
+  GLenum complete = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
+  if (complete != GL_FRAMEBUFFER_COMPLETE) {
+    return Error{"present: the bound draw framebuffer is not complete (status 0x" + hex(complete) + ")"};
+  }
   ScopedGlState saved(k_present_state);
   DebugGroup group("octaray present");
   set_present_raster_state();

@@ -1,0 +1,80 @@
+// Triangles binned top-down into an octree over the unit cube, so a query
+// for a cube looks at a handful of triangles instead of all of them.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+#include <glm/vec3.hpp>
+
+#include "octaray/gltf.hpp"
+#include "triangle_box.hpp"
+
+namespace octaray::import {
+
+// Each node keeps the triangles that may overlap its cube (the widened
+// exact test, so the list is never missing one that touches); a node with
+// no triangle is an empty leaf. Nodes split until they hold few triangles
+// or reach the deepest level. Immutable once built: const queries are safe
+// from any number of threads.
+class TriangleOctree {
+ public:
+  struct Desc {
+    int max_level = 10;                // deepest level (cells 2^-max_level wide)
+    std::size_t split_above = 8;       // a node with more triangles than this splits
+    bool label_inside = false;         // compute even-odd inside labels (closed meshes only)
+  };
+
+  // The node a query ends in: the query's own cell, or a leaf above it.
+  struct Cell {
+    std::uint32_t node = 0;
+    int level = 0;          // the node's level (0 = the unit cube)
+    glm::ivec3 coords{0};   // the node's cell in the 2^level grid
+  };
+
+  TriangleOctree() = default;
+  // `triangles` must outlive the octree.
+  TriangleOctree(std::span<const MeshTriangle> triangles, const Desc& desc);
+
+  // The deepest node on the way to cell `coords` (each in 0..2^level-1) of the 2^level grid.
+  Cell locate(int level, glm::ivec3 coords) const;
+  // Indices of the triangles that may overlap the node's cube (none: empty space).
+  std::span<const std::uint32_t> triangles_of(const Cell& cell) const;
+  // Even-odd inside label of point `p` of the node's cube, which must be off
+  // every triangle (label_inside only): the node's reference point's label and
+  // the parity of the path from it to `p`.
+  bool inside(const Cell& cell, glm::dvec3 p) const;
+
+  std::size_t node_count() const { return nodes_.size(); }
+  int levels() const { return levels_; }
+  std::size_t reference_count() const { return indices_.size(); }
+  // Paths the inside labels could not resolve and took a guess for (0 in practice).
+  std::size_t unresolved_paths() const { return unresolved_; }
+
+ private:
+  struct Node {
+    std::uint32_t first_child = 0;  // index of 8 consecutive children; 0: a leaf (the root is no one's child)
+    std::uint32_t begin = 0, count = 0;  // range of indices_
+  };
+  // Inside data of a node: the label of its reference point, probe point
+  // `probe` of its cube (see probe_point), chosen off every triangle.
+  struct Label {
+    bool inside = false;
+    std::uint8_t probe = 0;
+  };
+
+  void split(std::uint32_t node, int level, glm::ivec3 coords, const std::vector<std::uint32_t>& triangles);
+  Label root_label() const;
+  Label child_label(std::uint32_t parent, const Cube& parent_cube, const Cube& child_cube,
+                    const std::vector<std::uint32_t>& parent_triangles);
+
+  std::span<const MeshTriangle> triangles_;
+  Desc desc_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> indices_;
+  std::vector<Label> labels_;  // one per node with label_inside
+  int levels_ = 0;
+  std::size_t unresolved_ = 0;
+};
+
+}  // namespace octaray::import
