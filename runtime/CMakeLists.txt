@@ -16,11 +16,24 @@ target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(octaray_core PUBLIC glm::glm TBB::tbb Threads::Threads PRIVATE octaray_options octaray_shaders)
 target_compile_definitions(octaray_core PUBLIC GLM_FORCE_XYZW_ONLY)
 
-# octaray::import: images (OpenImageIO) and, later, glTF meshes (tinygltf).
+# octaray::import: images (OpenImageIO) and glTF meshes (tinygltf, stb_image: header-only).
 # Debian's OpenImageIO CMake config wants optional tools and OpenCV; pkg-config does not.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
-add_library(octaray_import src/import/image_io.cpp)
+add_library(octaray_import
+  src/import/image_io.cpp
+  src/import/accessor_view.cpp
+  src/import/gltf_image_decoder.cpp
+  src/import/gltf_loader.cpp
+  src/import/gltf_material_reader.cpp
+  src/import/gltf_scene_reader.cpp
+  src/import/mesh_generator.cpp
+  src/import/mesh_texture.cpp
+  src/import/mesh_topology.cpp
+  src/import/path_parity.cpp
+  src/import/tinygltf_impl.cpp
+  src/import/triangle_octree.cpp
+)
 add_library(octaray::import ALIAS octaray_import)
 target_include_directories(octaray_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
 target_link_libraries(octaray_import PUBLIC octaray::core PRIVATE PkgConfig::OpenImageIO octaray_options)

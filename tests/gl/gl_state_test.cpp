@@ -15,6 +15,13 @@ namespace {
 
 using Snapshot = std::map<std::string, std::vector<GLint64>>;
 
+// "name[n]" (built with append: GCC 12 warns on "literal" + std::string).
+std::string key(std::string_view name, long n) {
+  std::string k(name);
+  k.append("[").append(std::to_string(n)).append("]");
+  return k;
+}
+
 // An independent list (not the renderer's): everything a compute dispatch,
 // a draw or a readback could plausibly leave behind.
 Snapshot snapshot() {
@@ -28,7 +35,7 @@ Snapshot snapshot() {
     for (GLuint i = 0; i < count; ++i) {
       GLint64 v = -7;
       glGetInteger64i_v(e, i, &v);
-      s[std::string(name) + "[" + std::to_string(i) + "]"] = {v};
+      s[key(name, i)] = {v};
     }
   };
   get("program", GL_CURRENT_PROGRAM);
@@ -50,7 +57,7 @@ Snapshot snapshot() {
   get("blend_func", GL_BLEND_SRC_RGB);
   for (GLenum e : {GL_PACK_ALIGNMENT, GL_PACK_ROW_LENGTH, GL_PACK_SKIP_ROWS, GL_PACK_SKIP_PIXELS, GL_PACK_SWAP_BYTES,
                    GL_PACK_IMAGE_HEIGHT, GL_PACK_SKIP_IMAGES, GL_UNPACK_ALIGNMENT, GL_UNPACK_ROW_LENGTH}) {
-    get(("pixel_store_" + std::to_string(e)).c_str(), e);
+    get(key("pixel_store", e).c_str(), e);
   }
   get_i("ssbo_binding", GL_SHADER_STORAGE_BUFFER_BINDING, 8);
   get_i("ssbo_start", GL_SHADER_STORAGE_BUFFER_START, 8);
@@ -60,16 +67,16 @@ Snapshot snapshot() {
   get_i("ubo_size", GL_UNIFORM_BUFFER_SIZE, 8);
   for (GLenum e : {GL_IMAGE_BINDING_NAME, GL_IMAGE_BINDING_LEVEL, GL_IMAGE_BINDING_LAYERED, GL_IMAGE_BINDING_LAYER,
                    GL_IMAGE_BINDING_ACCESS, GL_IMAGE_BINDING_FORMAT}) {
-    get_i(("image_" + std::to_string(e)).c_str(), e, 4);
+    get_i(key("image", e).c_str(), e, 4);
   }
   for (GLenum e : {GL_BLEND, GL_DEPTH_TEST, GL_STENCIL_TEST, GL_CULL_FACE, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB,
                    GL_RASTERIZER_DISCARD, GL_COLOR_LOGIC_OP, GL_DEBUG_OUTPUT, GL_DEBUG_OUTPUT_SYNCHRONOUS}) {
-    s["enabled_" + std::to_string(e)] = {glIsEnabled(e)};
+    s[key("enabled", e)] = {glIsEnabled(e)};
   }
   for (GLuint i = 0; i < 2; ++i) {
     GLboolean mask[4];
     glGetBooleani_v(GL_COLOR_WRITEMASK, i, mask);
-    s["color_mask[" + std::to_string(i) + "]"] = {mask[0], mask[1], mask[2], mask[3]};
+    s[key("color_mask", i)] = {mask[0], mask[1], mask[2], mask[3]};
   }
   GLint active = 0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
@@ -78,7 +85,7 @@ Snapshot snapshot() {
     for (GLenum e : {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_3D, GL_TEXTURE_BINDING_CUBE_MAP, GL_SAMPLER_BINDING}) {
       GLint v = -7;
       glGetIntegerv(e, &v);
-      s["unit" + std::to_string(unit) + "_" + std::to_string(e)] = {v};
+      s[key(key("unit", unit), e)] = {v};
     }
   }
   glActiveTexture(static_cast<GLenum>(active));
@@ -180,9 +187,9 @@ std::string differences(const Snapshot& before, const Snapshot& after) {
   for (const auto& [name, value] : before) {
     if (after.at(name) == value) continue;
     out += name + ": before";
-    for (GLint64 v : value) out += " " + std::to_string(v);
+    for (GLint64 v : value) out.append(" ").append(std::to_string(v));
     out += ", after";
-    for (GLint64 v : after.at(name)) out += " " + std::to_string(v);
+    for (GLint64 v : after.at(name)) out.append(" ").append(std::to_string(v));
     out += "\n";
   }
   return out;

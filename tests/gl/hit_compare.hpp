@@ -43,8 +43,9 @@ inline void compare_hits(const CpuFrame& cpu, const std::vector<PixelHit>& gpu, 
     if (same_hit(cpu.hits[i], gpu[i])) continue;
     if (diff.differing++ == 0) {
       std::size_t w = static_cast<std::size_t>(cpu.width);
-      diff.first = "pixel (" + std::to_string(i % w) + "," + std::to_string(i / w) + "): cpu " + describe(cpu.hits[i]) +
-                   " | gpu " + describe(gpu[i]);
+      std::ostringstream s;
+      s << "pixel (" << i % w << "," << i / w << "): cpu " << describe(cpu.hits[i]) << " | gpu " << describe(gpu[i]);
+      diff.first = s.str();
     }
   }
   if (gpu.size() != cpu.hits.size()) diff.differing += 1, diff.first = "different pixel counts";

@@ -12,13 +12,16 @@ namespace {
 
 Svo with_words(const Svo& svo, std::vector<std::uint32_t> words) { return Svo(svo.header(), std::move(words)); }
 
-std::vector<std::uint32_t> random_words(std::size_t count, std::uint32_t seed) {
+// Random words; a fraction of them 0 (empty masks and payloads, so rays
+// wander through empty space), most of the rest small enough to be offsets
+// inside the buffer (so traversal follows them instead of stopping at the
+// bounds check).
+std::vector<std::uint32_t> random_words(std::size_t count, std::uint32_t seed, double zeros = 0.0) {
   std::mt19937 rng(seed);
+  std::bernoulli_distribution zero(zeros);
   std::vector<std::uint32_t> words(count);
   for (std::uint32_t& w : words) {
-    // Mostly small values so that offsets land inside the buffer and
-    // traversal wanders instead of stopping at the bounds check.
-    w = rng() % 4 == 0 ? rng() : rng() % static_cast<std::uint32_t>(count + 8);
+    w = zero(rng) ? 0u : rng() % 4 == 0 ? rng() : rng() % static_cast<std::uint32_t>(count + 8);
   }
   return words;
 }
@@ -37,7 +40,7 @@ TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
   HitDiff diff;
   std::size_t at_bound = 0;
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    Svo corrupt = with_words(*valid, random_words(valid->words().size(), seed));
+    Svo corrupt = with_words(*valid, random_words(valid->words().size(), seed, 0.45 * (seed - 1)));
     ASSERT_TRUE(renderer->upload(corrupt).ok());
     for (const Camera& camera : random_cameras(seed, 3)) {
       ASSERT_TRUE(renderer->render(camera, settings, 48, 48).ok());

@@ -86,10 +86,11 @@ class SceneReader {
   Status walk_nodes(int scene);
   Status add_primitive(const glm::dmat4& world, int mesh, int index);
   Status open_attributes(PrimitiveSource& p, const tinygltf::Primitive& prim, const std::string& name);
+  Status check_formats(const PrimitiveSource& p) const;
   Status count_triangles(PrimitiveSource& p, const std::string& name);
   Status extend_bounds(const PrimitiveSource& p, const std::string& name);
   Status place();
-  void emit(const PrimitiveSource& p);
+  Status emit(const PrimitiveSource& p);
   Error fail(const std::string& what) const { return Error{source_ + ": " + what}; }
 
   const tinygltf::Model& gltf_;
@@ -112,7 +113,9 @@ Result<MeshModel> SceneReader::read() {
   if (Status s = place(); !s) return s.error();
   out_.triangles.reserve(triangles_);
   out_.attributes.reserve(triangles_);
-  for (const PrimitiveSource& p : primitives_) emit(p);
+  for (const PrimitiveSource& p : primitives_) {
+    if (Status s = emit(p); !s) return s.error();
+  }
   out_.stats.triangles = out_.triangles.size();
   out_.stats.textures = static_cast<std::uint32_t>(out_.textures.size());
   return std::move(out_);
@@ -194,52 +197,37 @@ Status SceneReader::add_primitive(const glm::dmat4& world, int mesh, int index) 
   return {};
 }
 
-// Opens and format-checks every accessor this primitive needs; for integer
-// formats see KHR_mesh_quantization.
+// Opens and format-checks every accessor the primitive needs; integer
+// attribute formats are allowed with KHR_mesh_quantization only.
 Status SceneReader::open_attributes(PrimitiveSource& p, const tinygltf::Primitive& prim, const std::string& name) {
-  auto attribute = [&](const std::string& key) -> Result<std::optional<AccessorView>> {
-    auto found = prim.attributes.find(key);
-    if (found == prim.attributes.end()) return std::optional<AccessorView>();
-    auto view = AccessorView::open(gltf_, found->second, key + " of " + name);
+  auto open = [&](int accessor, const std::string& what) -> Result<std::optional<AccessorView>> {
+    if (accessor < 0) return std::optional<AccessorView>();
+    auto view = AccessorView::open(gltf_, accessor, what + " of " + name);
     if (!view) return fail(view.error().message);
     return std::optional<AccessorView>(std::move(*view));
   };
-  auto check = [&](const std::optional<AccessorView>& view, std::initializer_list<int> components,
-                   std::initializer_list<ComponentFormat> core, std::initializer_list<ComponentFormat> quantized) {
-    if (!view) return Status{};
-    Status s = view->expect(components, core);
-    if (!s && quantized_ && view->expect(components, quantized)) return Status{};
-    return s ? s : Status{fail(s.error().message)};
+  auto attribute = [&](const std::string& key) {
+    auto found = prim.attributes.find(key);
+    return open(found == prim.attributes.end() ? -1 : found->second, key);
   };
-  auto positions = attribute("POSITION");
-  if (!positions) return positions.error();
-  if (!*positions) return fail(name + " has no POSITION attribute");
   auto material = materials_.material(prim.material);
   if (!material) return material.error();
   p.material = *material;
   const MeshMaterial& m = out_.materials[p.material];
-  auto normals = attribute("NORMAL");
-  auto uvs = m.texture >= 0 ? attribute("TEXCOORD_" + std::to_string(m.texcoord)) : std::optional<AccessorView>();
-  auto colors = attribute("COLOR_0");
-  for (const auto* r : {&normals, &uvs, &colors}) {
-    if (!*r) return r->error();
+  Result<std::optional<AccessorView>> views[] = {
+      attribute("POSITION"), open(prim.indices, "indices"), attribute("NORMAL"),
+      m.texture >= 0 ? attribute("TEXCOORD_" + std::to_string(m.texcoord)) : std::optional<AccessorView>(),
+      attribute("COLOR_0")};
+  for (const auto& v : views) {
+    if (!v) return v.error();
   }
-  const ComponentFormat f{k_float, false};
-  Status s[] = {
-      check(*positions, {3}, {f}, {{k_byte, false}, {k_byte, true}, {k_ubyte, false}, {k_ubyte, true},
-                                   {k_short, false}, {k_short, true}, {k_ushort, false}, {k_ushort, true}}),
-      check(*normals, {3}, {f}, {{k_byte, true}, {k_short, true}}),
-      check(*uvs, {2}, {f, {k_ubyte, true}, {k_ushort, true}},
-            {{k_byte, false}, {k_byte, true}, {k_ubyte, false}, {k_short, false}, {k_short, true}, {k_ushort, false}}),
-      check(*colors, {3, 4}, {f, {k_ubyte, true}, {k_ushort, true}}, {}),
-  };
-  for (const Status& st : s) {
-    if (!st) return st;
-  }
-  p.positions = std::move(**positions);
-  p.normals = std::move(*normals);
-  p.uvs = std::move(*uvs);
-  p.colors = std::move(*colors);
+  if (!*views[0]) return fail(name + " has no POSITION attribute");
+  p.positions = std::move(**views[0]);
+  p.indices = std::move(*views[1]);
+  p.normals = std::move(*views[2]);
+  p.uvs = std::move(*views[3]);
+  p.colors = std::move(*views[4]);
+  if (Status s = check_formats(p); !s) return s;
   for (const auto* view : {&p.normals, &p.uvs, &p.colors}) {
     if (*view && (*view)->count() != p.positions.count()) {
       return fail(name + ": an attribute has " + std::to_string((*view)->count()) + " elements, POSITION has " +
@@ -249,12 +237,133 @@ Status SceneReader::open_attributes(PrimitiveSource& p, const tinygltf::Primitiv
   return {};
 }
 
-// Triangles of the primitive, every index checked against the vertex count.
+// The component encodings the glTF spec allows for each attribute (core,
+// and what KHR_mesh_quantization adds).
+Status SceneReader::check_formats(const PrimitiveSource& p) const {
+  using F = ComponentFormat;
+  const F f{k_float, false};
+  auto check = [&](const std::optional<AccessorView>& view, std::initializer_list<int> components,
+                   std::initializer_list<F> core, std::initializer_list<F> quantized) -> Status {
+    if (!view) return {};
+    Status s = view->expect(components, core);
+    if (s || (quantized_ && quantized.size() > 0 && view->expect(components, quantized))) return {};
+    return fail(s.error().message);
+  };
+  const Status results[] = {
+      check(p.positions, {3}, {f}, {{k_byte, false}, {k_byte, true}, {k_ubyte, false}, {k_ubyte, true},
+                                    {k_short, false}, {k_short, true}, {k_ushort, false}, {k_ushort, true}}),
+      check(p.indices, {1}, {{k_ubyte, false}, {k_ushort, false}, {k_uint, false}}, {}),
+      check(p.normals, {3}, {f}, {{k_byte, true}, {k_short, true}}),
+      check(p.uvs, {2}, {f, {k_ubyte, true}, {k_ushort, true}},
+            {{k_byte, false}, {k_byte, true}, {k_ubyte, false}, {k_short, false}, {k_short, true}, {k_ushort, false}}),
+      check(p.colors, {3, 4}, {f, {k_ubyte, true}, {k_ushort, true}}, {}),
+  };
+  for (const Status& s : results) {
+    if (!s) return s;
+  }
+  return {};
+}
+
+// Triangles of the primitive, every index checked against the vertex count
+// so that emit() can trust them.
 Status SceneReader::count_triangles(PrimitiveSource& p, const std::string& name) {
-  const tinygltf::Primitive& prim = gltf_.meshes[0].primitives[0];
-  (void)prim;
+  std::size_t corners = p.indices ? p.indices->count() : p.positions.count();
+  if (corners % 3 != 0) {
+    log(LogLevel::warning, source_ + ": " + name + ": " + std::to_string(corners) +
+                               " corners is not a multiple of 3; the last " + std::to_string(corners % 3) +
+                               " are ignored");
+  }
+  p.triangles = corners / 3;
+  if (p.indices) {
+    for (std::size_t i = 0; i < p.triangles * 3; ++i) {
+      std::uint32_t v = p.indices->index(i);
+      if (v >= p.positions.count()) {
+        return fail(name + ": index " + std::to_string(i) + " is " + std::to_string(v) + ", but POSITION has " +
+                    std::to_string(p.positions.count()) + " vertices");
+      }
+    }
+  }
+  triangles_ += p.triangles;
+  if (triangles_ > desc_.max_triangles) {
+    return fail("the scene has more than " + std::to_string(desc_.max_triangles) + " triangles (MeshDesc::max_triangles)");
+  }
+  return {};
+}
+
+// World bounds of the primitive's vertices (for the fit), and the check that
+// every position is finite: after this nothing later can meet a NaN.
+Status SceneReader::extend_bounds(const PrimitiveSource& p, const std::string& name) {
+  for (std::size_t i = 0; i < p.positions.count(); ++i) {
+    glm::dvec3 w(p.world * glm::dvec4(glm::dvec3(p.positions.element(i)), 1.0));
+    if (!all_finite(w)) {
+      return fail(name + ": POSITION " + std::to_string(i) + " is not finite (in the file or after node transforms)");
+    }
+    lo_ = glm::min(lo_, w);
+    hi_ = glm::max(hi_, w);
+  }
+  return {};
+}
+
+// World -> volume: the caller's transform, or the uniform fit.
+Status SceneReader::place() {
+  out_.stats.world_min = lo_;
+  out_.stats.world_max = hi_;
+  if (desc_.transform) {
+    glm::dmat4 m(*desc_.transform);
+    if (!all_finite(m)) return fail("MeshDesc::transform is not finite");
+    out_.stats.world_to_volume = m;
+    return {};
+  }
+  if (!(desc_.margin >= 0.0f && desc_.margin < 0.5f)) return fail("MeshDesc::margin must be in [0, 0.5)");
+  glm::dvec3 extent = hi_ - lo_;
+  double longest = std::max({extent.x, extent.y, extent.z});
+  if (!(longest > 0.0)) return fail("every vertex of the scene is at one point; there is nothing to fit");
+  double scale = (1.0 - 2.0 * static_cast<double>(desc_.margin)) / longest;
+  glm::dvec3 offset = glm::dvec3(0.5) - scale * 0.5 * (lo_ + hi_);
+  out_.stats.world_to_volume = glm::scale(glm::translate(glm::dmat4(1.0), offset), glm::dvec3(scale));
+  return {};
+}
+
+Status SceneReader::emit(const PrimitiveSource& p) {
+  glm::dmat4 to_volume = out_.stats.world_to_volume * p.world;
+  glm::dmat3 linear(to_volume);
+  double det = glm::determinant(linear);
+  // Normals go through the inverse transpose; a singular transform flattens
+  // the mesh, and its normals are then meaningless: geometric ones are used.
+  bool normals = p.normals && det != 0.0 && std::isfinite(det);
+  glm::dmat3 normal_matrix = normals ? glm::transpose(glm::inverse(linear)) : glm::dmat3(1.0);
+  std::uint8_t flags = (normals ? TriangleAttributes::has_normals : 0) | (p.uvs ? TriangleAttributes::has_uv : 0) |
+                       (det < 0.0 ? TriangleAttributes::mirrored : 0);
+  for (std::size_t t = 0; t < p.triangles; ++t) {
+    MeshTriangle tri;
+    TriangleAttributes attr;
+    attr.material = p.material;
+    attr.flags = flags;
+    for (int c = 0; c < 3; ++c) {
+      std::size_t v = p.indices ? p.indices->index(t * 3 + c) : t * 3 + c;
+      tri.corner[c] = glm::dvec3(to_volume * glm::dvec4(glm::dvec3(p.positions.element(v)), 1.0));
+      if (!all_finite(tri.corner[c])) {
+        return fail("triangle " + std::to_string(out_.triangles.size()) +
+                    " is not finite in volume space (the world -> volume transform overflows)");
+      }
+      if (normals) {
+        glm::dvec3 n = normal_matrix * glm::dvec3(p.normals->element(v));
+        double length = glm::length(n);
+        attr.normal[c] = length > 0.0 && std::isfinite(length) ? glm::vec3(n / length) : glm::vec3(0.0f);
+      }
+      if (p.uvs) attr.uv[c] = glm::vec2(p.uvs->element(v));
+      if (p.colors) attr.color[c] = glm::clamp(glm::vec3(p.colors->element(v)), 0.0f, 1.0f);
+    }
+    out_.triangles.push_back(tri);
+    out_.attributes.push_back(attr);
+  }
   return {};
 }
 
 }  // namespace
+
+Result<MeshModel> read_gltf_scene(const tinygltf::Model& gltf, const MeshDesc& desc, const std::string& source) {
+  return SceneReader(gltf, desc, source).read();
+}
+
 }  // namespace octaray::import

@@ -1,0 +1,130 @@
+#include <optional>
+#include <glm/geometric.hpp>
+
+#include "closest_point.hpp"
+#include "mesh_generator_impl.hpp"
+#include "octaray/layout.h"
+#include "triangle_box.hpp"
+
+namespace octaray {
+namespace {
+
+using import::Cube;
+using import::TriangleOctree;
+
+struct Hit {
+  std::uint32_t triangle = 0;
+  import::ClosestPoint point;
+};
+
+bool in_grid(glm::ivec3 v, int depth) {
+  int n = 1 << depth;
+  return v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x < n && v.y < n && v.z < n;
+}
+
+// The triangle touching `cube` whose closest point is nearest its centre.
+// Candidate lists are in ascending index order, so keeping the first of
+// equals breaks ties by index, whatever thread asks.
+std::optional<Hit> nearest_touching(const import::MeshModel& model, std::span<const std::uint32_t> candidates,
+                                    const Cube& cube) {
+  std::optional<Hit> best;
+  for (std::uint32_t t : candidates) {
+    if (!import::triangle_overlaps_cube(model.triangles[t], cube)) continue;
+    import::ClosestPoint p = import::closest_point(model.triangles[t], cube.centre);
+    if (!best || p.distance2 < best->point.distance2) best = Hit{t, p};
+  }
+  return best;
+}
+
+glm::vec3 surface_normal(const import::MeshModel& model, const Hit& hit) {
+  const import::TriangleAttributes& a = model.attributes[hit.triangle];
+  glm::dvec3 w = hit.point.weights;
+  if (a.flags & import::TriangleAttributes::has_normals) {
+    glm::dvec3 n = w.x * glm::dvec3(a.normal[0]) + w.y * glm::dvec3(a.normal[1]) + w.z * glm::dvec3(a.normal[2]);
+    if (glm::length(n) > 1e-12) return glm::vec3(glm::normalize(n));
+  }
+  const MeshTriangle& t = model.triangles[hit.triangle];
+  glm::dvec3 n = glm::cross(t.corner[1] - t.corner[0], t.corner[2] - t.corner[0]);
+  if (a.flags & import::TriangleAttributes::mirrored) n = -n;  // glTF: a mirroring node flips the front face
+  double length = glm::length(n);
+  return length > 0.0 ? glm::vec3(n / length) : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+glm::vec3 surface_color(const import::MeshModel& model, const Hit& hit) {
+  const import::TriangleAttributes& a = model.attributes[hit.triangle];
+  const import::MeshMaterial& m = model.materials[a.material];
+  glm::dvec3 w = hit.point.weights;
+  glm::dvec3 vertex = w.x * glm::dvec3(a.color[0]) + w.y * glm::dvec3(a.color[1]) + w.z * glm::dvec3(a.color[2]);
+  glm::vec3 color = m.base_color * glm::vec3(vertex);
+  if (m.texture >= 0 && (a.flags & import::TriangleAttributes::has_uv)) {
+    glm::dvec2 uv = w.x * glm::dvec2(a.uv[0]) + w.y * glm::dvec2(a.uv[1]) + w.z * glm::dvec2(a.uv[2]);
+    color *= model.textures[static_cast<std::size_t>(m.texture)].texel(glm::vec2(uv));
+  }
+  return color;
+}
+
+// A surface voxel is hidden when all six face neighbours are solid; the grid
+// boundary counts as open.
+bool hidden(const MeshGenerator::Impl& m, glm::ivec3 v, int depth) {
+  static constexpr glm::ivec3 k_faces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (glm::ivec3 step : k_faces) {
+    glm::ivec3 n = v + step;
+    if (!in_grid(n, depth)) return false;
+    Cube cube = import::cell_cube(depth, n);
+    TriangleOctree::Cell cell = m.octree.locate(depth, n);
+    bool touched = false;
+    for (std::uint32_t t : m.octree.triangles_of(cell)) {
+      if ((touched = import::triangle_overlaps_cube(m.model.triangles[t], cube))) break;
+    }
+    if (!touched && !m.octree.inside(cell, cube.centre)) return false;
+  }
+  return true;
+}
+
+// The builder only asks for aligned boxes inside the grid; anything else gets "mixed".
+bool valid_box(VoxelBox box, int depth) {
+  if (depth < 0 || depth > OCTARAY_MAX_DEPTH || box.log2_size < 0 || box.log2_size > depth) return false;
+  int mask = (1 << box.log2_size) - 1;
+  return ((box.origin.x | box.origin.y | box.origin.z) & mask) == 0 && in_grid(box.origin, depth);
+}
+
+}  // namespace
+
+MeshGenerator::MeshGenerator(std::unique_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+MeshGenerator::~MeshGenerator() = default;
+
+const MeshStats& MeshGenerator::stats() const { return impl_->model.stats; }
+std::span<const MeshTriangle> MeshGenerator::triangles() const { return impl_->model.triangles; }
+Payload MeshGenerator::interior_payload() const { return impl_->interior; }
+
+Payload MeshGenerator::sample(glm::ivec3 v, int depth) const {
+  if (depth < 0 || depth > OCTARAY_MAX_DEPTH || !in_grid(v, depth)) return k_empty;
+  const Impl& m = *impl_;
+  Cube cube = import::cell_cube(depth, v);
+  TriangleOctree::Cell cell = m.octree.locate(depth, v);
+  std::optional<Hit> hit = nearest_touching(m.model, m.octree.triangles_of(cell), cube);
+  if (!hit) return m.fill && m.octree.inside(cell, cube.centre) ? m.interior : k_empty;
+  if (m.fill && hidden(m, v, depth)) return m.interior;
+  return make_payload(surface_color(m.model, *hit), surface_normal(m.model, *hit));
+}
+
+Classification MeshGenerator::classify(VoxelBox box, int depth) const {
+  if (!valid_box(box, depth)) return {};
+  const Impl& m = *impl_;
+  int level = depth - box.log2_size;
+  glm::ivec3 coords = box.origin >> box.log2_size;
+  Cube cube = import::cell_cube(level, coords);
+  TriangleOctree::Cell cell = m.octree.locate(level, coords);
+  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell);
+  if (!candidates.empty()) {
+    if (cell.level == level) return {};  // the node's list is exactly what may touch this cube
+    for (std::uint32_t t : candidates) {
+      if (import::triangle_may_overlap_cube(m.model.triangles[t], cube)) return {};
+    }
+  }
+  // No triangle reaches the cube: it is all inside or all outside.
+  if (m.fill && m.octree.inside(cell, cube.centre)) return {Coverage::uniform, m.interior};
+  return {Coverage::empty, k_empty};
+}
+
+}  // namespace octaray

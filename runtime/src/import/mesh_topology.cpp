@@ -1,0 +1,53 @@
+#include "mesh_topology.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
+namespace octaray::import {
+namespace {
+
+// One id per distinct corner position: sort the corners by position and
+// number the runs of equal ones.
+std::vector<std::uint32_t> weld(std::span<const MeshTriangle> triangles) {
+  std::vector<std::uint32_t> order(triangles.size() * 3);
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto at = [&](std::uint32_t corner) -> const glm::dvec3& { return triangles[corner / 3].corner[corner % 3]; };
+  auto less = [&](std::uint32_t a, std::uint32_t b) {
+    const glm::dvec3 &p = at(a), &q = at(b);
+    return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<std::uint32_t> id(order.size());
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (i > 0 && less(order[i - 1], order[i])) ++next;
+    id[order[i]] = next;
+  }
+  return id;
+}
+
+}  // namespace
+
+bool is_closed(std::span<const MeshTriangle> triangles) {
+  std::vector<std::uint32_t> id = weld(triangles);
+  std::vector<std::uint64_t> edges;
+  edges.reserve(id.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (int e = 0; e < 3; ++e) {
+      std::uint64_t a = id[t * 3 + e], b = id[t * 3 + (e + 1) % 3];
+      if (a != b) edges.push_back(std::min(a, b) << 32 | std::max(a, b));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if ((j - i) % 2 != 0) return false;
+    i = j;
+  }
+  return true;
+}
+
+}  // namespace octaray::import
