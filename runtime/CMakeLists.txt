@@ -10,6 +10,7 @@ add_library(octaray_core
   src/camera.cpp
   src/frame_params.cpp
   src/cpu_raycaster.cpp
+  src/fly_camera.cpp
 )
 add_library(octaray::core ALIAS octaray_core)
 target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)

@@ -14,6 +14,13 @@ glm::vec4 v4(glm::vec3 v, float w) { return {v.x, v.y, v.z, w}; }
 
 }  // namespace
 
+glm::mat4 world_from_grid(const SvoHeader& svo, const VolumeTransform& transform) {
+  glm::vec3 extent = svo.bounds_max - svo.bounds_min;
+  float cells = std::ldexp(1.0f, static_cast<int>(svo.depth));
+  return transform.world_from_volume * glm::translate(glm::mat4(1.0f), svo.bounds_min) *
+         glm::scale(glm::mat4(1.0f), extent / cells);
+}
+
 Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, const RenderSettings& settings,
                                     int width, int height, const VolumeTransform& transform) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384) {
@@ -25,10 +32,7 @@ Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, 
   if (!(camera.near_plane >= 0.0f && camera.far_plane > camera.near_plane && std::isfinite(camera.far_plane))) {
     return Error{"camera near/far planes must satisfy 0 <= near < far < inf"};
   }
-  glm::vec3 extent = svo.bounds_max - svo.bounds_min;
-  float cells = std::ldexp(1.0f, static_cast<int>(svo.depth));
-  glm::mat4 world_from_grid = transform.world_from_volume * glm::translate(glm::mat4(1.0f), svo.bounds_min) *
-                              glm::scale(glm::mat4(1.0f), extent / cells);
+  glm::mat4 world_from_grid = octaray::world_from_grid(svo, transform);
   float det = glm::determinant(glm::mat3(world_from_grid));
   if (!std::isfinite(det) || std::abs(det) < 1e-30f) return Error{"volume transform is singular"};
 

@@ -47,6 +47,8 @@ Status check_settings(const RenderSettings& settings);
 struct VolumeTransform {
   glm::mat4 world_from_volume{1.0f};
 };
+// The matrix from grid space (finest voxels, [0, 2^depth)^3) to world space.
+glm::mat4 world_from_grid(const SvoHeader& svo, const VolumeTransform& transform);
 
 // What one pixel's ray found.
 struct PixelHit {

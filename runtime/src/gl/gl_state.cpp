@@ -48,7 +48,7 @@ void restore_slot(GLenum target, GLuint index, const Slot& s) {
 }  // namespace
 
 ScopedGlState::ScopedGlState(unsigned parts) : parts_(parts) {
-  program_ = get_int(GL_CURRENT_PROGRAM);
+  if (parts_ & (k_compute_state | k_present_state)) program_ = get_int(GL_CURRENT_PROGRAM);
   if (parts_ & k_compute_state) save_compute();
   if (parts_ & k_present_state) save_present();
   if (parts_ & k_pack_state) save_pack();
@@ -58,7 +58,7 @@ ScopedGlState::~ScopedGlState() {
   if (parts_ & k_pack_state) restore_pack();
   if (parts_ & k_present_state) restore_present();
   if (parts_ & k_compute_state) restore_compute();
-  glUseProgram(static_cast<GLuint>(program_));
+  if (parts_ & (k_compute_state | k_present_state)) glUseProgram(static_cast<GLuint>(program_));
 }
 
 void ScopedGlState::save_compute() {

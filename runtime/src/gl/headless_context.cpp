@@ -73,10 +73,12 @@ struct Candidate {
 };
 
 // Every EGL device first (NVIDIA's headless path), then Mesa surfaceless.
-std::vector<Candidate> candidate_displays(std::string& tried) {
+std::vector<Candidate> candidate_displays(HeadlessPlatform platform, std::string& tried) {
   std::vector<Candidate> out;
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (has_extension(client, "EGL_EXT_platform_device") && has_extension(client, "EGL_EXT_device_enumeration")) {
+  if (platform == HeadlessPlatform::surfaceless) {
+    // skip the devices
+  } else if (has_extension(client, "EGL_EXT_platform_device") && has_extension(client, "EGL_EXT_device_enumeration")) {
     EGLint count = 0;
     eglQueryDevicesEXT(0, nullptr, &count);
     std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
@@ -89,7 +91,9 @@ std::vector<Candidate> candidate_displays(std::string& tried) {
   } else {
     tried += "\n  EGL device platform: not supported (EGL_EXT_platform_device)";
   }
-  if (has_extension(client, "EGL_MESA_platform_surfaceless")) {
+  if (platform == HeadlessPlatform::device) {
+    // devices only
+  } else if (has_extension(client, "EGL_MESA_platform_surfaceless")) {
     EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (d != EGL_NO_DISPLAY) out.push_back({d, "surfaceless"});
   } else {
@@ -140,7 +144,7 @@ Result<EGLContext> make_context(EGLDisplay d, bool debug) {
 
 Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(const HeadlessContextDesc& desc) {
   std::string tried;
-  for (const Candidate& candidate : candidate_displays(tried)) {
+  for (const Candidate& candidate : candidate_displays(desc.platform, tried)) {
     if (!display_users().acquire(candidate.display)) {
       tried += "\n  " + candidate.platform + ": " + egl_error("eglInitialize");
       continue;

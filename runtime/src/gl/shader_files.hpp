@@ -19,7 +19,6 @@ class ShaderFiles {
 
   // The text of `name` ("raycast.comp", "octaray/layout.h").
   Result<std::string> read(std::string_view name) const;
-  const std::string& dir() const { return dir_; }
 
   // Names of every embedded file.
   static std::vector<std::string_view> embedded_names();

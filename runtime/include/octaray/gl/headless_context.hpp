@@ -18,14 +18,23 @@
 
 namespace octaray::gl {
 
+// Which EGL platform to use.
+enum class HeadlessPlatform {
+  any,          // every EGL device first, then surfaceless
+  device,       // EGL_EXT_platform_device only (NVIDIA, Mesa's devices)
+  surfaceless,  // EGL_MESA_platform_surfaceless only
+};
+
 struct HeadlessContextDesc {
-  bool debug_output = true;  // a debug context whose KHR_debug messages go to octaray::log
+  bool debug_output = true;                        // a debug context whose KHR_debug messages go to octaray::log
+  HeadlessPlatform platform = HeadlessPlatform::any;
 };
 
 class HeadlessContext {
  public:
-  // Tries every EGL device, then the surfaceless platform; the first that
-  // gives a GL 4.5 core context wins. The Error lists each attempt's failure.
+  // Tries every EGL device, then the surfaceless platform (as desc.platform
+  // allows); the first that gives a GL 4.5 core context wins. The Error
+  // lists each attempt's failure.
   static Result<std::unique_ptr<HeadlessContext>> create(const HeadlessContextDesc& desc = {});
   ~HeadlessContext();
   HeadlessContext(const HeadlessContext&) = delete;

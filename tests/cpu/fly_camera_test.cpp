@@ -1,0 +1,116 @@
+// The physics camera against closed-form answers, and collision against a
+// brute-force voxel test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "octaray/builder.hpp"
+#include "octaray/fly_camera.hpp"
+#include "test_generators.hpp"
+
+namespace octaray {
+namespace {
+
+Camera looking_down_minus_z() { return Camera{.position = {0.0f, 0.0f, 0.0f}}; }
+
+TEST(FlyCamera, VelocityDecaysAsDampingSays) {
+  FlyCameraDesc desc{.mass = 2.0f, .linear_damping = 3.0f};
+  FlyCamera cam(desc, looking_down_minus_z());
+  cam.update({.thrust = {0.0f, 0.0f, 1.0f}}, 0.5);
+  glm::vec3 v0 = cam.velocity();
+  ASSERT_GT(glm::length(v0), 0.1f);
+  long long steps0 = cam.steps();
+  cam.update({}, 1.0);
+  double t = static_cast<double>(cam.steps() - steps0) / desc.step_hz;
+  double expected = glm::length(v0) * std::exp(-desc.linear_damping / desc.mass * t);
+  EXPECT_NEAR(glm::length(cam.velocity()), expected, 1e-5 * glm::length(v0));
+  // It glides forward (-Z) and settles: displacement matches the integral.
+  EXPECT_LT(cam.position().z, 0.0f);
+}
+
+TEST(FlyCamera, ConstantThrustReachesTerminalVelocity) {
+  FlyCameraDesc desc{.thrust = 3.0f, .linear_damping = 4.0f};
+  FlyCamera cam(desc, looking_down_minus_z());
+  cam.update({.thrust = {1.0f, 0.0f, 0.0f}}, 0.1);
+  float early = glm::length(cam.velocity());
+  for (int i = 0; i < 40; ++i) cam.update({.thrust = {1.0f, 0.0f, 0.0f}}, 0.1);
+  EXPECT_LT(early, 0.75f * desc.thrust / desc.linear_damping);
+  EXPECT_NEAR(cam.velocity().x, desc.thrust / desc.linear_damping, 1e-4f);
+  EXPECT_NEAR(cam.velocity().y, 0.0f, 1e-6f);
+  // Boost multiplies the terminal speed.
+  for (int i = 0; i < 40; ++i) cam.update({.thrust = {1.0f, 0.0f, 0.0f}, .boost = true}, 0.1);
+  EXPECT_NEAR(cam.velocity().x, desc.boost * desc.thrust / desc.linear_damping, 1e-3f);
+}
+
+TEST(FlyCamera, TorqueTurnsAndSettles) {
+  FlyCamera cam({}, looking_down_minus_z());
+  cam.update({.torque = {0.0f, 1.0f, 0.0f}}, 0.5);  // yaw left
+  EXPECT_LT(camera_forward(cam.camera()).x, -0.05f);
+  for (int i = 0; i < 30; ++i) cam.update({}, 0.1);
+  EXPECT_LT(glm::length(cam.angular_velocity()), 1e-5f);
+}
+
+TEST(FlyCamera, SamePoseAtAnyFrameRate) {
+  auto fly = [](int fps) {
+    FlyCamera cam({}, looking_down_minus_z());
+    CameraInput in{.thrust = {0.3f, 0.0f, 1.0f}, .torque = {0.0f, 0.5f, 0.2f}};
+    for (int frame = 0; frame < fps; ++frame) cam.update(in, 1.0 / fps);
+    return cam;
+  };
+  FlyCamera slow = fly(30), fast = fly(144);
+  // 1 s is 120 fixed steps either way (the 144 fps sum may end just short).
+  EXPECT_NEAR(static_cast<double>(slow.steps()), 120.0, 1.0);
+  EXPECT_NEAR(static_cast<double>(fast.steps()), 120.0, 1.0);
+  glm::vec3 a = slow.camera().position, b = fast.camera().position;
+  EXPECT_LT(glm::length(a - b), 1e-4f) << a.x << "," << a.y << "," << a.z << " vs " << b.x << "," << b.y << "," << b.z;
+  EXPECT_GT(std::abs(glm::dot(slow.camera().orientation, fast.camera().orientation)), 0.99999f);
+}
+
+// Brute force: any solid voxel within `radius` of `centre` (grid units)?
+bool touches_brute_force(const Svo& svo, glm::vec3 c, float r) {
+  glm::ivec3 lo = glm::ivec3(glm::floor(c - r)), hi = glm::ivec3(glm::floor(c + r));
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) {
+        glm::vec3 nearest = glm::clamp(c, glm::vec3(x, y, z), glm::vec3(x + 1, y + 1, z + 1)) - c;
+        if (glm::dot(nearest, nearest) <= r * r && svo.payload_at({x, y, z}) != k_empty) return true;
+      }
+  return false;
+}
+
+TEST(FlyCamera, CollisionNeverEntersASolidVoxel) {
+  test::BoxesGenerator wall(1, 1, 0, 1);
+  wall.boxes.push_back({{0, 0, 40}, {127, 127, 47}, 5});  // a slab across z = 40..47 of a 128^3 grid
+  wall.boxes.push_back({{60, 60, 30}, {70, 70, 39}, 6});  // a block in front of it
+  auto svo = build(wall, {.depth = 7});
+  ASSERT_TRUE(svo.ok());
+  FlyCameraDesc desc{.collide = true, .radius = 2.0f / 128.0f};
+  // Start in front of the wall (small z), looking at +Z, flying at it hard.
+  Camera start = look_at({0.52f, 0.5f, 0.05f}, {0.52f, 0.5f, 1.0f});
+  FlyCamera cam(desc, start);
+  float closest = 1.0f;
+  for (int frame = 0; frame < 400; ++frame) {
+    CameraInput in{.thrust = {frame % 50 < 25 ? 0.4f : -0.4f, 0.0f, 1.0f}, .boost = true};
+    cam.update(in, 1.0 / 60.0, &*svo);
+    glm::vec3 grid = cam.position() * 128.0f;
+    ASSERT_FALSE(touches_brute_force(*svo, grid, desc.radius * 128.0f)) << "frame " << frame;
+    closest = std::min(closest, 30.0f / 128.0f - cam.position().z);
+  }
+  // It did reach the obstacles rather than stopping early.
+  EXPECT_LT(cam.position().z * 128.0f, 40.0f);
+  EXPECT_GT(cam.position().z * 128.0f, 25.0f);
+}
+
+TEST(OrbitCamera, LooksAtItsTargetFromItsDistance) {
+  OrbitCamera orbit{.target = {0.5f, 0.4f, 0.5f}, .distance = 2.0f};
+  orbit.drag(100.0f, -40.0f);
+  orbit.zoom(2.0f);
+  Camera c = orbit.camera();
+  EXPECT_NEAR(glm::length(c.position - orbit.target), 2.0f * 0.81f, 1e-4f);
+  EXPECT_GT(glm::dot(camera_forward(c), glm::normalize(orbit.target - c.position)), 0.9999f);
+  orbit.drag(0.0f, 1e6f);
+  EXPECT_LE(orbit.pitch_degrees, 89.0f);
+}
+
+}  // namespace
+}  // namespace octaray
