@@ -119,7 +119,7 @@ class Walker {
     if (level + 2 < levels_ && cancelled()) return {};  // a relaxed load: cheap enough for every coarse node
     Classification c = classify(VoxelBox{origin, log2_size});
     if (c.coverage != Coverage::mixed) {
-      progress_.add_cube(level);
+      if (mode_ != Mode::assemble) progress_.add_cube(level);  // the replay was counted when discovered
       return {c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
     }
     // The children of this node, in Morton order of their sub-cubes; the

@@ -187,6 +187,17 @@ TEST(Builder, ProgressReachesOneAndCancelStops) {
   EXPECT_TRUE(monotonic);
   EXPECT_DOUBLE_EQ(last, 1.0);
   EXPECT_GT(calls, 1);
+  // Uniform cubes above the parallel split count once, not once per pass.
+  auto sphere = procgen::make_scene("sphere");
+  ASSERT_TRUE(sphere.ok());
+  for (int threads : {1, 2}) {
+    last = 0.0, monotonic = true;
+    BuildDesc big{.depth = 8, .threads = threads};
+    big.on_progress = desc.on_progress;
+    build_ok(**sphere, big);
+    EXPECT_TRUE(monotonic);
+    EXPECT_DOUBLE_EQ(last, 1.0) << "threads " << threads;
+  }
 
   std::atomic<bool> cancel = false;
   BuildDesc cancelled{.depth = 7, .threads = 1, .cancel = &cancel};
