@@ -11,6 +11,7 @@ add_library(octaray_core
   src/frame_params.cpp
   src/cpu_raycaster.cpp
   src/fly_camera.cpp
+  src/atomic_file.cpp
 )
 add_library(octaray::core ALIAS octaray_core)
 target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)

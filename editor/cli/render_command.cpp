@@ -12,6 +12,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "octaray/atomic_file.hpp"
 #include "octaray/builder.hpp"
 #include "octaray/image_io.hpp"
 #include "octaray/render.hpp"
@@ -133,16 +134,7 @@ Status write_stats_json(const std::string& path, const editor::SceneFile& scene,
          {"mean_iterations", s.mean_iterations},
          {"wall_ms", s.wall_ms},
          {"mrays_per_s", s.mrays_per_s}};
-  std::filesystem::path tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f.flush()) return Error{path + ": cannot write"};
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Error{path + ": cannot write (" + ec.message() + ")"};
-  return {};
+  return write_file_atomic(path, j.dump(2) + "\n");
 }
 
 int run_render(const RenderOptions& opt) {

@@ -1,9 +1,10 @@
 #include "scene_file.hpp"
 
+#include "octaray/atomic_file.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -141,15 +142,35 @@ Status read_build(const Reader& r, SceneFile& scene) {
   return r.boolean("dag", scene.dag);
 }
 
+Status read_bookmarks(const Reader& r, const Json& list, SceneFile& scene) {
+  if (!list.is_array()) return Error{r.where("bookmarks") + "must be an array"};
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Reader b(list[i], "camera.bookmarks[" + std::to_string(i) + "]");
+    Bookmark mark;
+    OCTARAY_TRY(b.check_object());
+    OCTARAY_TRY(b.unknown_keys({"name", "position", "target"}));
+    if (b.has("name")) {
+      if (!b.at("name").is_string()) return Error{b.where("name") + "must be a string"};
+      mark.name = b.at("name").get<std::string>();
+    }
+    OCTARAY_TRY(b.vec3("position", mark.position, -1e6, 1e6));
+    OCTARAY_TRY(b.vec3("target", mark.target, -1e6, 1e6));
+    if (mark.position == mark.target) return Error{b.where("target") + "must differ from position"};
+    scene.bookmarks.push_back(std::move(mark));
+  }
+  return {};
+}
+
 Status read_camera(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.check_object());
-  OCTARAY_TRY(r.unknown_keys({"position", "target", "fov", "near", "far"}));
+  OCTARAY_TRY(r.unknown_keys({"position", "target", "fov", "near", "far", "bookmarks"}));
   OCTARAY_TRY(r.vec3("position", scene.camera_position, -1e6, 1e6));
   OCTARAY_TRY(r.vec3("target", scene.camera_target, -1e6, 1e6));
   OCTARAY_TRY(r.number("fov", scene.fov_y_degrees, 1.0, 170.0));
   OCTARAY_TRY(r.number("near", scene.near_plane, 0.0, 1e6));
   OCTARAY_TRY(r.number("far", scene.far_plane, 1e-6, 1e9));
   if (!(scene.far_plane > scene.near_plane)) return Error{r.where("far") + "must be greater than near"};
+  if (r.has("bookmarks")) return read_bookmarks(r, r.at("bookmarks"), scene);
   return {};
 }
 
@@ -249,8 +270,13 @@ std::string scene_to_json(const SceneFile& scene) {
   }
   root["generator"] = generator;
   root["build"] = {{"depth", scene.depth}, {"branching", static_cast<int>(scene.branching)}, {"dag", scene.dag}};
+  Json bookmarks = Json::array();
+  for (const Bookmark& b : scene.bookmarks) {
+    bookmarks.push_back({{"name", b.name}, {"position", vec_json(b.position)}, {"target", vec_json(b.target)}});
+  }
   root["camera"] = {{"position", vec_json(scene.camera_position)}, {"target", vec_json(scene.camera_target)},
-                    {"fov", scene.fov_y_degrees}, {"near", scene.near_plane}, {"far", scene.far_plane}};
+                    {"fov", scene.fov_y_degrees}, {"near", scene.near_plane}, {"far", scene.far_plane},
+                    {"bookmarks", bookmarks}};
   const RenderSettings& s = scene.render;
   root["render"] = {{"width", scene.width}, {"height", scene.height}, {"mode", std::string(to_string(s.mode))},
                     {"lod_bias", s.lod_bias}, {"max_iterations", s.max_iterations}, {"shadows", s.shadows},
@@ -260,21 +286,7 @@ std::string scene_to_json(const SceneFile& scene) {
 }
 
 Status save_scene_file(const SceneFile& scene, const std::filesystem::path& path) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) return Error{path.string() + ": cannot open for writing"};
-    f << scene_to_json(scene);
-    if (!f.flush()) return Error{path.string() + ": write failed"};
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};
-  }
-  return {};
+  return write_file_atomic(path, scene_to_json(scene));
 }
 
 }  // namespace octaray::editor

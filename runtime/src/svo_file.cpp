@@ -12,13 +12,13 @@
 //   .. u64      FNV-1a 64 of every byte before it
 #include "octaray/svo_file.hpp"
 
+#include "octaray/atomic_file.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <system_error>
-#include <unistd.h>
 
 namespace octaray {
 namespace {
@@ -182,26 +182,7 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string&
 
 Status save_svo(const Svo& svo, const std::filesystem::path& path) {
   std::vector<std::uint8_t> bytes = serialize_svo(svo);
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return Error{path.string() + ": cannot open for writing"};
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      return Error{path.string() + ": write failed"};
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};
-  }
-  return {};
+  return write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Result<Svo> load_svo(const std::filesystem::path& path) {

@@ -1,24 +1,18 @@
 #include "octaray/image_io.hpp"
 
+#include "octaray/atomic_file.hpp"
+
 #include <cmath>
 #include <limits>
-#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
 namespace octaray {
 namespace {
 
-// "dir/name.png" -> "dir/name.tmp<pid>.png": OpenImageIO picks the format by extension.
-std::filesystem::path temp_name(const std::filesystem::path& path) {
-  std::filesystem::path tmp = path;
-  tmp.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
-  return tmp;
-}
-
 Status write_then_rename(const std::filesystem::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
                          const void* pixels) {
-  std::filesystem::path tmp = temp_name(path);
+  std::filesystem::path tmp = temporary_path_for(path);
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) return Error{path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")"};
   if (!out->open(tmp.string(), spec) || !out->write_image(type, pixels) || !out->close()) {
@@ -27,13 +21,7 @@ Status write_then_rename(const std::filesystem::path& path, const OIIO::ImageSpe
     std::filesystem::remove(tmp, ignored);
     return Error{path.string() + ": cannot write image (" + why + ")"};
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};
-  }
-  return {};
+  return replace_with(tmp, path);
 }
 
 bool is_float_format(const std::filesystem::path& path) {

@@ -1,0 +1,21 @@
+// octaray: files written whole or not at all. Everything octaray saves goes
+// to a temporary name beside the target and is renamed over it, so a crash
+// or a full disk never leaves a user's file half-written.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "octaray/result.hpp"
+
+namespace octaray {
+
+// A temporary name beside `path` that keeps its extension ("a/b.png" ->
+// "a/b.tmp<pid>.png"), for writers that choose the format by extension.
+std::filesystem::path temporary_path_for(const std::filesystem::path& path);
+// Renames `tmp` over `path`; on failure removes `tmp` and names `path`.
+Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path);
+// Writes `bytes` to `path` through a temporary file and a rename.
+Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+}  // namespace octaray

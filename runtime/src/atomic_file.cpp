@@ -1,0 +1,39 @@
+#include "octaray/atomic_file.hpp"
+
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace octaray {
+
+std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
+  std::filesystem::path tmp = path;
+  tmp.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
+  return tmp;
+}
+
+Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (!ec) return {};
+  std::error_code ignored;
+  std::filesystem::remove(tmp, ignored);
+  return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};
+}
+
+Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+  std::filesystem::path tmp = temporary_path_for(path);
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) return Error{path.string() + ": cannot open for writing"};
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!f.flush()) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      return Error{path.string() + ": write failed"};
+    }
+  }
+  return replace_with(tmp, path);
+}
+
+}  // namespace octaray
