@@ -84,13 +84,14 @@ cli_expect(info_bad_magic nonzero "${cli}|info|${work}/bad_magic.svo" EXPECT "ba
 cli_expect(info_bad_version nonzero "${cli}|info|${work}/bad_version.svo" EXPECT "bad_version.svo: format version 99" FIXTURE cli_damaged)
 
 # Ctrl-C: SIGINT during a long build exits 130 with "cancelled" and writes nothing.
-# Depth 10 keeps the builder's cancel checks (every cube two levels below its
-# progress unit) close together while the whole build still takes far longer
-# than the 1 s before the signal.
+# The builder checks for cancellation at every node above the finest two
+# levels; a depth-10 mandelbulb still takes far longer than the 4 s before
+# the signal (startup alone loads OpenImageIO's ~260
+# shared libraries, which takes a while on a loaded machine).
 find_program(OCTARAY_TIMEOUT timeout)
 if(OCTARAY_TIMEOUT)
   cli_expect(cancel_sigint 130
-             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|1|${cli}|build|mandelbulb|--depth|10|-o|${work}/cancel.svo"
+             "${OCTARAY_TIMEOUT}|--foreground|--preserve-status|-k|60|-s|INT|4|${cli}|build|mandelbulb|--depth|10|-o|${work}/cancel.svo"
              EXPECT "cancelled" ABSENT ${work}/cancel.svo)
 endif()
 
