@@ -62,24 +62,13 @@ struct PixelCounts {
 };
 
 PixelCounts raycast_pixel(ivec2 px) {
-  TraceRay ray = frame_camera_ray(frame, px);
-  SvoInfo info = frame_svo(frame);
-  TraceHit hit = svo_trace(0, info, ray);
-  PixelCounts counts = PixelCounts(1u, uint(hit.iterations));
-  float sun_visible = 1.0f;
-  vec3 sun = vec3(frame.sun_dir.x, frame.sun_dir.y, frame.sun_dir.z);
-  if (frame.svo_grid.y != 0 && frame.image.z == OCTARAY_MODE_SHADED && hit.hit &&
-      dot(shade_normal(hit, ray), sun) > 0.0f) {
-    sun_visible = svo_trace(0, info, shade_shadow_ray(hit, ray, sun)).hit ? 0.0f : 1.0f;
-    counts.rays += 1u;
-  }
-  vec3 color = shade_pixel(frame, hit, ray, sun_visible);
-  imageStore(color_image, ivec2(px.x, frame.image.y - 1 - px.y), vec4(color, 1.0f));
+  PixelResult r = shade_render_pixel(0, frame, px);
+  imageStore(color_image, ivec2(px.x, frame.image.y - 1 - px.y), vec4(r.color, 1.0f));
 #if OCTARAY_WRITE_HITS
   hits[px.y * frame.image.x + px.x] =
-      HitRecord(hit.cell, hit.hit ? hit.level : -1, hit.t, hit.payload, hit.iterations, hit.face);
+      HitRecord(r.hit.cell, r.hit.hit ? r.hit.level : -1, r.hit.t, r.hit.payload, r.hit.iterations, r.hit.face);
 #endif
-  return counts;
+  return PixelCounts(uint(r.rays), uint(r.hit.iterations));
 }
 
 void main() {
