@@ -11,3 +11,4 @@ gtest_discover_tests(octaray_cpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cp
 add_subdirectory(cli)
 add_subdirectory(gl)
 add_subdirectory(bench)
+add_subdirectory(editor)

@@ -7,7 +7,4 @@ target_link_libraries(octaray_gl_tests PRIVATE octaray::gl octaray::core octaray
 # The gl layer's private headers (shader programs, hit records, frame setup)
 # and the CPU tier's generators.
 target_include_directories(octaray_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/tests/cpu)
-# Mesa keeps a few process-lifetime allocations (LLVM, the GLSL type cache).
-set(octaray_gl_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-gtest_discover_tests(octaray_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl TIMEOUT 300
-                     ENVIRONMENT "${octaray_gl_env}")
+gtest_discover_tests(octaray_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl TIMEOUT 300)

@@ -25,8 +25,10 @@ inline std::vector<std::string>& logged_errors() {
   return errors;
 }
 
+// Never destroyed: tearing it down at exit would unload the driver before
+// LeakSanitizer walks the stacks of its allocations.
 inline const Result<std::unique_ptr<gl::HeadlessContext>>& headless_context() {
-  static Result<std::unique_ptr<gl::HeadlessContext>> context = [] {
+  static const auto* context = new Result<std::unique_ptr<gl::HeadlessContext>>([] {
     set_log_callback([](LogLevel level, std::string_view message) {
       if (level == LogLevel::error) logged_errors().emplace_back(message);
       if (level >= LogLevel::warning) std::fprintf(stderr, "[octaray] %.*s\n", static_cast<int>(message.size()), message.data());
@@ -37,8 +39,8 @@ inline const Result<std::unique_ptr<gl::HeadlessContext>>& headless_context() {
                   (*c)->platform().c_str());
     }
     return c;
-  }();
-  return context;
+  }());
+  return *context;
 }
 
 // Build settings for test trees (BuildDesc has members without defaults

@@ -23,26 +23,36 @@ struct SceneCase {
   bool dag = false;
 };
 
-std::unique_ptr<Generator> scene(const char* name) {
-  auto g = procgen::make_scene(name);
+// Names the case in test listings (instead of its bytes).
+void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
+
+std::unique_ptr<Generator> scene(const char* name, const procgen::Params& params = {}) {
+  auto g = procgen::make_scene(name, params);
   return g ? std::move(*g) : nullptr;
 }
 
-// Sized for llvmpipe: every node buffer fits its 128 MiB SSBO limit
-// (GL_MAX_SHADER_STORAGE_BLOCK_SIZE) and builds in about a second.
+// A ball of radius 0.12 off the centre: a small tree even at depth 10.
+std::unique_ptr<Generator> ball() {
+  return scene("sphere", {{"radius", glm::vec3(0.12f)}, {"center_x", glm::vec3(0.42f)}, {"center_y", glm::vec3(0.55f)}});
+}
+
+// Small trees (a few MB): well inside llvmpipe's 128 MiB SSBO limit and
+// quick to build in a sanitizer build. Depth 10 comes from a small ball,
+// whose tree stays small at any branching.
 const SceneCase k_cases[] = {
     {"boxes_d6_b8", [] { return std::make_unique<BoxesGenerator>(11u, 6, 12, 5); }, 6, Branching::b8},
-    {"boxes_d9_b64", [] { return std::make_unique<BoxesGenerator>(12u, 9, 16, 5); }, 9, Branching::b64},
-    {"boxes_d10_b512", [] { return std::make_unique<BoxesGenerator>(13u, 10, 4, 5); }, 10, Branching::b512},
+    {"boxes_d8_b64", [] { return std::make_unique<BoxesGenerator>(12u, 8, 8, 5); }, 8, Branching::b64},
+    {"boxes_d7_b512", [] { return std::make_unique<BoxesGenerator>(13u, 7, 8, 5); }, 7, Branching::b512},
     {"noise_d5_b8", [] { return std::make_unique<NoiseGenerator>(14u, 0.3f, 4); }, 5, Branching::b8},
     {"noise_d6_b64", [] { return std::make_unique<NoiseGenerator>(15u, 0.05f, 4); }, 6, Branching::b64},
-    {"blobs_d8_b512", [] { return std::make_unique<BlobGenerator>(16u, 8); }, 8, Branching::b512},
-    {"sphere_d10_b512", [] { return scene("sphere"); }, 10, Branching::b512},
-    {"sphere_d8_b8", [] { return scene("sphere"); }, 8, Branching::b8},
+    {"blobs_d7_b512", [] { return std::make_unique<BlobGenerator>(16u, 7); }, 7, Branching::b512},
+    {"ball_d10_b8", [] { return ball(); }, 10, Branching::b8},
+    {"ball_d10_b64", [] { return ball(); }, 10, Branching::b64},
+    {"ball_d10_b512", [] { return ball(); }, 10, Branching::b512},
     {"sphere_d7_b8_dag", [] { return scene("sphere"); }, 7, Branching::b8, true},
-    {"csg_d8_b64", [] { return scene("csg"); }, 8, Branching::b64},
-    {"terrain_d9_b64", [] { return scene("terrain"); }, 9, Branching::b64},
-    {"menger_d8_b8", [] { return scene("menger"); }, 8, Branching::b8},
+    {"csg_d7_b64", [] { return scene("csg"); }, 7, Branching::b64},
+    {"terrain_d6_b8", [] { return scene("terrain"); }, 6, Branching::b8},
+    {"menger_d6_b64", [] { return scene("menger"); }, 6, Branching::b64},
 };
 
 class GpuMatchesCpu : public GlTest, public ::testing::WithParamInterface<SceneCase> {};
@@ -54,8 +64,9 @@ struct View {
   int width, height;
 };
 
-// Each camera with LOD off, default and coarse, in shaded mode with shadows;
-// one view through a rotated, scaled volume; odd sizes exercise partial workgroups.
+// Each camera with LOD off, default and coarse, in shaded mode with and
+// without shadows; one view through a rotated, scaled volume; one close up;
+// odd sizes exercise partial workgroups.
 std::vector<View> views(std::uint32_t seed) {
   std::vector<View> out;
   std::vector<Camera> cameras = random_cameras(seed, 6);
@@ -69,6 +80,8 @@ std::vector<View> views(std::uint32_t seed) {
   View turned{look_at({1.6f, 1.2f, 2.0f}, {0.5f, 0.4f, 0.5f}), {}, {}, 64, 64};
   turned.transform.world_from_volume = glm::rotate(glm::scale(glm::mat4(1.0f), glm::vec3(1.3f)), 0.5f, glm::vec3(0.2f, 1.0f, 0.1f));
   out.push_back(turned);
+  // Close up from inside the volume, towards the small ball's centre.
+  out.push_back(View{look_at({0.46f, 0.63f, 0.74f}, {0.42f, 0.55f, 0.5f}), {}, {}, 64, 64});
   return out;
 }
 

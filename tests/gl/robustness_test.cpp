@@ -1,5 +1,6 @@
 // Bad node buffers end every ray within the iteration bound (the frame
 // finishes and reads back), exactly as on the CPU; partial updates land.
+#include <algorithm>
 #include <random>
 
 #include "gl_test.hpp"
@@ -26,44 +27,48 @@ std::vector<std::uint32_t> random_words(std::size_t count, std::uint32_t seed, d
   return words;
 }
 
-class RobustnessTest : public GlTest, public ::testing::WithParamInterface<Branching> {};
+class RobustnessTest : public GlTest, public ::testing::WithParamInterface<int> {};  // branching
 
 TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
-  BoxesGenerator generator(7u, 8, 20, 5);
-  auto valid = build(generator, build_desc(8, GetParam()));
+  BoxesGenerator generator(7u, 7, 12, 5);
+  auto valid = build(generator, build_desc(7, static_cast<Branching>(GetParam())));
   ASSERT_TRUE(valid.ok());
   auto renderer = make_renderer();
   ASSERT_NE(renderer, nullptr);
   RenderSettings settings;
-  settings.max_iterations = 300;
   settings.lod_bias = 0.0f;
   HitDiff diff;
   std::size_t at_bound = 0;
+  int most = 0;
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     Svo corrupt = with_words(*valid, random_words(valid->words().size(), seed, 0.45 * (seed - 1)));
     ASSERT_TRUE(renderer->upload(corrupt).ok());
-    for (const Camera& camera : random_cameras(seed, 3)) {
-      ASSERT_TRUE(renderer->render(camera, settings, 48, 48).ok());
-      auto hits = renderer->read_hits();
-      ASSERT_TRUE(hits.ok());
-      for (const PixelHit& h : *hits) {
-        ASSERT_LE(h.iterations, settings.max_iterations);
-        at_bound += h.iterations == settings.max_iterations ? 1 : 0;
+    // The default bound, and one so tight that it stops some of these rays.
+    for (int bound : {4096, 20}) {
+      settings.max_iterations = bound;
+      for (const Camera& camera : random_cameras(seed, 3)) {
+        ASSERT_TRUE(renderer->render(camera, settings, 48, 48).ok());
+        auto hits = renderer->read_hits();
+        ASSERT_TRUE(hits.ok());
+        for (const PixelHit& h : *hits) {
+          ASSERT_LE(h.iterations, bound);
+          at_bound += h.iterations == bound ? 1 : 0;
+          most = std::max(most, h.iterations);
+        }
+        auto cpu = render_cpu(corrupt, camera, settings, {.width = 48, .height = 48});
+        ASSERT_TRUE(cpu.ok());
+        compare_hits(*cpu, *hits, diff);
       }
-      auto cpu = render_cpu(corrupt, camera, settings, {.width = 48, .height = 48});
-      ASSERT_TRUE(cpu.ok());
-      compare_hits(*cpu, *hits, diff);
     }
   }
-  std::printf("[ CORRUPT  ] %zu pixels compared, %zu differ from the CPU, %zu rays stopped by the bound\n",
-              diff.compared, diff.differing, at_bound);
+  std::printf("[ CORRUPT  ] %zu pixels compared, %zu differ from the CPU, %zu rays stopped by the bound, most %d\n",
+              diff.compared, diff.differing, at_bound, most);
   EXPECT_EQ(diff.differing, 0u) << diff.first;
+  EXPECT_GT(at_bound, 0u) << "the tight bound never stopped a ray";
 }
 
-INSTANTIATE_TEST_SUITE_P(Branchings, RobustnessTest, ::testing::Values(Branching::b8, Branching::b64, Branching::b512),
-                         [](const ::testing::TestParamInfo<Branching>& i) {
-                           return "b" + std::to_string(static_cast<int>(i.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Branchings, RobustnessTest, ::testing::Values(8, 64, 512),
+                         [](const ::testing::TestParamInfo<int>& i) { return std::string("b").append(std::to_string(i.param)); });
 
 class UpdateTest : public GlTest {};
 

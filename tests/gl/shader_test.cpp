@@ -83,6 +83,17 @@ TEST_F(ShaderTest, CreateWithoutACurrentContextIsAnError) {
   EXPECT_NE(renderer.error().message.find("4.5"), std::string::npos) << renderer.error().message;
 }
 
+// The fallback platform works too (CI's Mesa takes the device path first).
+TEST_F(ShaderTest, EachHeadlessPlatformGivesARenderer) {
+  for (gl::HeadlessPlatform platform : {gl::HeadlessPlatform::device, gl::HeadlessPlatform::surfaceless}) {
+    auto context = gl::HeadlessContext::create({.platform = platform});
+    ASSERT_TRUE(context.ok()) << context.error().message;
+    std::printf("[ GL       ] %s: %s\n", (*context)->platform().c_str(), (*context)->renderer_name().c_str());
+    EXPECT_NE(make_renderer(), nullptr);
+  }
+  ASSERT_TRUE((*headless_context())->make_current().ok());
+}
+
 TEST_F(ShaderTest, CompileErrorNamesTheIncludedFileAndLine) {
   ShaderDir dir("compile_error");
   dir.write("broken.comp", "#version 450 core\n#include \"octaray/layout.h\"\n#include \"broken.glsl\"\n"

@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 #include <epoxy/egl.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -72,33 +73,37 @@ struct Candidate {
   std::string platform;
 };
 
+void add_devices(const char* client, std::vector<Candidate>& out, std::string& tried) {
+  if (!has_extension(client, "EGL_EXT_platform_device") || !has_extension(client, "EGL_EXT_device_enumeration")) {
+    tried += "\n  EGL device platform: not supported (EGL_EXT_platform_device)";
+    return;
+  }
+  EGLint count = 0;
+  eglQueryDevicesEXT(0, nullptr, &count);
+  std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(std::max(count, 0)));
+  if (count > 0) eglQueryDevicesEXT(count, devices.data(), &count);
+  if (count <= 0) tried += "\n  EGL device platform: no devices";
+  for (EGLint i = 0; i < count; ++i) {
+    EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[static_cast<std::size_t>(i)], nullptr);
+    if (d != EGL_NO_DISPLAY) out.push_back({d, "EGL device " + std::to_string(i)});
+  }
+}
+
+void add_surfaceless(const char* client, std::vector<Candidate>& out, std::string& tried) {
+  if (!has_extension(client, "EGL_MESA_platform_surfaceless")) {
+    tried += "\n  surfaceless: not supported (EGL_MESA_platform_surfaceless)";
+    return;
+  }
+  EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (d != EGL_NO_DISPLAY) out.push_back({d, "surfaceless"});
+}
+
 // Every EGL device first (NVIDIA's headless path), then Mesa surfaceless.
 std::vector<Candidate> candidate_displays(HeadlessPlatform platform, std::string& tried) {
   std::vector<Candidate> out;
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (platform == HeadlessPlatform::surfaceless) {
-    // skip the devices
-  } else if (has_extension(client, "EGL_EXT_platform_device") && has_extension(client, "EGL_EXT_device_enumeration")) {
-    EGLint count = 0;
-    eglQueryDevicesEXT(0, nullptr, &count);
-    std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
-    if (count > 0) eglQueryDevicesEXT(count, devices.data(), &count);
-    for (EGLint i = 0; i < count; ++i) {
-      EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[static_cast<std::size_t>(i)], nullptr);
-      if (d != EGL_NO_DISPLAY) out.push_back({d, "EGL device " + std::to_string(i)});
-    }
-    if (count == 0) tried += "\n  EGL device platform: no devices";
-  } else {
-    tried += "\n  EGL device platform: not supported (EGL_EXT_platform_device)";
-  }
-  if (platform == HeadlessPlatform::device) {
-    // devices only
-  } else if (has_extension(client, "EGL_MESA_platform_surfaceless")) {
-    EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (d != EGL_NO_DISPLAY) out.push_back({d, "surfaceless"});
-  } else {
-    tried += "\n  surfaceless: not supported (EGL_MESA_platform_surfaceless)";
-  }
+  if (platform != HeadlessPlatform::surfaceless) add_devices(client, out, tried);
+  if (platform != HeadlessPlatform::device) add_surfaceless(client, out, tried);
   return out;
 }
 

@@ -89,7 +89,7 @@ struct Renderer::Impl {
 
   Target own_target(int width, int height);
   void reserve_hits(std::uint64_t pixels);
-  Status raycast(const Target& target, const FrameSetup& frame);
+  void raycast(const Target& target, const FrameSetup& frame);
   std::uint64_t frame_bytes() const;
 
   RendererDesc desc;
@@ -136,7 +136,7 @@ void Renderer::Impl::reserve_hits(std::uint64_t pixels) {
   hit_capacity = pixels;
 }
 
-Status Renderer::Impl::raycast(const Target& target, const FrameSetup& frame) {
+void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame) {
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
   ScopedGlState saved(k_compute_state);
@@ -159,7 +159,6 @@ Status Renderer::Impl::raycast(const Target& target, const FrameSetup& frame) {
   timeline.close_frame();
   latest = target;
   setup = frame;
-  return {};
 }
 
 std::uint64_t Renderer::Impl::frame_bytes() const {
@@ -227,7 +226,8 @@ Status Renderer::render(const Camera& camera, const RenderSettings& settings, in
   if (!impl_->svo) return Error{"render: no volume uploaded (call upload() first)"};
   auto setup = make_frame_setup(*impl_->svo, camera, settings, width, height, transform);
   if (!setup) return Error{"render: " + setup.error().message};
-  return impl_->raycast(impl_->own_target(width, height), *setup);
+  impl_->raycast(impl_->own_target(width, height), *setup);
+  return {};
 }
 
 Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, const RenderSettings& settings,
@@ -237,7 +237,8 @@ Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, 
   if (!target) return target.error();
   auto setup = make_frame_setup(*impl_->svo, camera, settings, target->width, target->height, transform);
   if (!setup) return Error{"render_to_texture: " + setup.error().message};
-  return impl_->raycast(*target, *setup);
+  impl_->raycast(*target, *setup);
+  return {};
 }
 
 Status Renderer::present(int x, int y, int width, int height) {

@@ -9,7 +9,9 @@
 //      or sample color_texture() yourself.
 //
 // The image is the CPU reference's (octaray::render_cpu): the same shared
-// traversal and shading run per pixel, so read_hits() equals CpuFrame::hits.
+// traversal and shading run per pixel, so read_hits() equals CpuFrame::hits
+// exactly (t included); colours agree to float rounding of pow/normalize,
+// plus half-float rounding in the default rgba16f texture.
 //
 // GL state: every call saves and restores what it changes, and nothing else
 // is touched:
@@ -24,7 +26,10 @@
 //              into the bound draw framebuffer, which it never changes.
 //   read_color(): the pixel pack buffer binding and pack parameters.
 // The objects it creates are its own (buffers, textures, queries, programs,
-// a vertex array, a sampler), made with the DSA entry points.
+// a vertex array, a sampler), made with the DSA entry points. render() ends
+// with a glMemoryBarrier, so the host may sample, image-load, blit or read
+// the colour texture at once. GPU timers are glQueryCounter timestamps, so
+// they never clash with the host's GL_TIME_ELAPSED queries.
 //
 // Threading: a Renderer belongs to the context current at create(); call
 // every method (and the destructor) on a thread where that context (or one
