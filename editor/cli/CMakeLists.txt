@@ -10,5 +10,5 @@ add_executable(octaray
   info_command.cpp
   render_command.cpp
 )
-target_link_libraries(octaray PRIVATE octaray::editor_common CLI11::CLI11 nlohmann_json::nlohmann_json octaray_options)
+target_link_libraries(octaray PRIVATE octaray::editor_common octaray::gl CLI11::CLI11 nlohmann_json::nlohmann_json octaray_options)
 target_compile_definitions(octaray PRIVATE OCTARAY_VERSION="${PROJECT_VERSION}")

@@ -14,6 +14,8 @@
 #include "commands.hpp"
 #include "octaray/atomic_file.hpp"
 #include "octaray/builder.hpp"
+#include "octaray/gl/headless_context.hpp"
+#include "octaray/gl/renderer.hpp"
 #include "octaray/image_io.hpp"
 #include "octaray/render.hpp"
 #include "octaray/svo_file.hpp"
@@ -33,6 +35,7 @@ struct RenderOptions {
   int shadows = -1;  // -1: as the scene says; 0 off; 1 on
   std::vector<std::string> params;
   std::string aov, stats_json;
+  std::string backend = "auto";  // auto: gpu where a GL 4.5 context can be made, else cpu
   int threads = 0;
 };
 
@@ -124,11 +127,53 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, s
   return svo;
 }
 
-Status write_stats_json(const std::string& path, const editor::SceneFile& scene, const FrameStats& s) {
+// One frame on the GPU through a headless GL 4.5 context: the same shared
+// traversal as the CPU; colour, hits and counts are read back.
+Result<CpuFrame> render_gpu(const Svo& svo, const editor::SceneFile& scene) {
+  auto context = gl::HeadlessContext::create();
+  if (!context) return context.error();
+  auto renderer = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
+  if (!renderer) return renderer.error();
+  if (Status s = (*renderer)->upload(svo); !s) return s.error();
+  Camera camera = editor::scene_camera(scene);
+  // The first frame pays for shader compilation on some drivers; time the second.
+  for (int pass = 0; pass < 2; ++pass) {
+    if (Status s = (*renderer)->render(camera, scene.render, scene.width, scene.height); !s) return s.error();
+  }
+  CpuFrame frame{scene.width, scene.height, {}, {}, {}};
+  auto color = (*renderer)->read_color();
+  auto hits = (*renderer)->read_hits();
+  if (!color) return color.error();
+  if (!hits) return hits.error();
+  frame.color = std::move(*color);
+  frame.hits = std::move(*hits);
+  gl::RendererStats stats = (*renderer)->stats();
+  frame.stats = stats.frame;
+  return frame;
+}
+
+// The frame on the chosen backend; "auto" falls back to the CPU only where
+// no GL 4.5 context can be made.
+Result<CpuFrame> render_frame(const Svo& svo, const editor::SceneFile& scene, const RenderOptions& opt, std::string& used) {
+  if (opt.backend != "cpu") {
+    auto frame = render_gpu(svo, scene);
+    if (frame || opt.backend == "gpu") {
+      used = "gpu";
+      return frame;
+    }
+    std::fprintf(stderr, "octaray render: no GPU backend (%s); using the CPU\n", frame.error().message.c_str());
+  }
+  used = "cpu";
+  return render_cpu(svo, editor::scene_camera(scene), scene.render,
+                    {.width = scene.width, .height = scene.height, .threads = opt.threads});
+}
+
+Status write_stats_json(const std::string& path, const editor::SceneFile& scene, const FrameStats& s,
+                        const std::string& backend) {
   Json j{{"width", scene.width},
          {"height", scene.height},
          {"mode", std::string(to_string(scene.render.mode))},
-         {"backend", "cpu"},
+         {"backend", backend},
          {"rays_cast", s.rays_cast},
          {"total_iterations", s.total_iterations},
          {"mean_iterations", s.mean_iterations},
@@ -145,20 +190,20 @@ int run_render(const RenderOptions& opt) {
   auto svo = tree_for(*scene, opt, label);
   if (!svo) return fail(k_cmd, svo.error().message, svo.error().message == "cancelled" ? k_exit_cancelled : k_exit_error);
 
-  auto frame = render_cpu(*svo, editor::scene_camera(*scene), scene->render,
-                          {.width = scene->width, .height = scene->height, .threads = opt.threads});
-  if (!frame) return fail(k_cmd, frame.error().message, k_exit_usage);
+  std::string backend;
+  auto frame = render_frame(*svo, *scene, opt, backend);
+  if (!frame) return fail(k_cmd, frame.error().message, k_exit_error);
   std::string output = opt.output.empty() ? std::filesystem::path(opt.scene).stem().string() + ".png" : opt.output;
   if (Status s = save_image(output, frame->width, frame->height, frame->color); !s) return fail(k_cmd, s.error().message, k_exit_error);
   if (!opt.aov.empty()) {
     if (Status s = save_aov_exr(opt.aov, frame->width, frame->height, frame->hits); !s) return fail(k_cmd, s.error().message, k_exit_error);
   }
   if (!opt.stats_json.empty()) {
-    if (Status s = write_stats_json(opt.stats_json, *scene, frame->stats); !s) return fail(k_cmd, s.error().message, k_exit_error);
+    if (Status s = write_stats_json(opt.stats_json, *scene, frame->stats, backend); !s) return fail(k_cmd, s.error().message, k_exit_error);
   }
   const FrameStats& st = frame->stats;
-  std::printf("%s: %dx%d %s, %s, %llu rays, %.2f iterations/ray, %.1f ms, %.2f Mrays/s\n", output.c_str(), frame->width,
-              frame->height, std::string(to_string(scene->render.mode)).c_str(), label.c_str(),
+  std::printf("%s: %dx%d %s, %s, %s, %llu rays, %.2f iterations/ray, %.1f ms, %.2f Mrays/s\n", output.c_str(),
+              frame->width, frame->height, std::string(to_string(scene->render.mode)).c_str(), label.c_str(), backend.c_str(),
               static_cast<unsigned long long>(st.rays_cast), st.mean_iterations, st.wall_ms, st.mrays_per_s);
   return k_exit_ok;
 }
@@ -185,6 +230,9 @@ Command add_render_command(CLI::App& app) {
   sub->add_flag_callback("--shadows", [opt] { opt->shadows = 1; }, "Hard shadows from the sun (the default)");
   sub->add_flag_callback("--no-shadows", [opt] { opt->shadows = 0; }, "No shadow rays");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores")->check(CLI::Range(0, 1024));
+  sub->add_option("--backend", opt->backend, "gpu (headless OpenGL 4.5), cpu, or auto: gpu where it works")
+      ->check(CLI::IsMember({"auto", "gpu", "cpu"}))
+      ->capture_default_str();
   sub->add_option("--aov", opt->aov, "Also write hit data as a float EXR (channels t, x, y, z, level, iterations)");
   sub->add_option("--stats-json", opt->stats_json, "Write rays, iterations, ms and Mrays/s as JSON");
   sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);

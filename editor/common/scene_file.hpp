@@ -6,7 +6,8 @@
 //     "generator": {"name": "terrain", "params": {"seed": 7}},   // or "svo": "file.svo"
 //     "build":  {"depth": 10, "branching": 8, "dag": false},
 //     "camera": {"position": [1.3, 0.95, 1.5], "target": [0.5, 0.3, 0.5],
-//                "fov": 50, "near": 0.001, "far": 100},
+//                "fov": 50, "near": 0.001, "far": 100,
+//                "bookmarks": [{"name": "overview", "position": [2, 1, 2], "target": [0.5, 0.5, 0.5]}]},
 //     "render": {"width": 1280, "height": 720, "mode": "shaded", "lod_bias": 1,
 //                "max_iterations": 4096, "shadows": true, "sun_direction": [0.45, 0.8, 0.35],
 //                "sun_color": [2.6, 2.45, 2.2], "ambient": [0.32, 0.36, 0.42],
@@ -19,6 +20,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "octaray/builder.hpp"
 #include "octaray/camera.hpp"
@@ -29,6 +31,13 @@
 namespace octaray::editor {
 
 inline constexpr int k_scene_file_version = 1;
+
+// A saved viewpoint (the editor's camera bookmarks): a look-at pose.
+struct Bookmark {
+  std::string name;
+  glm::vec3 position{1.3f, 0.95f, 1.5f};
+  glm::vec3 target{0.5f, 0.3f, 0.5f};
+};
 
 struct SceneFile {
   std::string generator;           // built-in scene name (empty when `svo` is set)
@@ -42,6 +51,7 @@ struct SceneFile {
   float fov_y_degrees = 50.0f;
   float near_plane = 1e-3f;
   float far_plane = 100.0f;
+  std::vector<Bookmark> bookmarks;  // "camera.bookmarks"; the CLI ignores them
   int width = 1280;
   int height = 720;
   RenderSettings render{.shadows = true};

@@ -1,0 +1,119 @@
+#include "background_build.hpp"
+
+#include <chrono>
+
+#include "octaray/svo_file.hpp"
+
+namespace octaray::editor {
+
+std::string build_label(const BuildJob& job) {
+  if (!job.svo_file.empty()) return job.svo_file.filename().string();
+  std::string label = job.generator + " " + std::to_string(1 << job.depth) + "^3 b" +
+                      std::to_string(static_cast<int>(job.branching));
+  return job.dag ? label + " dag" : label;
+}
+
+BackgroundBuild::BackgroundBuild() : worker_([this](std::stop_token stop) { run(stop); }) {}
+
+BackgroundBuild::~BackgroundBuild() {
+  {
+    std::lock_guard lock(mutex_);
+    queued_.reset();
+  }
+  cancel_ = true;
+  worker_.request_stop();
+  worker_.join();
+}
+
+std::uint64_t BackgroundBuild::start(BuildJob job) {
+  std::lock_guard lock(mutex_);
+  queued_ = std::move(job);
+  queued_id_ = ++next_id_;
+  // Superseded: the running job stops soon and its outcome is dropped.
+  if (running_id_ != 0) cancel_ = true;
+  wake_.notify_one();
+  return queued_id_;
+}
+
+void BackgroundBuild::cancel() {
+  std::lock_guard lock(mutex_);
+  queued_.reset();
+  if (running_id_ != 0) {
+    user_cancelled_ = true;
+    cancel_ = true;
+  }
+}
+
+bool BackgroundBuild::busy() const {
+  std::lock_guard lock(mutex_);
+  return running_id_ != 0 || queued_.has_value();
+}
+
+double BackgroundBuild::progress() const { return progress_.load(); }
+
+std::optional<BuildOutcome> BackgroundBuild::take() {
+  std::lock_guard lock(mutex_);
+  std::optional<BuildOutcome> out = std::move(finished_);
+  finished_.reset();
+  return out;
+}
+
+bool BackgroundBuild::wait_idle(double timeout_s) {
+  std::unique_lock lock(mutex_);
+  return idle_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                        [&] { return running_id_ == 0 && !queued_.has_value(); });
+}
+
+void BackgroundBuild::run(std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    if (!wake_.wait(lock, stop, [&] { return queued_.has_value(); })) return;
+    BuildJob job = std::move(*queued_);
+    queued_.reset();
+    std::uint64_t id = queued_id_;
+    running_id_ = id;
+    user_cancelled_ = false;
+    cancel_ = false;
+    progress_ = 0.0;
+    lock.unlock();
+    BuildOutcome outcome = execute(job, id);
+    lock.lock();
+    bool superseded = queued_.has_value() || (cancel_ && !user_cancelled_);
+    if (!superseded) {
+      outcome.cancelled = user_cancelled_ && !outcome.svo;
+      if (outcome.cancelled) outcome.error = "cancelled";
+      finished_ = std::move(outcome);
+    }
+    running_id_ = 0;
+    if (!queued_) idle_.notify_all();
+  }
+}
+
+BuildOutcome BackgroundBuild::execute(const BuildJob& job, std::uint64_t id) {
+  BuildOutcome out;
+  out.id = id;
+  out.label = build_label(job);
+  auto t0 = std::chrono::steady_clock::now();
+  if (!job.svo_file.empty()) {
+    auto svo = load_svo(job.svo_file);
+    if (svo) out.svo = std::move(*svo);
+    else out.error = svo.error().message;
+    out.stats.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (out.svo) out.stats.nodes = out.svo->node_count(), out.stats.bytes = out.svo->byte_size();
+    progress_ = 1.0;
+    return out;
+  }
+  auto generator = procgen::make_scene(job.generator, job.params);
+  if (!generator) {
+    out.error = generator.error().message;
+    return out;
+  }
+  BuildDesc desc{.depth = job.depth, .branching = job.branching, .dag = job.dag, .threads = job.threads,
+                 .on_progress = [this](double f) { progress_ = f; }, .cancel = &cancel_};
+  auto svo = build(**generator, desc, &out.stats);
+  if (svo) out.svo = std::move(*svo);
+  else out.error = svo.error().message;
+  return out;
+}
+
+}  // namespace octaray::editor
