@@ -98,7 +98,10 @@ endif()
 # render: every kind of scene source, AOV and stats files, and clear errors.
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 cli_expect(render_builtin 0 "${cli}|render|sphere|--depth|5|--width|40|--height|30|-o|${work}/sphere.png|--aov|${work}/sphere_aov.exr|--stats-json|${work}/sphere_stats.json"
-           EXPECT "sphere.png: 40x30 shaded, sphere 32\\^3, [0-9]+ rays")
+           EXPECT "sphere.png: 40x30 shaded, sphere 32\\^3, (gpu|cpu), [0-9]+ rays")
+cli_expect(render_cpu_backend 0 "${cli}|render|sphere|--depth|5|--width|40|--height|30|--backend|cpu|-o|${work}/sphere_cpu.png"
+           EXPECT "sphere_cpu.png: 40x30 shaded, sphere 32\\^3, cpu, [0-9]+ rays")
+cli_expect(render_bad_backend nonzero "${cli}|render|sphere|--backend|vulkan|-o|${work}/vk.png" EXPECT "--backend")
 cli_expect(render_scene_file 0 "${cli}|render|${data}/small_sphere.json|-o|${work}/small.exr"
            EXPECT "small.exr: 64x48 normals, sphere 32\\^3")
 cli_expect(render_svo 0 "${cli}|render|${work}/valid.svo|--width|32|--height|24|--mode|depth|-o|${work}/valid.png"
