@@ -22,16 +22,19 @@
 // (u8/u16/u32) or not, float attributes and, with KHR_mesh_quantization,
 // integer ones. Every accessor, index and image is checked against its
 // buffer before it is read. Unsupported required extensions, sparse
-// accessors, non-finite numbers and empty scenes are Errors.
+// accessors, non-finite numbers, node cycles, JSON nested over 128 levels
+// and scenes without triangles are Errors. Cost: loading bins the triangles
+// into an octree (about 1 s and 60 MB for 200k triangles); sample() then
+// tests a handful of triangles.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
 #include <span>
-#include <glm/mat4x4.hpp>
-#include <glm/vec3.hpp>
 
 #include "octaray/generator.hpp"
 #include "octaray/result.hpp"
@@ -40,32 +43,32 @@ namespace octaray {
 
 // How to read a glTF file and place it in the volume (the unit cube).
 struct MeshDesc {
-  std::filesystem::path path;                  // .gltf or .glb; external buffers and images are found next to it
-  int scene = -1;                              // scene index; -1 = the file's default scene (else scene 0)
-  bool solid_fill = false;                     // fill closed meshes; a mesh with holes stays a surface (warning)
-  std::optional<glm::mat4> transform;          // world -> volume space; empty = fit the scene (below)
-  float margin = 0.02f;                        // fit: free space on each side, in unit-cube units, 0 <= margin < 0.5
-  std::uint32_t max_triangles = 1u << 24;      // a scene with more triangles is an Error (memory guard)
-  std::uint32_t max_texture_pixels = 1u << 26; // a larger image is an Error (memory guard)
+  std::filesystem::path path;                   // .gltf or .glb; external buffers and images are found next to it
+  int scene = -1;                               // scene index; -1 = the file's default scene (else scene 0)
+  bool solid_fill = false;                      // fill closed meshes; a mesh with holes stays a surface (warning)
+  std::optional<glm::mat4> transform;           // world -> volume space; empty = fit the scene (below)
+  float margin = 0.02f;                         // fit: free space on each side, in unit-cube units, 0 <= margin < 0.5
+  std::uint32_t max_triangles = 1u << 24;       // a scene with more triangles is an Error (memory guard)
+  std::uint32_t max_texture_pixels = 1u << 26;  // a larger image is an Error (memory guard)
 };
 // The fit: the scene's world bounding box is scaled uniformly (aspect kept) so
 // its longest side spans 1 - 2 x margin, and centred in the unit cube.
 
 // What the loader found and decided. A plain value.
 struct MeshStats {
-  std::uint64_t triangles = 0;            // triangles voxelised, degenerate ones included
-  std::uint32_t primitives = 0;           // TRIANGLES primitive instances in the scene
-  std::uint32_t skipped_primitives = 0;   // primitive instances of other modes (points, lines, strips), ignored
-  std::uint32_t textures = 0;             // base colour textures in use
-  glm::dvec3 world_min{0.0};              // scene bounding box, glTF world units
+  std::uint64_t triangles = 0;           // triangles voxelised, degenerate ones included
+  std::uint32_t primitives = 0;          // TRIANGLES primitive instances in the scene
+  std::uint32_t skipped_primitives = 0;  // primitive instances of other modes (points, lines, strips), ignored
+  std::uint32_t textures = 0;            // base colour textures in use
+  glm::dvec3 world_min{0.0};             // scene bounding box, glTF world units
   glm::dvec3 world_max{0.0};
-  glm::dmat4 world_to_volume{1.0};        // the transform in use (given or fitted)
-  bool closed = false;                    // every edge is shared by an even number of triangles
-  bool solid_filled = false;              // solid_fill was asked for and the mesh is closed
-  std::uint32_t octree_nodes = 0;         // nodes of the triangle binning octree
-  int octree_levels = 0;                  // its deepest level (0 = the unit cube)
-  std::uint64_t octree_references = 0;    // triangle references held by its leaves
-  double load_ms = 0.0;                   // wall time: parse, decode, transform, bin
+  glm::dmat4 world_to_volume{1.0};      // the transform in use (given or fitted)
+  bool closed = false;                  // every edge is shared by an even number of triangles
+  bool solid_filled = false;            // solid_fill was asked for and the mesh is closed
+  std::uint32_t octree_nodes = 0;       // nodes of the triangle binning octree
+  int octree_levels = 0;                // its deepest level (0 = the unit cube)
+  std::uint64_t octree_references = 0;  // triangle references held by its leaves
+  double load_ms = 0.0;                 // wall time: parse, decode, transform, bin
 };
 
 // One triangle in volume space, corners in file order (front face

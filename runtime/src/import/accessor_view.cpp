@@ -11,23 +11,32 @@ namespace {
 int component_size(int type) {
   switch (type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
     case TINYGLTF_COMPONENT_TYPE_INT:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;  // DOUBLE is not glTF 2.0
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;  // DOUBLE is not glTF 2.0
   }
 }
 
 int component_count(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0;  // matrices: no mesh attribute we read uses them
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    default:
+      return 0;  // matrices: no mesh attribute we read uses them
   }
 }
 
@@ -70,8 +79,7 @@ Result<AccessorView> AccessorView::open(const tinygltf::Model& model, int index,
   const std::vector<unsigned char>& bytes = model.buffers[static_cast<std::size_t>(bv.buffer)].data;
   if (bv.byteOffset > bytes.size() || bv.byteLength > bytes.size() - bv.byteOffset) {
     return Error{name + ": " + view_name + " (offset " + std::to_string(bv.byteOffset) + ", length " +
-                 std::to_string(bv.byteLength) + ") ends past its buffer's " + std::to_string(bytes.size()) +
-                 " bytes"};
+                 std::to_string(bv.byteLength) + ") ends past its buffer's " + std::to_string(bytes.size()) + " bytes"};
   }
   std::size_t element = static_cast<std::size_t>(view.components_) * static_cast<std::size_t>(view.component_size_);
   view.stride_ = bv.byteStride == 0 ? element : bv.byteStride;
@@ -90,16 +98,16 @@ Result<AccessorView> AccessorView::open(const tinygltf::Model& model, int index,
   return view;
 }
 
-Status AccessorView::expect(std::initializer_list<int> components,
-                            std::initializer_list<ComponentFormat> formats) const {
+Status AccessorView::expect(std::initializer_list<int> components, std::span<const ComponentFormat> formats) const {
   if (std::find(components.begin(), components.end(), components_) == components.end()) {
-    return Error{what_ + ": has " + std::to_string(components_) + " components per element, which this use does not allow"};
+    return Error{what_ + ": has " + std::to_string(components_) +
+                 " components per element, which this use does not allow"};
   }
   for (const ComponentFormat& f : formats) {
     if (f.component_type == component_type_ && f.normalized == normalized_) return {};
   }
-  return Error{what_ + ": componentType " + std::to_string(component_type_) +
-               (normalized_ ? " (normalized)" : "") + " is not allowed here" +
+  return Error{what_ + ": componentType " + std::to_string(component_type_) + (normalized_ ? " (normalized)" : "") +
+               " is not allowed here" +
                (component_type_ == TINYGLTF_COMPONENT_TYPE_FLOAT ? "" : " (integer data needs KHR_mesh_quantization)")};
 }
 
@@ -122,9 +130,12 @@ double AccessorView::component(const unsigned char* at) const {
       double c = load<std::uint16_t>(at);
       return normalized_ ? c / 65535.0 : c;
     }
-    case TINYGLTF_COMPONENT_TYPE_INT: return load<std::int32_t>(at);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<std::uint32_t>(at);
-    default: return load<float>(at);
+    case TINYGLTF_COMPONENT_TYPE_INT:
+      return load<std::int32_t>(at);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return load<std::uint32_t>(at);
+    default:
+      return load<float>(at);
   }
 }
 
@@ -138,9 +149,12 @@ glm::dvec4 AccessorView::element(std::size_t i) const {
 std::uint32_t AccessorView::index(std::size_t i) const {
   const unsigned char* at = data_ + i * stride_;
   switch (component_type_) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load<std::uint8_t>(at);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load<std::uint16_t>(at);
-    default: return load<std::uint32_t>(at);  // expect() admits only the three index types
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return load<std::uint8_t>(at);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return load<std::uint16_t>(at);
+    default:
+      return load<std::uint32_t>(at);  // expect() admits only the three index types
   }
 }
 

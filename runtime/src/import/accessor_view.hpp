@@ -4,9 +4,10 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <initializer_list>
-#include <string>
 #include <glm/vec4.hpp>
+#include <initializer_list>
+#include <span>
+#include <string>
 
 #include "octaray/result.hpp"
 
@@ -32,7 +33,7 @@ class AccessorView {
 
   // An Error unless the component count is one of `components` and the
   // encoding one of `formats`.
-  Status expect(std::initializer_list<int> components, std::initializer_list<ComponentFormat> formats) const;
+  Status expect(std::initializer_list<int> components, std::span<const ComponentFormat> formats) const;
 
   std::size_t count() const { return count_; }
   int components() const { return components_; }

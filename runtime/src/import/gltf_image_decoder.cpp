@@ -47,14 +47,15 @@ bool decode_gltf_image(tinygltf::Image* image, int index, std::string* err, std:
                 std::to_string(ctx.max_pixels));
   }
   std::unique_ptr<stbi_uc, void (*)(void*)> pixels(stbi_load_from_memory(bytes, size, &width, &height, &channels, 4),
-                                                  stbi_image_free);
+                                                   stbi_image_free);
   if (!pixels) return fail(std::string("cannot decode (") + stbi_failure_reason() + ")");
   image->width = width;
   image->height = height;
   image->component = 4;
   image->bits = 8;
   image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-  image->image.assign(pixels.get(), pixels.get() + static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+  image->image.assign(pixels.get(),
+                      pixels.get() + static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
   return true;
 }
 

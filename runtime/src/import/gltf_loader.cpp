@@ -1,4 +1,5 @@
 // load_gltf_generator*: bytes -> tinygltf model -> MeshModel -> binned octree.
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstring>
@@ -35,6 +36,40 @@ std::string one_line(std::string text) {
   return text;
 }
 
+// tinygltf converts `extras` and `extensions` to its Value type
+// recursively, so "[[[[...]]]]" deep enough overflows the stack. Real files
+// nest a dozen levels; anything past this is refused before parsing.
+constexpr int k_max_json_depth = 128;
+
+// Deepest bracket nesting of JSON text, strings skipped (escapes included).
+int json_depth(std::span<const std::uint8_t> text) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char c = static_cast<char>(text[i]);
+    if (in_string) {
+      i += c == '\\';  // skip the escaped character
+      in_string = c != '"';
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+// The JSON of a .glb (its first chunk, as far as the bytes go) or a .gltf.
+std::span<const std::uint8_t> json_text(std::span<const std::uint8_t> bytes, bool binary) {
+  if (!binary) return bytes;
+  if (bytes.size() < 20) return {};
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);  // GLB is little-endian, as is every platform we build for
+  return bytes.subspan(20, std::min<std::size_t>(length, bytes.size() - 20));
+}
+
 // `base_dir` empty: a memory load, no external files.
 Result<tinygltf::Model> parse(std::span<const std::uint8_t> bytes, const std::string& source,
                               const std::string& base_dir, const MeshDesc& desc) {
@@ -47,9 +82,12 @@ Result<tinygltf::Model> parse(std::span<const std::uint8_t> bytes, const std::st
   std::string err, warn;
   auto size = static_cast<unsigned int>(bytes.size());
   bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (json_depth(json_text(bytes, binary)) > k_max_json_depth) {
+    return Error{source + ": JSON nested deeper than " + std::to_string(k_max_json_depth) + " levels"};
+  }
   bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, base_dir)
-                   : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                              size, base_dir);
+                   : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()), size,
+                                              base_dir);
   if (!warn.empty()) log(LogLevel::warning, source + ": " + one_line(warn));
   if (!ok) return Error{source + ": " + (err.empty() ? "not a glTF file" : one_line(err))};
   return model;
@@ -84,8 +122,9 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   stats.closed = import::is_closed(impl->model.triangles);
   impl->fill = desc.solid_fill && stats.closed;
   if (desc.solid_fill && !stats.closed) {
-    log(LogLevel::warning, source + ": the mesh has boundary edges (it is not closed); solid_fill is ignored and "
-                                    "only its surface is voxelised");
+    log(LogLevel::warning, source +
+                               ": the mesh has boundary edges (it is not closed); solid_fill is ignored and "
+                               "only its surface is voxelised");
   }
   stats.solid_filled = impl->fill;
   impl->interior = make_interior_payload(mean_surface_color(impl->model));
@@ -93,8 +132,8 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   stats.octree_nodes = static_cast<std::uint32_t>(impl->octree.node_count());
   stats.octree_levels = impl->octree.levels();
   stats.octree_references = impl->octree.reference_count();
-  if (impl->octree.unresolved_paths() > 0) {
-    log(LogLevel::warning, source + ": " + std::to_string(impl->octree.unresolved_paths()) +
+  if (impl->octree.unresolved_labels() > 0) {
+    log(LogLevel::warning, source + ": " + std::to_string(impl->octree.unresolved_labels()) +
                                " inside labels could not be decided robustly; the fill may be wrong near them");
   }
   stats.load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -125,9 +164,13 @@ Result<std::unique_ptr<MeshGenerator>> load_gltf_generator(const MeshDesc& desc)
   if (!std::filesystem::is_regular_file(desc.path, ec)) {
     return Error{source + (std::filesystem::exists(desc.path, ec) ? ": not a regular file" : ": no such file")};
   }
+  std::uintmax_t size = std::filesystem::file_size(desc.path, ec);
+  if (ec || size > UINT_MAX) return Error{source + (ec ? ": cannot read the file size" : ": larger than 4 GiB")};
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   std::ifstream in(desc.path, std::ios::binary);
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) return Error{source + ": cannot read the file"};
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
+    return Error{source + ": cannot read the file"};
+  }
   std::string base_dir = desc.path.parent_path().string();
   return load(bytes, source, base_dir.empty() ? "." : base_dir, desc);
 }

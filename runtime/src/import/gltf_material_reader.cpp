@@ -64,7 +64,8 @@ Result<int> MaterialReader::texture(int index, const std::string& user) {
     return fail(name + ": image " + std::to_string(tex.source) + " does not exist");
   }
   const tinygltf::Image& img = gltf_.images[static_cast<std::size_t>(tex.source)];
-  std::size_t texels = static_cast<std::size_t>(std::max(img.width, 0)) * static_cast<std::size_t>(std::max(img.height, 0));
+  std::size_t texels =
+      static_cast<std::size_t>(std::max(img.width, 0)) * static_cast<std::size_t>(std::max(img.height, 0));
   if (texels == 0 || img.component != 4 || img.bits != 8 || img.image.size() != texels * 4) {
     return fail(name + ": image " + std::to_string(tex.source) + (img.uri.empty() ? "" : " ('" + img.uri + "')") +
                 " could not be loaded");

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <optional>
 
 #include "accessor_view.hpp"
 #include "gltf_material_reader.hpp"
@@ -100,7 +100,7 @@ class SceneReader {
   MaterialReader materials_;
   bool quantized_ = false;  // KHR_mesh_quantization: integer attributes allowed
   std::vector<PrimitiveSource> primitives_;
-  std::uint64_t triangles_ = 0;
+  std::uint64_t triangles_ = 0, vertices_ = 0;
   glm::dvec3 lo_{HUGE_VAL}, hi_{-HUGE_VAL};
 };
 
@@ -109,6 +109,10 @@ Result<MeshModel> SceneReader::read() {
   auto scene = pick_scene();
   if (!scene) return scene.error();
   if (Status s = walk_nodes(*scene); !s) return s.error();
+  if (out_.stats.skipped_primitives > 0) {
+    log(LogLevel::warning, source_ + ": " + std::to_string(out_.stats.skipped_primitives) +
+                               " primitives are points, lines or strips, not TRIANGLES; skipped");
+  }
   if (triangles_ == 0) return fail("scene " + std::to_string(*scene) + " has no triangles");
   if (Status s = place(); !s) return s.error();
   out_.triangles.reserve(triangles_);
@@ -180,11 +184,11 @@ Status SceneReader::walk_nodes(int scene) {
 }
 
 Status SceneReader::add_primitive(const glm::dmat4& world, int mesh, int index) {
-  const tinygltf::Primitive& prim = gltf_.meshes[static_cast<std::size_t>(mesh)].primitives[static_cast<std::size_t>(index)];
+  const tinygltf::Primitive& prim =
+      gltf_.meshes[static_cast<std::size_t>(mesh)].primitives[static_cast<std::size_t>(index)];
   std::string name = "mesh " + std::to_string(mesh) + " primitive " + std::to_string(index);
   if (prim.mode != TINYGLTF_MODE_TRIANGLES) {
-    log(LogLevel::warning, source_ + ": " + name + ": mode " + std::to_string(prim.mode) + " is not TRIANGLES; skipped");
-    ++out_.stats.skipped_primitives;
+    ++out_.stats.skipped_primitives;  // reported once, in read()
     return {};
   }
   PrimitiveSource p;
@@ -239,24 +243,28 @@ Status SceneReader::open_attributes(PrimitiveSource& p, const tinygltf::Primitiv
 
 // The component encodings the glTF spec allows for each attribute (core,
 // and what KHR_mesh_quantization adds).
+constexpr ComponentFormat k_float_only[] = {{k_float, false}};
+constexpr ComponentFormat k_index_types[] = {{k_ubyte, false}, {k_ushort, false}, {k_uint, false}};
+constexpr ComponentFormat k_float_or_unit_ints[] = {{k_float, false}, {k_ubyte, true}, {k_ushort, true}};
+constexpr ComponentFormat k_signed_unit_ints[] = {{k_byte, true}, {k_short, true}};
+constexpr ComponentFormat k_small_ints[] = {{k_byte, false},  {k_byte, true},  {k_ubyte, false},  {k_ubyte, true},
+                                            {k_short, false}, {k_short, true}, {k_ushort, false}, {k_ushort, true}};
+
 Status SceneReader::check_formats(const PrimitiveSource& p) const {
-  using F = ComponentFormat;
-  const F f{k_float, false};
-  auto check = [&](const std::optional<AccessorView>& view, std::initializer_list<int> components,
-                   std::initializer_list<F> core, std::initializer_list<F> quantized) -> Status {
+  using Formats = std::span<const ComponentFormat>;
+  auto check = [&](const std::optional<AccessorView>& view, std::initializer_list<int> components, Formats core,
+                   Formats quantized) -> Status {
     if (!view) return {};
     Status s = view->expect(components, core);
-    if (s || (quantized_ && quantized.size() > 0 && view->expect(components, quantized))) return {};
+    if (s || (quantized_ && view->expect(components, quantized))) return {};
     return fail(s.error().message);
   };
   const Status results[] = {
-      check(p.positions, {3}, {f}, {{k_byte, false}, {k_byte, true}, {k_ubyte, false}, {k_ubyte, true},
-                                    {k_short, false}, {k_short, true}, {k_ushort, false}, {k_ushort, true}}),
-      check(p.indices, {1}, {{k_ubyte, false}, {k_ushort, false}, {k_uint, false}}, {}),
-      check(p.normals, {3}, {f}, {{k_byte, true}, {k_short, true}}),
-      check(p.uvs, {2}, {f, {k_ubyte, true}, {k_ushort, true}},
-            {{k_byte, false}, {k_byte, true}, {k_ubyte, false}, {k_short, false}, {k_short, true}, {k_ushort, false}}),
-      check(p.colors, {3, 4}, {f, {k_ubyte, true}, {k_ushort, true}}, {}),
+      check(p.positions, {3}, k_float_only, k_small_ints),
+      check(p.indices, {1}, k_index_types, {}),
+      check(p.normals, {3}, k_float_only, k_signed_unit_ints),
+      check(p.uvs, {2}, k_float_or_unit_ints, k_small_ints),  // quantized: any 8/16-bit integer
+      check(p.colors, {3, 4}, k_float_or_unit_ints, {}),
   };
   for (const Status& s : results) {
     if (!s) return s;
@@ -285,7 +293,8 @@ Status SceneReader::count_triangles(PrimitiveSource& p, const std::string& name)
   }
   triangles_ += p.triangles;
   if (triangles_ > desc_.max_triangles) {
-    return fail("the scene has more than " + std::to_string(desc_.max_triangles) + " triangles (MeshDesc::max_triangles)");
+    return fail("the scene has more than " + std::to_string(desc_.max_triangles) +
+                " triangles (MeshDesc::max_triangles)");
   }
   return {};
 }
@@ -293,6 +302,13 @@ Status SceneReader::count_triangles(PrimitiveSource& p, const std::string& name)
 // World bounds of the primitive's vertices (for the fit), and the check that
 // every position is finite: after this nothing later can meet a NaN.
 Status SceneReader::extend_bounds(const PrimitiveSource& p, const std::string& name) {
+  // More vertices than triangle corners is waste; bounding it keeps a file
+  // that instances a huge vertex array in many nodes from taking forever.
+  vertices_ += p.positions.count();
+  if (vertices_ > 3ull * desc_.max_triangles) {
+    return fail("the scene has more than " + std::to_string(3ull * desc_.max_triangles) +
+                " vertices (3 x MeshDesc::max_triangles)");
+  }
   for (std::size_t i = 0; i < p.positions.count(); ++i) {
     glm::dvec3 w(p.world * glm::dvec4(glm::dvec3(p.positions.element(i)), 1.0));
     if (!all_finite(w)) {

@@ -1,5 +1,7 @@
-#include <optional>
+#include <algorithm>
 #include <glm/geometric.hpp>
+#include <iterator>
+#include <optional>
 
 #include "closest_point.hpp"
 #include "mesh_generator_impl.hpp"
@@ -63,22 +65,23 @@ glm::vec3 surface_color(const import::MeshModel& model, const Hit& hit) {
   return color;
 }
 
+// Solid or not, without working out a payload.
+bool solid(const MeshGenerator::Impl& m, glm::ivec3 v, int depth) {
+  Cube cube = import::cell_cube(depth, v);
+  TriangleOctree::Cell cell = m.octree.locate(depth, v);
+  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell);
+  bool touched = std::any_of(candidates.begin(), candidates.end(), [&](std::uint32_t t) {
+    return import::triangle_overlaps_cube(m.model.triangles[t], cube);
+  });
+  return touched || (m.fill && m.octree.inside(cell, cube.centre));
+}
+
 // A surface voxel is hidden when all six face neighbours are solid; the grid
 // boundary counts as open.
 bool hidden(const MeshGenerator::Impl& m, glm::ivec3 v, int depth) {
   static constexpr glm::ivec3 k_faces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (glm::ivec3 step : k_faces) {
-    glm::ivec3 n = v + step;
-    if (!in_grid(n, depth)) return false;
-    Cube cube = import::cell_cube(depth, n);
-    TriangleOctree::Cell cell = m.octree.locate(depth, n);
-    bool touched = false;
-    for (std::uint32_t t : m.octree.triangles_of(cell)) {
-      if ((touched = import::triangle_overlaps_cube(m.model.triangles[t], cube))) break;
-    }
-    if (!touched && !m.octree.inside(cell, cube.centre)) return false;
-  }
-  return true;
+  return std::all_of(std::begin(k_faces), std::end(k_faces),
+                     [&](glm::ivec3 step) { return in_grid(v + step, depth) && solid(m, v + step, depth); });
 }
 
 // The builder only asks for aligned boxes inside the grid; anything else gets "mixed".

@@ -3,9 +3,9 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "octaray/gltf.hpp"
 
@@ -14,7 +14,7 @@ namespace octaray::import {
 // A base colour texture: decoded pixels and how coordinates wrap.
 struct MeshTexture {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgba;  // 8-bit sRGB RGBA, row 0 at v = 0 (the top, as glTF says)
+  std::vector<std::uint8_t> rgba;      // 8-bit sRGB RGBA, row 0 at v = 0 (the top, as glTF says)
   int wrap_s = 10497, wrap_t = 10497;  // glTF wrap modes (REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT)
 
   // The texel nearest to `uv`, linear RGB.
@@ -32,19 +32,19 @@ struct MeshMaterial {
 // Per-triangle shading data, corners in the order of MeshTriangle.
 struct TriangleAttributes {
   enum Flags : std::uint8_t { has_normals = 1, has_uv = 2, mirrored = 4 };
-  glm::vec3 normal[3]{};               // unit, volume space (with has_normals)
-  glm::vec2 uv[3]{};                   // the material's TEXCOORD set (with has_uv)
+  glm::vec3 normal[3]{};                                                  // unit, volume space (with has_normals)
+  glm::vec2 uv[3]{};                                                      // the material's TEXCOORD set (with has_uv)
   glm::vec3 color[3]{glm::vec3(1.0f), glm::vec3(1.0f), glm::vec3(1.0f)};  // COLOR_0, linear RGB
-  std::uint32_t material = 0;          // index into MeshModel::materials
-  std::uint8_t flags = 0;              // mirrored: the front face is clockwise in volume space
+  std::uint32_t material = 0;                                             // index into MeshModel::materials
+  std::uint8_t flags = 0;  // mirrored: the front face is clockwise in volume space
 };
 
 struct MeshModel {
-  std::vector<MeshTriangle> triangles;          // volume space
-  std::vector<TriangleAttributes> attributes;   // one per triangle
-  std::vector<MeshMaterial> materials;          // those in use, plus glTF's default material
+  std::vector<MeshTriangle> triangles;         // volume space
+  std::vector<TriangleAttributes> attributes;  // one per triangle
+  std::vector<MeshMaterial> materials;         // those in use, plus glTF's default material
   std::vector<MeshTexture> textures;
-  MeshStats stats;                              // filled as far as the reader knows
+  MeshStats stats;  // filled as far as the reader knows
 };
 
 }  // namespace octaray::import

@@ -11,19 +11,20 @@ namespace {
 // One id per distinct corner position: sort the corners by position and
 // number the runs of equal ones.
 std::vector<std::uint32_t> weld(std::span<const MeshTriangle> triangles) {
-  std::vector<std::uint32_t> order(triangles.size() * 3);
-  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto at = [&](std::uint32_t corner) -> const glm::dvec3& { return triangles[corner / 3].corner[corner % 3]; };
-  auto less = [&](std::uint32_t a, std::uint32_t b) {
-    const glm::dvec3 &p = at(a), &q = at(b);
-    return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
+  struct Corner {
+    glm::dvec3 p;
+    std::uint32_t index;
+    bool operator<(const Corner& o) const { return std::tie(p.x, p.y, p.z) < std::tie(o.p.x, o.p.y, o.p.z); }
   };
-  std::sort(order.begin(), order.end(), less);
-  std::vector<std::uint32_t> id(order.size());
+  std::vector<Corner> corners;
+  corners.reserve(triangles.size() * 3);
+  for (std::uint32_t i = 0; i < triangles.size() * 3; ++i) corners.push_back({triangles[i / 3].corner[i % 3], i});
+  std::sort(corners.begin(), corners.end());
+  std::vector<std::uint32_t> id(corners.size());
   std::uint32_t next = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    if (i > 0 && less(order[i - 1], order[i])) ++next;
-    id[order[i]] = next;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (i > 0 && corners[i - 1] < corners[i]) ++next;
+    id[corners[i].index] = next;
   }
   return id;
 }

@@ -25,6 +25,6 @@ glm::dvec3 probe_point(const Cube& cube, int k);
 inline constexpr int k_probe_points = 32;
 
 std::optional<bool> path_parity(glm::dvec3 p, glm::dvec3 q, std::span<const MeshTriangle> triangles,
-                 std::span<const std::uint32_t> subset, const Cube& detour);
+                                std::span<const std::uint32_t> subset, const Cube& detour);
 
 }  // namespace octaray::import

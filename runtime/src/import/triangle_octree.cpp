@@ -1,68 +1,180 @@
 #include "triangle_octree.hpp"
 
+#include <tbb/parallel_for.h>
+
+#include <array>
+#include <glm/vector_relational.hpp>
 #include <numeric>
 
 #include "path_parity.hpp"
 
 namespace octaray::import {
+namespace {
 
-TriangleOctree::TriangleOctree(std::span<const MeshTriangle> triangles, const Desc& desc)
-    : triangles_(triangles), desc_(desc) {
-  std::vector<std::uint32_t> all(triangles.size());
-  std::iota(all.begin(), all.end(), 0u);
-  std::vector<std::uint32_t> in_root;
-  Cube root;
-  for (std::uint32_t t : all) {
-    if (triangle_may_overlap_cube(triangles[t], root)) in_root.push_back(t);
-  }
-  nodes_.emplace_back();
-  if (desc_.label_inside) labels_.push_back(root_label());
-  split(0, 0, glm::ivec3(0), in_root);
+using Label = TriangleOctree::Label;
+using Tree = TriangleOctree::Tree;
+using List = std::vector<std::uint32_t>;
+
+glm::ivec3 child_coords(glm::ivec3 parent, int slot) {
+  return parent * 2 + glm::ivec3(slot & 1, slot >> 1 & 1, slot >> 2 & 1);
 }
 
-// Stores the node's list, then, if it holds too many, its eight children,
-// each labelled from this node (while this node's list is at hand) before
-// recursing. Depth is bounded by max_level, so recursion is fine.
-void TriangleOctree::split(std::uint32_t node, int level, glm::ivec3 coords,
-                           const std::vector<std::uint32_t>& triangles) {
-  nodes_[node].begin = static_cast<std::uint32_t>(indices_.size());
-  nodes_[node].count = static_cast<std::uint32_t>(triangles.size());
-  indices_.insert(indices_.end(), triangles.begin(), triangles.end());
-  levels_ = std::max(levels_, level);
-  if (triangles.size() <= desc_.split_above || level >= desc_.max_level) return;
-
-  auto first = static_cast<std::uint32_t>(nodes_.size());
-  nodes_[node].first_child = first;
-  nodes_.resize(nodes_.size() + 8);
-  if (desc_.label_inside) labels_.resize(nodes_.size());
-  Cube cube = cell_cube(level, coords);
-  std::vector<std::uint32_t> inside_child;
-  for (int slot = 0; slot < 8; ++slot) {
-    glm::ivec3 child = coords * 2 + glm::ivec3(slot & 1, slot >> 1 & 1, slot >> 2 & 1);
-    Cube child_cube = cell_cube(level + 1, child);
-    inside_child.clear();  // reused: each recursion keeps its own vector
-    for (std::uint32_t t : triangles) {
-      if (triangle_may_overlap_cube(triangles_[t], child_cube)) inside_child.push_back(t);
+// Builds trees top-down. Each node's list is filtered from its parent's, so
+// a triangle is only ever tested against cubes whose parent it may overlap.
+class OctreeBuilder {
+ public:
+  OctreeBuilder(std::span<const MeshTriangle> triangles, const TriangleOctree::Desc& desc)
+      : triangles_(triangles), desc_(desc) {
+    bounds_.reserve(triangles.size());
+    for (const MeshTriangle& t : triangles) {
+      bounds_.push_back({glm::min(glm::min(t.corner[0], t.corner[1]), t.corner[2]),
+                         glm::max(glm::max(t.corner[0], t.corner[1]), t.corner[2])});
     }
-    if (desc_.label_inside) labels_[first + slot] = child_label(node, cube, child_cube, triangles);
-    split(first + static_cast<std::uint32_t>(slot), level + 1, child, inside_child);
   }
+
+  Tree build() const;
+
+ private:
+  struct Bounds {
+    glm::dvec3 lo, hi;
+  };
+
+  bool may_overlap(std::uint32_t triangle, const Cube& cube) const;
+  std::array<List, 8> bin_children(int level, glm::ivec3 coords, const List& triangles) const;
+  bool store(Tree& tree, std::uint32_t node, int level, const List& triangles) const;
+  void split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const;
+  Label root_label() const;
+  Label child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
+                    const List& parent_triangles) const;
+  static void splice(Tree& into, std::uint32_t node, Tree&& part);
+
+  std::span<const MeshTriangle> triangles_;
+  TriangleOctree::Desc desc_;
+  std::vector<Bounds> bounds_;
+};
+
+// triangle_may_overlap_cube, with the triangle's bounding box first: most
+// triangles lie well inside or well outside a small cube, and only those
+// straddling its faces need the separating-axis test.
+bool OctreeBuilder::may_overlap(std::uint32_t triangle, const Cube& cube) const {
+  const Bounds& b = bounds_[triangle];
+  double reach = cube.half + k_overlap_slack;
+  glm::dvec3 lo = cube.centre - reach, hi = cube.centre + reach;
+  if (glm::any(glm::greaterThan(b.lo, hi)) || glm::any(glm::lessThan(b.hi, lo))) return false;
+  if (glm::all(glm::greaterThanEqual(b.lo, lo)) && glm::all(glm::lessThanEqual(b.hi, hi))) return true;
+  return triangle_may_overlap_cube(triangles_[triangle], cube);
+}
+
+// Each triangle is tested only against the children its bounding box
+// reaches (one or two per axis, decided against the cube's centre planes).
+std::array<List, 8> OctreeBuilder::bin_children(int level, glm::ivec3 coords, const List& triangles) const {
+  std::array<List, 8> lists;
+  std::array<Cube, 8> cubes;
+  for (int slot = 0; slot < 8; ++slot)
+    cubes[static_cast<std::size_t>(slot)] = cell_cube(level + 1, child_coords(coords, slot));
+  glm::dvec3 centre = cell_cube(level, coords).centre;
+  for (std::uint32_t t : triangles) {
+    glm::bvec3 low = glm::lessThanEqual(bounds_[t].lo, centre + k_overlap_slack);
+    glm::bvec3 high = glm::greaterThanEqual(bounds_[t].hi, centre - k_overlap_slack);
+    for (std::size_t slot = 0; slot < 8; ++slot) {
+      bool reaches = (slot & 1 ? high.x : low.x) && (slot & 2 ? high.y : low.y) && (slot & 4 ? high.z : low.z);
+      if (reaches && may_overlap(t, cubes[slot])) lists[slot].push_back(t);
+    }
+  }
+  return lists;
+}
+
+// Records a node's list; true when the node is to be split.
+bool OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List& triangles) const {
+  tree.nodes[node].begin = static_cast<std::uint32_t>(tree.indices.size());
+  tree.nodes[node].count = static_cast<std::uint32_t>(triangles.size());
+  tree.indices.insert(tree.indices.end(), triangles.begin(), triangles.end());
+  tree.levels = std::max(tree.levels, level);
+  return triangles.size() > desc_.split_above && level < desc_.max_level;
+}
+
+// Stores the node's list, then its eight children, each labelled from this
+// node (while this node's list is at hand) before recursing. Depth is
+// bounded by max_level, so recursion is fine.
+void OctreeBuilder::split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const {
+  if (!store(tree, node, level, triangles)) return;
+  auto first = static_cast<std::uint32_t>(tree.nodes.size());
+  tree.nodes[node].first_child = first;
+  tree.nodes.resize(tree.nodes.size() + 8);
+  if (desc_.label_inside) tree.labels.resize(tree.nodes.size());
+  Cube cube = cell_cube(level, coords);
+  std::array<List, 8> lists = bin_children(level, coords, triangles);
+  for (int slot = 0; slot < 8; ++slot) {
+    glm::ivec3 child = child_coords(coords, slot);
+    if (desc_.label_inside) {
+      tree.labels[first + slot] = child_label(tree, tree.labels[node], cube, cell_cube(level + 1, child), triangles);
+    }
+    split(tree, first + static_cast<std::uint32_t>(slot), level + 1, child, lists[static_cast<std::size_t>(slot)]);
+  }
+}
+
+// The root and its eight children are built here; the children's subtrees
+// on worker threads, each into a tree of its own, spliced in slot order, so
+// the result does not depend on the thread count.
+Tree OctreeBuilder::build() const {
+  Tree tree;
+  tree.nodes.emplace_back();
+  List in_root;
+  for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
+    if (may_overlap(t, Cube{})) in_root.push_back(t);
+  }
+  if (desc_.label_inside) tree.labels.push_back(root_label());
+  if (!store(tree, 0, 0, in_root)) return tree;
+  tree.nodes[0].first_child = 1;
+  std::array<List, 8> lists = bin_children(0, glm::ivec3(0), in_root);
+  std::array<Tree, 8> parts;
+  for (int slot = 0; slot < 8; ++slot) {
+    parts[slot].nodes.emplace_back();
+    if (desc_.label_inside) {
+      parts[slot].labels.push_back(
+          child_label(parts[slot], tree.labels[0], Cube{}, cell_cube(1, child_coords({0, 0, 0}, slot)), in_root));
+    }
+  }
+  tbb::parallel_for(0, 8, [&](int slot) {
+    split(parts[slot], 0, 1, child_coords({0, 0, 0}, slot), lists[static_cast<std::size_t>(slot)]);
+  });
+  tree.nodes.resize(9);
+  if (desc_.label_inside) tree.labels.resize(9);
+  for (int slot = 0; slot < 8; ++slot) splice(tree, 1 + static_cast<std::uint32_t>(slot), std::move(parts[slot]));
+  return tree;
+}
+
+// Appends `part` (its root becoming node `node` of `into`), renumbering its
+// node and index offsets.
+void OctreeBuilder::splice(Tree& into, std::uint32_t node, Tree&& part) {
+  auto index_base = static_cast<std::uint32_t>(into.indices.size());
+  auto node_base = static_cast<std::uint32_t>(into.nodes.size()) - 1;  // part's node k > 0 goes to node_base + k
+  for (TriangleOctree::Node& n : part.nodes) {
+    n.begin += index_base;
+    if (n.first_child != 0) n.first_child += node_base;
+  }
+  into.nodes[node] = part.nodes[0];
+  into.nodes.insert(into.nodes.end(), part.nodes.begin() + 1, part.nodes.end());
+  if (!part.labels.empty()) {
+    into.labels[node] = part.labels[0];
+    into.labels.insert(into.labels.end(), part.labels.begin() + 1, part.labels.end());
+  }
+  into.indices.insert(into.indices.end(), part.indices.begin(), part.indices.end());
+  into.levels = std::max(into.levels, part.levels);
+  into.unresolved += part.unresolved;
 }
 
 // The root's reference point is labelled by a path to a point outside the
 // bounding box of every triangle (so surely outside), tested against all
 // triangles, those outside the unit cube included.
-TriangleOctree::Label TriangleOctree::root_label() const {
+Label OctreeBuilder::root_label() const {
   glm::dvec3 hi(1.0);
-  for (const MeshTriangle& t : triangles_) {
-    for (const glm::dvec3& c : t.corner) hi = glm::max(hi, c);
-  }
+  for (const Bounds& b : bounds_) hi = glm::max(hi, b.hi);
   glm::dvec3 outside(hi.x + 1.0, 0.5, 0.5);
-  std::vector<std::uint32_t> all(triangles_.size());
+  List all(triangles_.size());
   std::iota(all.begin(), all.end(), 0u);
-  Cube root;
   for (int k = 0; k < k_probe_points; ++k) {
-    if (auto odd = path_parity(probe_point(root, k), outside, triangles_, all, root)) {
+    if (auto odd = path_parity(probe_point(Cube{}, k), outside, triangles_, all, Cube{})) {
       return {*odd, static_cast<std::uint8_t>(k)};
     }
   }
@@ -72,39 +184,42 @@ TriangleOctree::Label TriangleOctree::root_label() const {
 // A child's reference point is labelled from its parent's: the path between
 // them lies inside the parent's cube, so only the parent's triangles can
 // cross it.
-TriangleOctree::Label TriangleOctree::child_label(std::uint32_t parent, const Cube& parent_cube,
-                                                  const Cube& child_cube,
-                                                  const std::vector<std::uint32_t>& parent_triangles) {
-  Label from = labels_[parent];
-  glm::dvec3 start = probe_point(parent_cube, from.probe);
+Label OctreeBuilder::child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
+                                 const List& parent_triangles) const {
+  glm::dvec3 start = probe_point(parent_cube, parent.probe);
   for (int k = 0; k < k_probe_points; ++k) {
     if (auto odd = path_parity(start, probe_point(child_cube, k), triangles_, parent_triangles, parent_cube)) {
-      return {from.inside != *odd, static_cast<std::uint8_t>(k)};
+      return {parent.inside != *odd, static_cast<std::uint8_t>(k)};
     }
   }
-  ++unresolved_;
-  return {from.inside, 0};
+  ++tree.unresolved;
+  return {parent.inside, 0};
 }
+
+}  // namespace
+
+TriangleOctree::TriangleOctree(std::span<const MeshTriangle> triangles, const Desc& desc)
+    : triangles_(triangles), tree_(OctreeBuilder(triangles, desc).build()) {}
 
 TriangleOctree::Cell TriangleOctree::locate(int level, glm::ivec3 coords) const {
   std::uint32_t node = 0;
   int at = 0;
-  while (at < level && nodes_[node].first_child != 0) {
+  while (at < level && tree_.nodes[node].first_child != 0) {
     int shift = level - at - 1;
     glm::ivec3 bit = (coords >> shift) & 1;
-    node = nodes_[node].first_child + static_cast<std::uint32_t>(bit.x | bit.y << 1 | bit.z << 2);
+    node = tree_.nodes[node].first_child + static_cast<std::uint32_t>(bit.x | bit.y << 1 | bit.z << 2);
     ++at;
   }
   return {node, at, coords >> (level - at)};
 }
 
 std::span<const std::uint32_t> TriangleOctree::triangles_of(const Cell& cell) const {
-  const Node& n = nodes_[cell.node];
-  return {indices_.data() + n.begin, n.count};
+  const Node& n = tree_.nodes[cell.node];
+  return {tree_.indices.data() + n.begin, n.count};
 }
 
 bool TriangleOctree::inside(const Cell& cell, glm::dvec3 p) const {
-  Label label = labels_[cell.node];
+  Label label = tree_.labels[cell.node];
   Cube cube = cell_cube(cell.level, cell.coords);
   auto odd = path_parity(probe_point(cube, label.probe), p, triangles_, triangles_of(cell), cube);
   return label.inside != odd.value_or(false);

@@ -2,10 +2,11 @@
 // for a cube looks at a handful of triangles instead of all of them.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <span>
 #include <vector>
-#include <glm/vec3.hpp>
 
 #include "octaray/gltf.hpp"
 #include "triangle_box.hpp"
@@ -20,16 +21,16 @@ namespace octaray::import {
 class TriangleOctree {
  public:
   struct Desc {
-    int max_level = 10;                // deepest level (cells 2^-max_level wide)
-    std::size_t split_above = 8;       // a node with more triangles than this splits
-    bool label_inside = false;         // compute even-odd inside labels (closed meshes only)
+    int max_level = 10;           // deepest level (cells 2^-max_level wide)
+    std::size_t split_above = 8;  // a node with more triangles than this splits
+    bool label_inside = false;    // compute even-odd inside labels (closed meshes only)
   };
 
   // The node a query ends in: the query's own cell, or a leaf above it.
   struct Cell {
     std::uint32_t node = 0;
-    int level = 0;          // the node's level (0 = the unit cube)
-    glm::ivec3 coords{0};   // the node's cell in the 2^level grid
+    int level = 0;         // the node's level (0 = the unit cube)
+    glm::ivec3 coords{0};  // the node's cell in the 2^level grid
   };
 
   TriangleOctree() = default;
@@ -45,16 +46,15 @@ class TriangleOctree {
   // the parity of the path from it to `p`.
   bool inside(const Cell& cell, glm::dvec3 p) const;
 
-  std::size_t node_count() const { return nodes_.size(); }
-  int levels() const { return levels_; }
-  std::size_t reference_count() const { return indices_.size(); }
-  // Paths the inside labels could not resolve and took a guess for (0 in practice).
-  std::size_t unresolved_paths() const { return unresolved_; }
+  std::size_t node_count() const { return tree_.nodes.size(); }
+  int levels() const { return tree_.levels; }
+  std::size_t reference_count() const { return tree_.indices.size(); }
+  // Inside labels the build could not decide robustly and guessed (0 in practice).
+  std::size_t unresolved_labels() const { return tree_.unresolved; }
 
- private:
   struct Node {
-    std::uint32_t first_child = 0;  // index of 8 consecutive children; 0: a leaf (the root is no one's child)
-    std::uint32_t begin = 0, count = 0;  // range of indices_
+    std::uint32_t first_child = 0;       // index of 8 consecutive children; 0: a leaf (the root is no one's child)
+    std::uint32_t begin = 0, count = 0;  // range of Tree::indices
   };
   // Inside data of a node: the label of its reference point, probe point
   // `probe` of its cube (see probe_point), chosen off every triangle.
@@ -62,19 +62,17 @@ class TriangleOctree {
     bool inside = false;
     std::uint8_t probe = 0;
   };
+  struct Tree {
+    std::vector<Node> nodes;             // nodes[0] is the root
+    std::vector<std::uint32_t> indices;  // every node's triangle list
+    std::vector<Label> labels;           // one per node with label_inside
+    int levels = 0;
+    std::size_t unresolved = 0;
+  };
 
-  void split(std::uint32_t node, int level, glm::ivec3 coords, const std::vector<std::uint32_t>& triangles);
-  Label root_label() const;
-  Label child_label(std::uint32_t parent, const Cube& parent_cube, const Cube& child_cube,
-                    const std::vector<std::uint32_t>& parent_triangles);
-
+ private:
   std::span<const MeshTriangle> triangles_;
-  Desc desc_;
-  std::vector<Node> nodes_;
-  std::vector<std::uint32_t> indices_;
-  std::vector<Label> labels_;  // one per node with label_inside
-  int levels_ = 0;
-  std::size_t unresolved_ = 0;
+  Tree tree_;
 };
 
 }  // namespace octaray::import
