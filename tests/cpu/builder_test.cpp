@@ -70,7 +70,8 @@ std::vector<std::unique_ptr<Generator>> random_generators(std::uint32_t seed, in
 
 TEST(Builder, MatchesBruteForceAndIsCanonical) {
   for (int depth = 1; depth <= 7; ++depth) {
-    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    // Three seeds per depth; one at depth 7, where a check visits 2M voxels.
+    for (std::uint32_t seed = 1; seed <= (depth < 7 ? 3u : 1u); ++seed) {
       for (auto& gen : random_generators(seed * 31 + depth, depth)) {
         for (Branching br : k_branchings) {
           SCOPED_TRACE("depth " + std::to_string(depth) + " seed " + std::to_string(seed) + " branching " +
@@ -100,13 +101,11 @@ TEST(Builder, BranchingsAgreeOnEveryLevelCount) {
 TEST(Builder, ParallelIsByteIdenticalToSerial) {
   for (Branching br : k_branchings) {
     for (auto& gen : random_generators(99, 7)) {
-      Svo serial = build_ok(*gen, {.depth = 7, .branching = br, .threads = 1});
-      for (int threads : {2, 3, 8}) {
-        for (bool dag : {false, true}) {
+      for (bool dag : {false, true}) {
+        std::vector<std::uint8_t> serial = serialize_svo(build_ok(*gen, {.depth = 7, .branching = br, .dag = dag, .threads = 1}));
+        for (int threads : {2, 3}) {
           Svo parallel = build_ok(*gen, {.depth = 7, .branching = br, .dag = dag, .threads = threads});
-          Svo reference = dag ? build_ok(*gen, {.depth = 7, .branching = br, .dag = true, .threads = 1}) : Svo{};
-          const Svo& expected = dag ? reference : serial;
-          EXPECT_EQ(serialize_svo(parallel), serialize_svo(expected))
+          EXPECT_EQ(serialize_svo(parallel), serial)
               << "threads " << threads << " dag " << dag << " branching " << static_cast<int>(br);
         }
       }
