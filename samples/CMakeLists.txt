@@ -19,6 +19,9 @@ if(OCTARAY_BUILD_TESTS)
   find_program(OCTARAY_XVFB_RUN xvfb-run)
   if(TARGET 01_embed_glfw AND OCTARAY_XVFB_RUN)
     add_test(NAME sample.01_embed_glfw COMMAND ${OCTARAY_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:01_embed_glfw> --frames 5)
-    set_tests_properties(sample.01_embed_glfw PROPERTIES LABELS gl TIMEOUT 300)
+    # GLFW unloads the GL driver at exit; LeakSanitizer then reports its last
+    # allocations in "<unknown module>", so leak checking is off for this one.
+    set_tests_properties(sample.01_embed_glfw PROPERTIES LABELS gl TIMEOUT 300
+                         ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
   endif()
 endif()

@@ -38,7 +38,11 @@ if(OCTARAY_XVFB_RUN)
            COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${OCTARAY_XVFB_RUN} -DEDITOR=$<TARGET_FILE:octaray-editor>
                    -DCHECK=$<TARGET_FILE:editor_screenshot_check> -DSCENE=${data}/csg7.json -DOUT=${work}/shot.png
                    -DWIDTH=640 -DHEIGHT=400 -DFRAMES=30 -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot.cmake)
-  set_tests_properties(editor.screenshot PROPERTIES LABELS editor TIMEOUT 300)
+  # The GL driver that Xvfb's GLX loads is unloaded when the window closes, so
+  # LeakSanitizer cannot read its last allocations (112 bytes in "<unknown
+  # module>"); leak checking stays on for every test that keeps the driver.
+  set_tests_properties(editor.screenshot PROPERTIES LABELS editor TIMEOUT 300
+                       ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
 else()
   message(STATUS "editor.screenshot: not registered (xvfb-run not found; apt install xvfb xauth)")
 endif()
