@@ -8,7 +8,8 @@ namespace octaray::editor {
 
 std::string build_label(const BuildJob& job) {
   if (!job.svo_file.empty()) return job.svo_file.filename().string();
-  std::string label = job.generator + " " + std::to_string(1 << job.depth) + "^3 b" +
+  std::string name = job.mesh_file.empty() ? job.generator : job.mesh_file.filename().string();
+  std::string label = name + " " + std::to_string(1 << job.depth) + "^3 b" +
                       std::to_string(static_cast<int>(job.branching));
   return job.dag ? label + " dag" : label;
 }
@@ -103,14 +104,33 @@ BuildOutcome BackgroundBuild::execute(const BuildJob& job, std::uint64_t id) {
     progress_ = 1.0;
     return out;
   }
-  auto generator = procgen::make_scene(job.generator, job.params);
-  if (!generator) {
-    out.error = generator.error().message;
-    return out;
+  std::shared_ptr<const Generator> generator;
+  if (!job.mesh_file.empty()) {
+    std::error_code ec;
+    auto written = std::filesystem::last_write_time(job.mesh_file, ec);
+    if (!mesh_cache_.generator || mesh_cache_.path != job.mesh_file || mesh_cache_.solid_fill != job.solid_fill ||
+        ec || mesh_cache_.written != written) {
+      mesh_cache_ = {};
+      auto mesh = load_gltf_generator({.path = job.mesh_file, .solid_fill = job.solid_fill});
+      if (!mesh) {
+        out.error = mesh.error().message;
+        return out;
+      }
+      mesh_cache_ = {job.mesh_file, job.solid_fill, written, std::move(*mesh)};
+    }
+    out.mesh = mesh_cache_.generator->stats();
+    generator = mesh_cache_.generator;
+  } else {
+    auto made = procgen::make_scene(job.generator, job.params);
+    if (!made) {
+      out.error = made.error().message;
+      return out;
+    }
+    generator = std::move(*made);
   }
   BuildDesc desc{.depth = job.depth, .branching = job.branching, .dag = job.dag, .threads = job.threads,
                  .on_progress = [this](double f) { progress_ = f; }, .cancel = &cancel_};
-  auto svo = build(**generator, desc, &out.stats);
+  auto svo = build(*generator, desc, &out.stats);
   if (svo) out.svo = std::move(*svo);
   else out.error = svo.error().message;
   return out;

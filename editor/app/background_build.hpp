@@ -8,22 +8,27 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 
 #include "octaray/builder.hpp"
+#include "octaray/gltf.hpp"
 #include "octaray/procgen/scenes.hpp"
 #include "octaray/svo.hpp"
 
 namespace octaray::editor {
 
-// What to build: a built-in scene with parameters, or a prebuilt .svo file.
+// What to build: a built-in scene with parameters, a glTF mesh, or a
+// prebuilt .svo file.
 struct BuildJob {
-  std::string generator;           // built-in scene name (ignored when svo_file is set)
+  std::string generator;           // built-in scene name (ignored when svo_file or mesh_file is set)
   procgen::Params params;          // missing names take their defaults
   std::filesystem::path svo_file;  // load this tree instead of building
+  std::filesystem::path mesh_file; // voxelise this .gltf/.glb instead of a built-in scene
+  bool solid_fill = false;         // mesh: fill it if closed
   int depth = 8;
   Branching branching = Branching::b8;
   bool dag = false;
@@ -38,6 +43,7 @@ struct BuildOutcome {
   bool cancelled = false;     // stopped by cancel()
   BuildStats stats;           // of a built tree (zero for a loaded .svo but wall_ms)
   std::string label;          // "sphere 128^3 b8", or the .svo path
+  std::optional<MeshStats> mesh;  // what the mesh loader found (mesh jobs)
 };
 
 // One worker thread. Every method is thread-safe; the destructor cancels
@@ -76,6 +82,15 @@ class BackgroundBuild {
   std::uint64_t running_id_ = 0;       // 0 when idle
   bool user_cancelled_ = false;
   std::optional<BuildOutcome> finished_;
+  // The last mesh loaded (worker thread only): a rebuild at another depth or
+  // branching reuses it instead of parsing and binning the file again.
+  struct LoadedMesh {
+    std::filesystem::path path;
+    bool solid_fill = false;
+    std::filesystem::file_time_type written{};
+    std::shared_ptr<const MeshGenerator> generator;
+  };
+  LoadedMesh mesh_cache_;
   std::atomic<bool> cancel_{false};
   std::atomic<double> progress_{0.0};
   std::jthread worker_;                // last: starts after the members above exist

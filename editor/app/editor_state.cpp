@@ -53,7 +53,9 @@ SceneFile EditorState::document() const {
 }
 
 Status EditorState::adopt(SceneFile scene) {
-  if (scene.svo.empty()) {
+  if (!scene.mesh.empty()) {
+    if (!is_mesh_path(scene.mesh.string())) return Error{scene.mesh.string() + ": a mesh must be a .gltf or .glb file"};
+  } else if (scene.svo.empty()) {
     const procgen::SceneDesc* desc = procgen::find_scene(scene.generator);
     if (!desc) return Error{"unknown scene '" + scene.generator + "'"};
     scene.params = filled_params(*desc, scene.params);
@@ -101,14 +103,38 @@ Status EditorState::set_generator(std::string_view name) {
   if (!desc) return Error{"unknown scene '" + std::string(name) + "' (known: " + builtin_scene_names() + ")"};
   scene_.generator = desc->name;
   scene_.svo.clear();
+  scene_.mesh.clear();
   scene_.params = procgen::default_params(*desc);
+  rebuild();
+  return {};
+}
+
+Status EditorState::set_mesh(const std::filesystem::path& path, bool solid_fill) {
+  if (!is_mesh_path(path.string())) return Error{path.string() + ": not a .gltf or .glb file"};
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Error{path.string() + ": no such file"};
+  bool same = scene_.mesh == path && scene_.solid_fill == solid_fill;
+  scene_.mesh = path;
+  scene_.solid_fill = solid_fill;
+  scene_.generator.clear();
+  scene_.svo.clear();
+  scene_.params.clear();
+  if (!same) {
+    // The fit puts the mesh in the middle of the unit cube: look at it whole.
+    Camera view = look_at({1.55f, 1.15f, 1.85f}, glm::vec3(0.5f), scene_.fov_y_degrees);
+    view.near_plane = scene_.near_plane;
+    view.far_plane = scene_.far_plane;
+    set_camera(view);
+    orbit_.target = glm::vec3(0.5f);
+    orbit_.distance = glm::distance(view.position, orbit_.target);
+  }
   rebuild();
   return {};
 }
 
 Status EditorState::set_param(std::string_view name, glm::vec3 value) {
   const procgen::SceneDesc* desc = procgen::find_scene(scene_.generator);
-  if (!desc || !scene_.svo.empty()) return Error{"set_param: the scene is not a built-in generator"};
+  if (!desc || !scene_.svo.empty() || !scene_.mesh.empty()) return Error{"set_param: the scene is not a built-in generator"};
   procgen::Params params = scene_.params;
   params[std::string(name)] = value;
   if (Status s = procgen::check_params(*desc, params); !s) return s;
@@ -144,7 +170,7 @@ Status EditorState::set_dag(bool dag) {
 
 void EditorState::rebuild() {
   builder_.start({.generator = scene_.generator, .params = scene_.params, .svo_file = scene_.svo,
-                  .depth = scene_.depth, .branching = scene_.branching, .dag = scene_.dag,
+                  .mesh_file = scene_.mesh, .solid_fill = scene_.solid_fill, .depth = scene_.depth, .branching = scene_.branching, .dag = scene_.dag,
                   .threads = desc_.build_threads});
 }
 
@@ -180,6 +206,7 @@ void EditorState::take_build() {
   built_.error.clear();
   built_.label = outcome->label;
   built_.stats = outcome->stats;
+  built_.mesh = outcome->mesh;
   ++built_.builds_done;
 }
 

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +48,7 @@ struct BuildInfo {
   std::string label;            // of the tree on screen, e.g. "sphere 128^3 b8"
   std::string error;            // why the last build gave no tree ("" if it did)
   BuildStats stats;             // of the tree on screen
+  std::optional<MeshStats> mesh;  // of the tree on screen, when it came from a mesh
   int builds_done = 0;          // trees uploaded so far
 };
 
@@ -82,6 +84,9 @@ class EditorState {
 
   // ---- Scene (each change starts a background rebuild) --------------------
   Status set_generator(std::string_view name);         // a built-in scene; params reset to defaults
+  // A glTF mesh (.gltf/.glb) to voxelise; the camera frames the unit cube.
+  // The file is read by the background build (its errors reach build_info()).
+  Status set_mesh(const std::filesystem::path& path, bool solid_fill);
   Status set_param(std::string_view name, glm::vec3 value);  // checked against the scene's ParamDesc
   Status set_depth(int depth);                          // 1..OCTARAY_MAX_DEPTH
   Status set_branching(Branching branching);

@@ -1,4 +1,4 @@
-// The main menu bar: File (New, Open, Save, Save As, Screenshot, Quit) and
+// The main menu bar: File (New, Open, Open glTF mesh, Save, Save As, Screenshot, Quit) and
 // View (which panels show). There is no file dialog: paths are typed into a
 // small modal text field.
 #include <imgui.h>
@@ -12,6 +12,7 @@ namespace {
 const char* dialog_title(UiState::PathDialog d) {
   switch (d) {
     case UiState::PathDialog::open: return "Open scene file";
+    case UiState::PathDialog::open_mesh: return "Open glTF mesh (.gltf, .glb)";
     case UiState::PathDialog::save_as: return "Save scene file";
     case UiState::PathDialog::screenshot: return "Save screenshot (PNG)";
     case UiState::PathDialog::none: break;
@@ -24,6 +25,9 @@ void finish_dialog(EditorState& state, UiState& ui, UiState::PathDialog dialog) 
   switch (dialog) {
     case UiState::PathDialog::open:
       if (ui.report(state.open_scene(path))) ui.inform("opened " + path);
+      break;
+    case UiState::PathDialog::open_mesh:
+      if (ui.report(state.set_mesh(path, state.scene().solid_fill))) ui.inform("voxelising " + path);
       break;
     case UiState::PathDialog::save_as:
       if (ui.report(state.save_scene(path))) ui.inform("saved " + path);
@@ -61,6 +65,11 @@ std::string default_path(const EditorState& state, const char* fallback) {
 
 }  // namespace
 
+void open_mesh_dialog(const EditorState& state, UiState& ui) {
+  ui.path_input = state.scene().mesh.empty() ? "model.glb" : state.scene().mesh.string();
+  ui.open_dialog = UiState::PathDialog::open_mesh;
+}
+
 void draw_main_menu(EditorState& state, UiState& ui) {
   if (ImGui::BeginMainMenuBar()) {
     if (ImGui::BeginMenu("File")) {
@@ -71,6 +80,7 @@ void draw_main_menu(EditorState& state, UiState& ui) {
         ui.path_input = default_path(state, "scene.json");
         ui.open_dialog = UiState::PathDialog::open;
       }
+      if (ImGui::MenuItem("Open glTF mesh...")) open_mesh_dialog(state, ui);
       if (ImGui::MenuItem("Save", "Ctrl+S", false, !state.scene_path().empty())) {
         std::string path = state.scene_path().string();
         if (ui.report(state.save_scene(path))) ui.inform("saved " + path);

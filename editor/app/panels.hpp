@@ -11,7 +11,7 @@ namespace octaray::editor {
 
 // Dialog and notice state of the UI (not of the document).
 struct UiState {
-  enum class PathDialog { none, open, save_as, screenshot };
+  enum class PathDialog { none, open, open_mesh, save_as, screenshot };
   PathDialog open_dialog = PathDialog::none;  // set by the menu; the dialog opens next frame
   PathDialog shown_dialog = PathDialog::none;  // the dialog last opened
   std::string path_input;                     // the text field of the path dialog
@@ -28,6 +28,8 @@ struct UiState {
 };
 
 void draw_main_menu(EditorState& state, UiState& ui);
+// Opens the path dialog for a glTF mesh (File menu and Scene panel).
+void open_mesh_dialog(const EditorState& state, UiState& ui);
 void draw_scene_panel(EditorState& state, UiState& ui);
 void draw_render_panel(EditorState& state, UiState& ui);
 void draw_camera_panel(EditorState& state, UiState& ui);

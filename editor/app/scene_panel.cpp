@@ -40,12 +40,30 @@ bool param_widget(const procgen::ParamDesc& p, glm::vec3& value) {
   return false;
 }
 
+// The mesh on screen: its file, solid fill, and what the loader found.
+void mesh_widgets(EditorState& state, UiState& ui) {
+  const SceneFile& scene = state.scene();
+  ImGui::TextWrapped("Mesh: %s", scene.mesh.string().c_str());
+  bool solid = scene.solid_fill;
+  if (ImGui::Checkbox("solid fill", &solid)) ui.report(state.set_mesh(scene.mesh, solid));
+  item_help("Fill the inside of a closed mesh; a mesh with holes stays a surface");
+  if (std::optional<MeshStats> m = state.build_info().mesh) {
+    ImGui::Text("%llu triangles, %u primitives, %s%s", static_cast<unsigned long long>(m->triangles), m->primitives,
+                m->closed ? "closed" : "open", m->solid_filled ? ", filled" : "");
+    ImGui::Text("loaded in %.0f ms, %u textures", m->load_ms, m->textures);
+  }
+  ImGui::TextDisabled("Pick a generator to leave the mesh.");
+}
+
 void generator_widgets(EditorState& state, UiState& ui) {
   const SceneFile& scene = state.scene();
   if (!scene.svo.empty()) {
     ImGui::TextWrapped("Prebuilt tree: %s", scene.svo.string().c_str());
     ImGui::TextDisabled("Pick a generator to edit parameters.");
   }
+  if (!scene.mesh.empty()) mesh_widgets(state, ui);
+  if (ImGui::Button("Open glTF...")) open_mesh_dialog(state, ui);
+  item_help("Voxelise a glTF 2.0 mesh (.gltf, .glb), scaled into the unit cube");
   const procgen::SceneDesc* current = procgen::find_scene(scene.generator);
   if (ImGui::BeginCombo("generator", current ? current->name.c_str() : "(none)")) {
     for (const procgen::SceneDesc& s : procgen::scenes()) {
@@ -54,7 +72,7 @@ void generator_widgets(EditorState& state, UiState& ui) {
     }
     ImGui::EndCombo();
   }
-  if (!current || !scene.svo.empty()) return;
+  if (!current || !scene.svo.empty() || !scene.mesh.empty()) return;
   item_help(current->help);
   for (const procgen::ParamDesc& p : current->params) {
     auto it = scene.params.find(p.name);

@@ -24,11 +24,18 @@ struct BuildOptions {
   bool dag = false;
   int threads = 0;
   bool json = false;
+  bool solid = false;
   std::vector<std::string> params;
 };
 
 // "sphere  radius=0.375 color=1,0.5,0" ; the scene help footer lists these.
+// A mesh: "12 triangles, 3 primitives, closed, filled".
 std::string params_text(const editor::SceneSource& scene) {
+  if (scene.mesh) {
+    const MeshStats& m = *scene.mesh;
+    return std::to_string(m.triangles) + " triangles, " + std::to_string(m.primitives) + " primitives, " +
+           (m.closed ? "closed" : "open") + (m.solid_filled ? ", solid" : ", surface");
+  }
   std::string out;
   for (const procgen::ParamDesc& p : scene.desc->params) {
     auto it = scene.params.find(p.name);
@@ -39,7 +46,8 @@ std::string params_text(const editor::SceneSource& scene) {
 }
 
 std::string scenes_footer() {
-  std::string out = "Built-in scenes (--param NAME=VALUE; colours as r,g,b):\n";
+  std::string out = "A glTF 2.0 mesh (.gltf, .glb) is scaled into the unit cube and voxelised exactly.\n"
+                    "Built-in scenes (--param NAME=VALUE; colours as r,g,b):\n";
   for (const procgen::SceneDesc& s : procgen::scenes()) {
     out += "  " + s.name + (s.name == procgen::default_scene() ? " (default)" : "") + ": " + s.help + "\n";
     for (const procgen::ParamDesc& p : s.params) {
@@ -59,13 +67,21 @@ std::string bytes_per_leaf(const BuildStats& stats) {
 
 Json stats_json(const editor::SceneSource& scene, const BuildOptions& opt, const Svo& svo, const BuildStats& stats,
                 std::uint64_t file_bytes) {
-  Json params = Json::object();
-  for (const procgen::ParamDesc& p : scene.desc->params) {
-    if (auto it = scene.params.find(p.name); it != scene.params.end()) params[p.name] = param_json(p, it->second);
+  Json source = {{"name", scene.name}};
+  if (scene.mesh) {
+    source["mesh"] = {{"path", opt.scene}, {"triangles", scene.mesh->triangles}, {"primitives", scene.mesh->primitives},
+                      {"closed", scene.mesh->closed}, {"solid_filled", scene.mesh->solid_filled},
+                      {"load_ms", scene.mesh->load_ms}};
+  } else {
+    Json params = Json::object();
+    for (const procgen::ParamDesc& p : scene.desc->params) {
+      if (auto it = scene.params.find(p.name); it != scene.params.end()) params[p.name] = param_json(p, it->second);
+    }
+    source["params"] = params;
   }
   std::uint64_t leaves = total(stats.leaves_per_level);
   return Json{
-      {"scene", {{"name", scene.name}, {"params", params}}},
+      {"scene", source},
       {"build", {{"depth", svo.depth()}, {"branching", static_cast<std::uint32_t>(svo.branching())},
                  {"levels", svo.levels()}, {"dag", opt.dag}, {"threads", opt.threads}}},
       {"output", {{"path", opt.output}, {"file_bytes", file_bytes}}},
@@ -90,6 +106,7 @@ void print_stats(const editor::SceneSource& scene, const BuildOptions& opt, cons
   std::uint64_t grid = 1ull << svo.depth();
   print_fields(stdout, {
       {"scene", scene.name + "  " + params_text(scene)},
+      {"load", scene.mesh ? fixed(scene.mesh->load_ms, 1) + " ms (parse, decode, bin triangles)" : "-"},
       {"grid", std::to_string(grid) + "^3 voxels (depth " + std::to_string(svo.depth()) + ")"},
       {"branching", branching_text(svo.branching())},
       {"levels", std::to_string(svo.levels()) + " below the root"},
@@ -129,7 +146,8 @@ int run_build(const BuildOptions& opt) {
     return fail(k_cmd, "-o " + opt.output + ": directory " + dir.string() + " does not exist", k_exit_error);
   }
 
-  Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params);
+  if (opt.solid && !editor::is_mesh_path(opt.scene)) return fail(k_cmd, "--solid applies to meshes (.gltf, .glb)", k_exit_usage);
+  Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params, {.solid_fill = opt.solid});
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_error);
 
   SigintCancel cancel;
@@ -167,7 +185,7 @@ int run_build(const BuildOptions& opt) {
 Command add_build_command(CLI::App& app) {
   auto opt = std::make_shared<BuildOptions>();
   CLI::App* sub = app.add_subcommand("build", "Build a sparse voxel octree from a scene and save it as an .svo file");
-  sub->add_option("scene", opt->scene, "Built-in scene name (see below)")->capture_default_str();
+  sub->add_option("scene", opt->scene, "Built-in scene name (see below) or a glTF mesh (.gltf, .glb)")->capture_default_str();
   sub->add_option("-o,--output", opt->output, "Output .svo file")->required();
   sub->add_option("--depth", opt->depth, "2^depth voxels per axis, whatever the branching")
       ->check(CLI::Range(1, OCTARAY_MAX_DEPTH))
@@ -178,6 +196,7 @@ Command add_build_command(CLI::App& app) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   sub->add_flag("--json", opt->json, "Print the statistics as JSON");
+  sub->add_flag("--solid", opt->solid, "Mesh: fill the inside of a closed mesh (an open one stays a surface)");
   sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);
   sub->footer(scenes_footer());
   return {sub, [opt] { return run_build(*opt); }};

@@ -1,6 +1,7 @@
-// `octaray render`: a built-in scene, a scene file (.json) or an .svo file
-// -> a PNG/EXR image, with optional per-pixel hit data (--aov) and frame
-// statistics (--stats-json). Command-line options override the scene file.
+// `octaray render`: a built-in scene, a scene file (.json), an .svo file or
+// a glTF mesh -> a PNG/EXR image, with optional per-pixel hit data (--aov)
+// and frame statistics (--stats-json). Command-line options override the
+// scene file.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,7 @@ struct RenderOptions {
   std::optional<float> fov, lod_bias;
   std::optional<std::string> camera_pos, camera_target, mode;
   int shadows = -1;  // -1: as the scene says; 0 off; 1 on
+  bool solid = false;
   std::vector<std::string> params;
   std::string aov, stats_json;
   std::string backend = "auto";  // auto: gpu where a GL 4.5 context can be made, else cpu
@@ -53,6 +55,9 @@ Result<glm::vec3> parse_vec3(const std::string& option, const std::string& text)
   return v;
 }
 
+// Where `octaray render model.glb` looks from: the whole unit cube in view.
+constexpr glm::vec3 k_mesh_camera_position{1.55f, 1.15f, 1.85f};
+
 // The scene file the options describe: a .json file read as it is, or the
 // defaults around a built-in scene name or an .svo path; then the options.
 Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
@@ -64,8 +69,17 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
   } else if (ends_with(opt.scene, ".svo")) {
     scene.svo = opt.scene;
     scene.generator.clear();
+  } else if (editor::is_mesh_path(opt.scene)) {
+    scene.mesh = opt.scene;
+    scene.generator.clear();
+    scene.camera_position = k_mesh_camera_position;  // the mesh is fitted around the cube's centre
+    scene.camera_target = glm::vec3(0.5f);
   } else {
     scene.generator = opt.scene;
+  }
+  if (opt.solid) {
+    if (scene.mesh.empty()) return Error{"--solid applies to meshes (.gltf, .glb)"};
+    scene.solid_fill = true;
   }
   if (opt.width) scene.width = *opt.width;
   if (opt.height) scene.height = *opt.height;
@@ -98,7 +112,7 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
 }
 
 // The tree to render: loaded from the .svo, or built from the generator
-// (scene-file parameters first, then --param overrides).
+// (scene-file parameters first, then --param overrides) or the mesh.
 Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, std::string& label) {
   if (!scene.svo.empty()) {
     if (!opt.params.empty()) return Error{"--param applies to generated scenes, not to " + scene.svo.string()};
@@ -106,7 +120,11 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, s
     return load_svo(scene.svo);
   }
   std::vector<std::string> assignments;
-  if (const procgen::SceneDesc* desc = procgen::find_scene(scene.generator)) {
+  std::string spec = scene.generator;
+  if (!scene.mesh.empty()) {
+    spec = scene.mesh.string();
+    if (!editor::is_mesh_path(spec)) return Error{spec + ": a mesh must be a .gltf or .glb file"};
+  } else if (const procgen::SceneDesc* desc = procgen::find_scene(scene.generator)) {
     for (const auto& [name, value] : scene.params) {
       for (const auto& p : desc->params) {
         if (p.name == name) assignments.push_back(name + "=" + editor::format_param_value(p, value));
@@ -114,7 +132,7 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, s
     }
   }
   assignments.insert(assignments.end(), opt.params.begin(), opt.params.end());
-  auto source = editor::resolve_scene(scene.generator, assignments);
+  auto source = editor::resolve_scene(spec, assignments, {.solid_fill = scene.solid_fill});
   if (!source) return source.error();
   label = source->name + " " + std::to_string(1 << scene.depth) + "^3";
   SigintCancel cancel;
@@ -212,8 +230,9 @@ int run_render(const RenderOptions& opt) {
 
 Command add_render_command(CLI::App& app) {
   auto opt = std::make_shared<RenderOptions>();
-  CLI::App* sub = app.add_subcommand("render", "Render a scene (built-in name, scene .json or .svo) to a PNG or EXR");
-  sub->add_option("scene", opt->scene, "Built-in scene name, scene file (.json) or tree (.svo)")->capture_default_str();
+  CLI::App* sub = app.add_subcommand("render", "Render a scene (built-in name, scene .json, .svo or glTF mesh) to a PNG or EXR");
+  sub->add_option("scene", opt->scene, "Built-in scene name, scene file (.json), tree (.svo) or mesh (.gltf, .glb)")
+      ->capture_default_str();
   sub->add_option("-o,--output", opt->output, "Output image (.png 8-bit sRGB, .exr float); default SCENE.png");
   sub->add_option("--width", opt->width, "Image width in pixels (default 1280)")->check(CLI::Range(1, 16384));
   sub->add_option("--height", opt->height, "Image height in pixels (default 720)")->check(CLI::Range(1, 16384));
@@ -229,6 +248,7 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--max-iterations", opt->max_iterations, "Loop steps per ray (default 4096)")->check(CLI::Range(1, 1 << 20));
   sub->add_flag_callback("--shadows", [opt] { opt->shadows = 1; }, "Hard shadows from the sun (the default)");
   sub->add_flag_callback("--no-shadows", [opt] { opt->shadows = 0; }, "No shadow rays");
+  sub->add_flag("--solid", opt->solid, "Mesh: fill the inside of a closed mesh");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores")->check(CLI::Range(0, 1024));
   sub->add_option("--backend", opt->backend, "gpu (headless OpenGL 4.5), cpu, or auto: gpu where it works")
       ->check(CLI::IsMember({"auto", "gpu", "cpu"}))

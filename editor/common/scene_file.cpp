@@ -92,8 +92,17 @@ class Reader {
 
 Status read_generator(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.check_object());
-  OCTARAY_TRY(r.unknown_keys({"name", "params", "svo"}));
-  if (r.has("name") == r.has("svo")) return Error{r.where("") + "needs exactly one of \"name\" or \"svo\""};
+  OCTARAY_TRY(r.unknown_keys({"name", "params", "svo", "mesh", "solid_fill"}));
+  if (int(r.has("name")) + int(r.has("svo")) + int(r.has("mesh")) != 1) {
+    return Error{r.where("") + "needs exactly one of \"name\", \"svo\" or \"mesh\""};
+  }
+  if (!r.has("mesh") && r.has("solid_fill")) return Error{r.where("solid_fill") + "applies to \"mesh\" only"};
+  if ((r.has("svo") || r.has("mesh")) && r.has("params")) return Error{r.where("params") + "applies to \"name\" only"};
+  if (r.has("mesh")) {
+    if (!r.at("mesh").is_string() || r.at("mesh").get<std::string>().empty()) return Error{r.where("mesh") + "must be a path"};
+    scene.mesh = r.at("mesh").get<std::string>();
+    return r.boolean("solid_fill", scene.solid_fill);
+  }
   if (r.has("svo")) {
     if (!r.at("svo").is_string()) return Error{r.where("svo") + "must be a path"};
     scene.svo = r.at("svo").get<std::string>();
@@ -244,6 +253,7 @@ Result<SceneFile> load_scene_file(const std::filesystem::path& path) {
   text << f.rdbuf();
   auto scene = parse_scene_json(text.str(), path.string());
   if (scene && !scene->svo.empty() && scene->svo.is_relative()) scene->svo = path.parent_path() / scene->svo;
+  if (scene && !scene->mesh.empty() && scene->mesh.is_relative()) scene->mesh = path.parent_path() / scene->mesh;
   return scene;
 }
 
@@ -253,6 +263,9 @@ std::string scene_to_json(const SceneFile& scene) {
   Json generator;
   if (!scene.svo.empty()) {
     generator["svo"] = scene.svo.string();
+  } else if (!scene.mesh.empty()) {
+    generator["mesh"] = scene.mesh.string();
+    generator["solid_fill"] = scene.solid_fill;
   } else {
     generator["name"] = scene.generator;
     Json params = Json::object();

@@ -3,7 +3,8 @@
 //
 //   {
 //     "octaray_scene": 1,
-//     "generator": {"name": "terrain", "params": {"seed": 7}},   // or "svo": "file.svo"
+//     "generator": {"name": "terrain", "params": {"seed": 7}},
+//                  // or {"svo": "file.svo"}, or {"mesh": "model.glb", "solid_fill": false}
 //     "build":  {"depth": 10, "branching": 8, "dag": false},
 //     "camera": {"position": [1.3, 0.95, 1.5], "target": [0.5, 0.3, 0.5],
 //                "fov": 50, "near": 0.001, "far": 100,
@@ -40,9 +41,11 @@ struct Bookmark {
 };
 
 struct SceneFile {
-  std::string generator;           // built-in scene name (empty when `svo` is set)
+  std::string generator;           // built-in scene name (empty when `svo` or `mesh` is set)
   procgen::Params params;          // overrides; missing ones take their defaults
   std::filesystem::path svo;       // a prebuilt .svo instead of a generator (relative to the file)
+  std::filesystem::path mesh;      // a glTF mesh (.gltf/.glb) to voxelise (relative to the file)
+  bool solid_fill = false;         // mesh: fill it if it is closed
   int depth = 10;                  // build depth, 2^depth voxels per axis
   Branching branching = Branching::b8;
   bool dag = false;
@@ -62,7 +65,7 @@ Camera scene_camera(const SceneFile& scene);
 
 // Parses scene JSON; `what` names the source in errors ("scene.json: render.mode: ...").
 Result<SceneFile> parse_scene_json(const std::string& text, const std::string& what);
-// Reads a scene file; a relative `svo` path is taken relative to the file.
+// Reads a scene file; relative `svo` and `mesh` paths are taken relative to the file.
 Result<SceneFile> load_scene_file(const std::filesystem::path& path);
 // The JSON text of a scene (every field written, so files document themselves).
 std::string scene_to_json(const SceneFile& scene);

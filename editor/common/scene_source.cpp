@@ -4,13 +4,14 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <cmath>
 #include <string>
 
 namespace octaray::editor {
 namespace {
 
-std::string quoted(std::string_view s) {
+std::string in_quotes(std::string_view s) {
   std::string out(1, '\'');  // built up in place: GCC 12 warns (-Wrestrict) on "'" + std::string
   out.append(s).push_back('\'');
   return out;
@@ -59,7 +60,7 @@ Result<procgen::Params> apply_assignments(const procgen::SceneDesc& scene, const
     std::size_t eq = assignment.find('=');
     std::string_view name = trim(std::string_view(assignment).substr(0, eq));
     if (eq == std::string::npos || name.empty()) {
-      return Error{"parameter " + quoted(assignment) + " is not name=value (parameters of " + scene.name + ": " +
+      return Error{"parameter " + in_quotes(assignment) + " is not name=value (parameters of " + scene.name + ": " +
                    param_names(scene) + ")"};
     }
     std::string_view text = std::string_view(assignment).substr(eq + 1);
@@ -91,16 +92,16 @@ Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_
   float x = 0.0f;
   switch (desc.type) {
     case procgen::ParamType::real:
-      if (!parse_float(text, x)) return Error{quoted(text) + " is not a number"};
+      if (!parse_float(text, x)) return Error{in_quotes(text) + " is not a number"};
       return glm::vec3(x, 0.0f, 0.0f);
     case procgen::ParamType::integer:
-      if (!parse_float(text, x) || !std::isfinite(x) || x != std::round(x)) return Error{quoted(text) + " is not an integer"};
+      if (!parse_float(text, x) || !std::isfinite(x) || x != std::round(x)) return Error{in_quotes(text) + " is not an integer"};
       return glm::vec3(x, 0.0f, 0.0f);
     case procgen::ParamType::boolean: {
       std::string word = lower(trim(text));
       if (word == "true" || word == "on" || word == "yes" || word == "1") return glm::vec3(1.0f, 0.0f, 0.0f);
       if (word == "false" || word == "off" || word == "no" || word == "0") return glm::vec3(0.0f);
-      return Error{quoted(text) + " is not a boolean (true/false, on/off, yes/no, 1/0)"};
+      return Error{in_quotes(text) + " is not a boolean (true/false, on/off, yes/no, 1/0)"};
     }
     case procgen::ParamType::color: {
       std::vector<float> c;
@@ -114,7 +115,7 @@ Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_
       }
       if (numbers && c.size() == 1) return glm::vec3(c[0]);
       if (numbers && c.size() == 3) return glm::vec3(c[0], c[1], c[2]);
-      return Error{quoted(text) + " is not a colour (r,g,b with 0..1 each, or one grey value)"};
+      return Error{in_quotes(text) + " is not a colour (r,g,b with 0..1 each, or one grey value)"};
     }
   }
   return Error{"unknown parameter type"};
@@ -141,12 +142,32 @@ std::string builtin_scene_names() {
   return out;
 }
 
-Result<SceneSource> resolve_scene(std::string_view spec, const std::vector<std::string>& assignments) {
-  // The hook for file-based sources: scene .json and glTF will be resolved
-  // here by extension once their readers exist.
+bool is_mesh_path(std::string_view spec) {
+  std::string name = lower(spec);
+  auto ends_with = [&](std::string_view suffix) {
+    return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return ends_with(".gltf") || ends_with(".glb");
+}
+
+Result<SceneSource> resolve_scene(std::string_view spec, const std::vector<std::string>& assignments,
+                                  const SourceOptions& options) {
+  if (is_mesh_path(spec)) {
+    if (!assignments.empty()) {
+      return Error{"parameter " + in_quotes(assignments.front()) + ": meshes have no parameters (" + std::string(spec) + ")"};
+    }
+    auto mesh = load_gltf_generator({.path = std::filesystem::path(spec), .solid_fill = options.solid_fill});
+    if (!mesh) return mesh.error();
+    SceneSource source;
+    source.kind = SceneKind::mesh;
+    source.name = std::filesystem::path(spec).filename().string();
+    source.mesh = (*mesh)->stats();
+    source.generator = std::move(*mesh);
+    return source;
+  }
   const procgen::SceneDesc* desc = procgen::find_scene(spec);
   if (desc == nullptr) {
-    return Error{"unknown scene " + quoted(spec) + " (built-in scenes: " + builtin_scene_names() + ")"};
+    return Error{"unknown scene " + in_quotes(spec) + " (built-in scenes: " + builtin_scene_names() + ")"};
   }
   Result<procgen::Params> params = apply_assignments(*desc, assignments);
   if (!params) return params.error();

@@ -120,3 +120,24 @@ cli_expect(render_bad_mode nonzero "${cli}|render|sphere|--depth|4|--mode|wirefr
 cli_expect(render_bad_camera nonzero "${cli}|render|sphere|--depth|4|--camera-pos|1,2|-o|${work}/c.png" EXPECT "--camera-pos: expected x,y,z")
 cli_expect(render_nan_camera nonzero "${cli}|render|sphere|--depth|4|--camera-pos|nan,0,0|-o|${work}/c.png" EXPECT "--camera-pos")
 cli_expect(render_bad_extension nonzero "${cli}|render|sphere|--depth|4|--width|8|--height|8|-o|${work}/x.notanimage" EXPECT "x.notanimage")
+
+# glTF meshes: build, info and render straight from a .gltf, and scene files
+# that name a mesh; bad mesh input is a clear error.
+add_test(NAME cli.mesh_roundtrip COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DDATA=${data} -DWORK=${work}
+                                         -P ${CMAKE_CURRENT_SOURCE_DIR}/mesh_roundtrip.cmake)
+set_tests_properties(cli.mesh_roundtrip PROPERTIES LABELS cli TIMEOUT 120)
+cli_expect(mesh_missing nonzero "${cli}|build|${work}/no_such_model.glb|-o|${work}/nm.svo"
+           EXPECT "no_such_model.glb" ABSENT ${work}/nm.svo)
+cli_expect(mesh_broken nonzero "${cli}|render|${data}/broken.json.glb|-o|${work}/mb.png" EXPECT "broken.json.glb" ABSENT ${work}/mb.png)
+cli_expect(mesh_with_param nonzero "${cli}|build|${data}/cube.gltf|-p|radius=1|-o|${work}/mp.svo"
+           EXPECT "meshes have no parameters" ABSENT ${work}/mp.svo)
+cli_expect(mesh_scene_with_params nonzero "${cli}|render|${data}/mesh_with_params.json|-o|${work}/mp.png"
+           EXPECT "generator.params: applies to \"name\" only")
+cli_expect(solid_on_builtin nonzero "${cli}|build|sphere|--solid|-o|${work}/ss.svo" EXPECT "--solid applies to meshes")
+set(bunny ${PROJECT_SOURCE_DIR}/../shared/models/stanford-bunny/bun_zipper.glb)
+if(EXISTS ${bunny})
+  cli_expect(mesh_bunny 0 "${cli}|render|${bunny}|--depth|7|--width|64|--height|48|--backend|cpu|-o|${work}/bunny.png"
+             EXPECT "bunny.png: 64x48 shaded, bun_zipper.glb 128\\^3, cpu")
+else()
+  message(STATUS "cli.mesh_bunny skipped: ${bunny} not found (the generated cube.gltf tests still run)")
+endif()

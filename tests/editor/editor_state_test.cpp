@@ -201,6 +201,49 @@ TEST(EditorState, ASavedSceneRendersTheSameInTheCli) {
                                         << worst << ")";
 }
 
+// Scene > Open glTF: the cube [-1,1]^3 fitted into the unit cube (2% margin)
+// touches the shell of voxels 1..62 of a 64^3 grid: 62^3 - 60^3 surface
+// voxels, 62^3 filled. The mesh is what Save writes and Open reads back.
+TEST(EditorState, OpensAGltfMesh) {
+  auto state = make_state();
+  ASSERT_TRUE(state);
+  fs::path cube = fs::path(OCTARAY_TEST_DATA) / ".." / ".." / "cli" / "data" / "cube.gltf";
+  ASSERT_TRUE(state->set_depth(6));
+  ASSERT_TRUE(state->set_mesh(cube, false));
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_EQ(state->volume()->solid_voxels(), 62u * 62u * 62u - 60u * 60u * 60u);
+  ASSERT_TRUE(state->build_info().mesh);
+  EXPECT_EQ(state->build_info().mesh->triangles, 12u);
+  EXPECT_TRUE(state->build_info().mesh->closed);
+  EXPECT_FALSE(state->set_param("radius", glm::vec3(0.3f)));  // a mesh has no parameters
+
+  ASSERT_TRUE(state->set_mesh(cube, true));  // the Scene panel's "solid fill"
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_EQ(state->volume()->solid_voxels(), 62u * 62u * 62u);
+  EXPECT_TRUE(state->build_info().mesh->solid_filled);
+  auto centre = frame(*state, 32, 32)[16 * 32 + 16];
+  EXPECT_GT(centre.x + centre.y + centre.z, 0.0f);
+
+  fs::path path = work("mesh_scene.json");
+  ASSERT_TRUE(state->save_scene(path));
+  auto saved = load_scene_file(path);
+  ASSERT_TRUE(saved) << saved.error().message;
+  EXPECT_TRUE(fs::equivalent(saved->mesh, cube));
+  EXPECT_TRUE(saved->solid_fill);
+  EXPECT_TRUE(saved->generator.empty());
+
+  // Bad paths change nothing: the tree on screen stays.
+  Status missing = state->set_mesh(work("no_such_model.glb"), false);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("no_such_model.glb"), std::string::npos) << missing.error().message;
+  EXPECT_FALSE(state->set_mesh(data("csg6.json"), false));
+  EXPECT_EQ(state->scene().mesh, cube);
+  ASSERT_TRUE(state->set_generator("sphere"));
+  EXPECT_TRUE(state->scene().mesh.empty());
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_FALSE(state->build_info().mesh);
+}
+
 TEST(EditorState, BookmarksLiveInTheSceneFile) {
   auto state = make_state();
   ASSERT_TRUE(state);
