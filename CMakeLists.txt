@@ -32,6 +32,7 @@ endif()
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 # Warnings and float rules shared by the project's own targets. No FMA
 # contraction: the CPU reference must round like the GPU shader does.

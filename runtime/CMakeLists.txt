@@ -8,6 +8,7 @@ add_library(octaray_core
   src/svo_file.cpp
   src/builder.cpp
   src/camera.cpp
+  src/camera_path.cpp
   src/frame_params.cpp
   src/cpu_raycaster.cpp
   src/fly_camera.cpp
@@ -15,7 +16,8 @@ add_library(octaray_core
 )
 add_library(octaray::core ALIAS octaray_core)
 target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
-target_link_libraries(octaray_core PUBLIC glm::glm TBB::tbb Threads::Threads PRIVATE octaray_options octaray_shaders)
+target_link_libraries(octaray_core PUBLIC glm::glm TBB::tbb Threads::Threads
+                      PRIVATE octaray_options octaray_shaders nlohmann_json::nlohmann_json)
 target_compile_definitions(octaray_core PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # octaray::import: images (OpenImageIO) and glTF meshes (tinygltf, stb_image: header-only).

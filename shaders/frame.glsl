@@ -15,7 +15,8 @@ struct FrameParams {
   vec4 pixel;        // x: 2/width, y: 2/height; zw: unused
   ivec4 image;       // x, y: image size; z: mode (OCTARAY_MODE_*); w: max iterations per ray
   ivec4 svo_root;    // x: root payload, y: root child word (as int bits), z: levels, w: bits per axis
-  ivec4 svo_grid;    // x: depth; y: shadows on; zw: unused
+  ivec4 svo_grid;    // x: depth; y: shadows on; z: beam tile edge in pixels (0 = no beam pre-pass);
+                     // w: beam step bound per tile
 };
 
 OCTARAY_FN SvoInfo frame_svo(FrameParams f) {

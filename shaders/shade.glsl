@@ -93,15 +93,35 @@ struct PixelResult {
   TraceRay ray;
   TraceHit hit;
   vec3 color;
-  int rays;  // rays cast: 1, or 2 with a shadow ray
+  int rays;           // rays cast: 1, or 2 with a shadow ray
+  float sun_visible;  // 0 where the shadow ray found the sun blocked
 };
 
-OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixel) {
+// `t_start`: where the primary ray may start (the beam pre-pass's result for
+// the pixel's tile; the near plane without it).
+OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixel, float t_start) {
   PixelResult px;
   SvoInfo info = frame_svo(f);
   px.ray = frame_camera_ray(f, pixel);
-  px.hit = svo_trace(buf, info, px.ray);
-  px.rays = 1;
+  px.ray.t_min = max(px.ray.t_min, t_start);
+  if (t_start >= px.ray.t_max) {
+    // The beam pre-pass proved that nothing of the tile can be hit: a miss
+    // without a traversal.
+    px.ray.t_min = px.ray.t_max;
+    px.hit.hit = false;
+    px.hit.payload = 0u;
+    px.hit.t = px.ray.t_max;
+    px.hit.cell = ivec3(0);
+    px.hit.level = 0;
+    px.hit.node_log2 = 0;
+    px.hit.face = -1;
+    px.hit.iterations = 0;
+    px.hit.lod_cut = false;
+    px.rays = 0;
+  } else {
+    px.hit = svo_trace(buf, info, px.ray);
+    px.rays = 1;
+  }
   float sun_visible = 1.0f;
   vec3 sun = vec3(f.sun_dir.x, f.sun_dir.y, f.sun_dir.z);
   if (f.svo_grid.y != 0 && f.image.z == OCTARAY_MODE_SHADED && px.hit.hit && dot(shade_normal(px.hit, px.ray), sun) > 0.0f) {
@@ -109,6 +129,7 @@ OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixe
     px.rays = 2;
   }
   px.color = shade_pixel(f, px.hit, px.ray, sun_visible);
+  px.sun_visible = sun_visible;
   return px;
 }
 

@@ -41,6 +41,7 @@ struct TraceHit {
   int node_log2;   // log2 of the hit node's edge in voxels
   int face;        // axis of the face entered through; -1: started inside
   int iterations;  // loop steps: one per level descended or node left
+  bool lod_cut;    // the hit node is an inner node cut by the LOD cone (not a leaf)
 };
 
 // Log2 of the edge (in voxels) of a node at `level`.
@@ -117,6 +118,7 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
   h.node_log2 = 0;
   h.face = -1;
   h.iterations = 0;
+  h.lod_cut = false;
 
   int grid = 1 << svo.depth;
   vec3 o = ray.origin;
@@ -176,6 +178,7 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
       h.level = level;
       h.node_log2 = node_log2;
       h.face = face;
+      h.lod_cut = !is_leaf;
       return h;
     }
     if (!is_leaf) {

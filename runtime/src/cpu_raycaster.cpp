@@ -1,5 +1,5 @@
-// The CPU reference raycaster: the shared traversal (shaders/traverse.glsl)
-// run over 16x16 tiles on oneTBB workers. Each pixel depends only on its own
+// The CPU reference raycaster: the shared beam pre-pass (shaders/beam.glsl)
+// and traversal (shaders/traverse.glsl) run over tiles on oneTBB workers. Each pixel depends only on its own
 // ray, so the image is the same for any thread count.
 #include <chrono>
 #include <cmath>
@@ -18,7 +18,7 @@ namespace {
 constexpr int k_tile = 16;
 
 struct TileCounts {
-  std::uint64_t rays = 0, iterations = 0;
+  std::uint64_t rays = 0, primary = 0, iterations = 0;
 };
 
 }  // namespace
@@ -51,6 +51,9 @@ Status check_settings(const RenderSettings& s) {
   if (!finite3(s.sun_color) || !finite3(s.ambient)) return Error{"sun_color and ambient must be finite"};
   if (!(s.roughness >= 0.05f && s.roughness <= 1.0f)) return Error{"roughness must be in 0.05..1"};
   if (!(s.exposure > 0.0f && std::isfinite(s.exposure))) return Error{"exposure must be positive"};
+  if (s.beam_tile < 1 || s.beam_tile > 64) return Error{"beam_tile must be in 1..64"};
+  if (s.refresh_period < 0 || s.refresh_period > 1000000) return Error{"refresh_period must be in 0..1000000"};
+  if (!(s.depth_tolerance > 0.0f && s.depth_tolerance <= 1.0f)) return Error{"depth_tolerance must be in (0, 1]"};
   if (static_cast<int>(s.mode) < 0 || static_cast<int>(s.mode) > OCTARAY_MODE_LOD) return Error{"unknown render mode"};
   return {};
 }
@@ -70,33 +73,61 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
   const shader::FrameParams& f = setup->params;
   shader::NodeBuf buf{svo.words().data(), static_cast<std::uint32_t>(svo.words().size())};
   tbb::combinable<TileCounts> counts;
+  int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+
+  // The beam pre-pass: one start depth per beam tile.
+  int beam = f.svo_grid.z;
+  int tiles_x = beam > 0 ? (desc.width + beam - 1) / beam : 0;
+  int tiles_y = beam > 0 ? (desc.height + beam - 1) / beam : 0;
+  std::vector<float> beam_start(static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y));
+  tbb::combinable<std::uint64_t> beam_steps;
+  if (beam > 0) {
+    shader::SvoInfo info = shader::frame_svo(f);
+    arena.execute([&] {
+      tbb::parallel_for(0, tiles_y, [&](int ty) {
+        for (int tx = 0; tx < tiles_x; ++tx) {
+          glm::ivec2 lo{tx * beam, ty * beam};
+          glm::ivec2 hi = glm::min(lo + beam, glm::ivec2(desc.width, desc.height));
+          shader::BeamResult r = shader::beam_trace(buf, info, shader::beam_frustum(f, lo, hi), f.svo_grid.w);
+          beam_start[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx)] = r.t_start;
+          beam_steps.local() += static_cast<std::uint64_t>(r.steps);
+        }
+      });
+    });
+  }
 
   auto render_tile = [&](const tbb::blocked_range2d<int>& r) {
     TileCounts& c = counts.local();
     for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
       for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
-        shader::PixelResult px = shader::shade_render_pixel(buf, f, {x, y});
+        float t_start = beam > 0 ? beam_start[static_cast<std::size_t>(y / beam) * static_cast<std::size_t>(tiles_x) +
+                                              static_cast<std::size_t>(x / beam)]
+                                 : f.cam_origin.w;
+        shader::PixelResult px = shader::shade_render_pixel(buf, f, {x, y}, t_start);
         c.rays += static_cast<std::uint64_t>(px.rays), c.iterations += static_cast<std::uint64_t>(px.hit.iterations);
+        c.primary += px.rays > 0 ? 1u : 0u;  // 0: a miss the beam pre-pass proved
         std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(desc.width) + static_cast<std::size_t>(x);
         frame.color[i] = px.color;
         frame.hits[i] = make_pixel_hit(*setup, px.hit, px.ray, x, y);
       }
     }
   };
-  int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range2d<int>(0, desc.height, k_tile, 0, desc.width, k_tile), render_tile,
                       tbb::simple_partitioner());
   });
 
   TileCounts total = counts.combine([](TileCounts a, TileCounts b) {
-    return TileCounts{a.rays + b.rays, a.iterations + b.iterations};
+    return TileCounts{a.rays + b.rays, a.primary + b.primary, a.iterations + b.iterations};
   });
   FrameStats& st = frame.stats;
   st.rays_cast = total.rays;
+  st.primary_rays = total.primary;
   st.total_iterations = total.iterations;
-  st.mean_iterations = static_cast<double>(total.iterations) / static_cast<double>(pixels);
+  st.beam_steps = beam_steps.combine([](std::uint64_t a, std::uint64_t b) { return a + b; });
+  st.recast_fraction = static_cast<double>(total.primary) / static_cast<double>(pixels);
+  st.mean_iterations = total.primary ? static_cast<double>(total.iterations) / static_cast<double>(total.primary) : 0.0;
   st.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   st.mrays_per_s = st.wall_ms > 0.0 ? static_cast<double>(total.rays) / (st.wall_ms * 1000.0) : 0.0;
   return frame;

@@ -37,6 +37,7 @@ inline int findMSB(int v) { return v == 0 ? -1 : 31 - std::countl_zero(static_ca
 #include "traverse.glsl"
 #include "frame.glsl"
 #include "shade.glsl"
+#include "beam.glsl"
 #undef OCTARAY_PRECISE
 #undef OCTARAY_FN
 

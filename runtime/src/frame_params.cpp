@@ -12,6 +12,9 @@ bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && st
 
 glm::vec4 v4(glm::vec3 v, float w) { return {v.x, v.y, v.z, w}; }
 
+// Cubes one beam tile may visit before it gives up (and skips nothing).
+constexpr int k_beam_step_bound = 4096;
+
 }  // namespace
 
 glm::mat4 world_from_grid(const SvoHeader& svo, const VolumeTransform& transform) {
@@ -57,7 +60,8 @@ Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, 
   f.image = {width, height, static_cast<int>(settings.mode), settings.max_iterations};
   f.svo_root = {static_cast<int>(svo.root.payload), static_cast<int>(svo.root.child), static_cast<int>(svo.levels),
                 bits_per_axis(svo.branching)};
-  f.svo_grid = {static_cast<int>(svo.depth), settings.shadows ? 1 : 0, 0, 0};
+  f.svo_grid = {static_cast<int>(svo.depth), settings.shadows ? 1 : 0, settings.beam ? settings.beam_tile : 0,
+                k_beam_step_bound};
   return s;
 }
 

@@ -39,7 +39,9 @@ TEST_P(Golden, EveryModeMatchesItsImage) {
   bool update = std::getenv("OCTARAY_UPDATE_GOLDEN") != nullptr;
   for (RenderMode mode : {RenderMode::shaded, RenderMode::normals, RenderMode::iterations, RenderMode::depth, RenderMode::lod}) {
     SCOPED_TRACE(std::string(to_string(mode)));
-    RenderSettings settings{.mode = mode, .shadows = true};
+    // Beam off: the iteration heat map shows the full traversal (beam on
+    // gives the same image in every other mode: beam_test.cpp).
+    RenderSettings settings{.mode = mode, .shadows = true, .beam = false};
     auto frame = render_cpu(*svo, camera, settings, {.width = k_size, .height = k_size});
     ASSERT_TRUE(frame.ok());
     auto path = golden_path(name, mode);

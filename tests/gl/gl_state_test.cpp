@@ -59,12 +59,12 @@ Snapshot snapshot() {
                    GL_PACK_IMAGE_HEIGHT, GL_PACK_SKIP_IMAGES, GL_UNPACK_ALIGNMENT, GL_UNPACK_ROW_LENGTH}) {
     get(key("pixel_store", e).c_str(), e);
   }
-  get_i("ssbo_binding", GL_SHADER_STORAGE_BUFFER_BINDING, 8);
-  get_i("ssbo_start", GL_SHADER_STORAGE_BUFFER_START, 8);
-  get_i("ssbo_size", GL_SHADER_STORAGE_BUFFER_SIZE, 8);
-  get_i("ubo_binding", GL_UNIFORM_BUFFER_BINDING, 8);
-  get_i("ubo_start", GL_UNIFORM_BUFFER_START, 8);
-  get_i("ubo_size", GL_UNIFORM_BUFFER_SIZE, 8);
+  get_i("ssbo_binding", GL_SHADER_STORAGE_BUFFER_BINDING, 10);
+  get_i("ssbo_start", GL_SHADER_STORAGE_BUFFER_START, 10);
+  get_i("ssbo_size", GL_SHADER_STORAGE_BUFFER_SIZE, 10);
+  get_i("ubo_binding", GL_UNIFORM_BUFFER_BINDING, 10);
+  get_i("ubo_start", GL_UNIFORM_BUFFER_START, 10);
+  get_i("ubo_size", GL_UNIFORM_BUFFER_SIZE, 10);
   for (GLenum e : {GL_IMAGE_BINDING_NAME, GL_IMAGE_BINDING_LEVEL, GL_IMAGE_BINDING_LAYERED, GL_IMAGE_BINDING_LAYER,
                    GL_IMAGE_BINDING_ACCESS, GL_IMAGE_BINDING_FORMAT}) {
     get_i(key("image", e).c_str(), e, 4);
@@ -152,10 +152,11 @@ class HostState {
     glUseProgram(program_);
     glBindVertexArray(vertex_array_);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    for (GLuint slot = 0; slot < 4; ++slot) {
-      glBindBufferRange(GL_SHADER_STORAGE_BUFFER, slot, buffers_[slot], align * (slot % 2), 512);
+    for (GLuint slot = 0; slot < 9; ++slot) {
+      glBindBufferRange(GL_SHADER_STORAGE_BUFFER, slot, buffers_[slot % 4], align * (slot % 2), 512);
     }
     glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, buffers_[2]);
+    glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_REPROJECT_PARAMS, buffers_[1]);
     glBindBufferRange(GL_UNIFORM_BUFFER, 0, buffers_[3], 0, 256);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[1]);
     glBindBuffer(GL_UNIFORM_BUFFER, buffers_[0]);
@@ -215,6 +216,9 @@ TEST_F(GlStateTest, EveryCallRestoresTheHostState) {
   EXPECT_EQ(differences(before, snapshot()), "") << "after update_range()";
   ASSERT_TRUE(renderer->render(camera, settings, 40, 24).ok());
   EXPECT_EQ(differences(before, snapshot()), "") << "after render()";
+  // The second frame runs every pass: beam, reprojection splat, raycast.
+  ASSERT_TRUE(renderer->render(camera, settings, 40, 24).ok());
+  EXPECT_EQ(differences(before, snapshot()), "") << "after a reprojected render()";
   ASSERT_TRUE(renderer->present(0, 0, 16, 16).ok());
   EXPECT_EQ(differences(before, snapshot()), "") << "after present()";
   auto color = renderer->read_color();

@@ -74,14 +74,16 @@ std::vector<View> views(std::uint32_t seed) {
     View v{cameras[i], {}, {}, 64, 64};
     v.settings.lod_bias = i % 3 == 0 ? 0.0f : i % 3 == 1 ? 1.0f : 3.0f;
     v.settings.shadows = i % 2 == 0;
+    v.settings.beam = i % 4 != 3;       // the beam pre-pass on both sides, and off
+    v.settings.reprojection = false;    // the CPU casts every pixel
     if (i == 2) v.width = 63, v.height = 47;
     out.push_back(v);
   }
-  View turned{look_at({1.6f, 1.2f, 2.0f}, {0.5f, 0.4f, 0.5f}), {}, {}, 64, 64};
+  View turned{look_at({1.6f, 1.2f, 2.0f}, {0.5f, 0.4f, 0.5f}), {.reprojection = false}, {}, 64, 64};
   turned.transform.world_from_volume = glm::rotate(glm::scale(glm::mat4(1.0f), glm::vec3(1.3f)), 0.5f, glm::vec3(0.2f, 1.0f, 0.1f));
   out.push_back(turned);
   // Close up from inside the volume, towards the small ball's centre.
-  out.push_back(View{look_at({0.46f, 0.63f, 0.74f}, {0.42f, 0.55f, 0.5f}), {}, {}, 64, 64});
+  out.push_back(View{look_at({0.46f, 0.63f, 0.74f}, {0.42f, 0.55f, 0.5f}), {.reprojection = false}, {}, 64, 64});
   return out;
 }
 

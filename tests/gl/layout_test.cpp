@@ -5,6 +5,7 @@
 
 #include "cpu_shader.hpp"
 #include "gl/hit_record.hpp"
+#include "gl/reproject_params.hpp"
 #include "gl/shader_program.hpp"
 #include "gl_test.hpp"
 #include "octaray/layout.h"
@@ -30,6 +31,17 @@ const Member k_hit_members[] = {
     OCTARAY_MEMBER(gl::HitRecord, cell),       OCTARAY_MEMBER(gl::HitRecord, level),
     OCTARAY_MEMBER(gl::HitRecord, t),          OCTARAY_MEMBER(gl::HitRecord, payload),
     OCTARAY_MEMBER(gl::HitRecord, iterations), OCTARAY_MEMBER(gl::HitRecord, face),
+};
+const Member k_reproject_members[] = {
+    OCTARAY_MEMBER(gl::ReprojectParams, view_t),      OCTARAY_MEMBER(gl::ReprojectParams, view_a),
+    OCTARAY_MEMBER(gl::ReprojectParams, view_b),      OCTARAY_MEMBER(gl::ReprojectParams, origin),
+    OCTARAY_MEMBER(gl::ReprojectParams, prev_origin), OCTARAY_MEMBER(gl::ReprojectParams, prev_depth),
+    OCTARAY_MEMBER(gl::ReprojectParams, image),       OCTARAY_MEMBER(gl::ReprojectParams, flags),
+};
+const Member k_history_members[] = {
+    OCTARAY_MEMBER(gl::HistoryRecord, position),
+    OCTARAY_MEMBER(gl::HistoryRecord, color),
+    OCTARAY_MEMBER(gl::HistoryRecord, cell),
 };
 #undef OCTARAY_MEMBER
 
@@ -78,6 +90,28 @@ TEST_F(LayoutTest, HitRecordOffsetsAndStrideEqualTheCppStruct) {
             static_cast<GLint>(sizeof(gl::HitRecord)));
   EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Hits", GL_NUM_ACTIVE_VARIABLES),
             static_cast<GLint>(std::size(k_hit_members)));
+}
+
+TEST_F(LayoutTest, ReprojectionBlocksEqualTheCppStructs) {
+  for (const Member& m : k_reproject_members) {
+    EXPECT_EQ(named_int(id(), GL_UNIFORM, std::string("rp.") + m.name, GL_OFFSET), static_cast<GLint>(m.offset))
+        << "ReprojectParams::" << m.name;
+  }
+  EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Reproject", GL_BUFFER_DATA_SIZE), static_cast<GLint>(sizeof(gl::ReprojectParams)));
+  EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Reproject", GL_NUM_ACTIVE_VARIABLES),
+            static_cast<GLint>(std::size(k_reproject_members)));
+  for (const Member& m : k_history_members) {
+    EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, std::string("history_in[0].") + m.name, GL_OFFSET),
+              static_cast<GLint>(m.offset))
+        << "HistoryRecord::" << m.name;
+  }
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "history_in[0].position", GL_TOP_LEVEL_ARRAY_STRIDE),
+            static_cast<GLint>(sizeof(gl::HistoryRecord)));
+  EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Reproject", GL_BUFFER_BINDING), OCTARAY_BINDING_REPROJECT_PARAMS);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Beam", GL_BUFFER_BINDING), OCTARAY_BINDING_BEAM);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "HistoryIn", GL_BUFFER_BINDING), OCTARAY_BINDING_HISTORY_IN);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "HistoryOut", GL_BUFFER_BINDING), OCTARAY_BINDING_HISTORY_OUT);
+  EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Splat", GL_BUFFER_BINDING), OCTARAY_BINDING_REPROJECT);
 }
 
 TEST_F(LayoutTest, BindingsAndWorkgroupAreThoseOfLayoutH) {

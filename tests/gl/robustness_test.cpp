@@ -37,6 +37,7 @@ TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
   ASSERT_NE(renderer, nullptr);
   RenderSettings settings;
   settings.lod_bias = 0.0f;
+  settings.reprojection = false;  // every frame cast in full, as the CPU does
   HitDiff diff;
   std::size_t at_bound = 0;
   int most = 0;

@@ -29,6 +29,7 @@ TEST_F(StatsTest, CountersEqualTheCpuFigures) {
   for (bool shadows : {false, true}) {
     RenderSettings settings;
     settings.shadows = shadows;
+    settings.reprojection = false;  // the CPU casts every frame in full
     auto cpu = render_cpu(*svo_, camera_, settings, {.width = 56, .height = 40});
     ASSERT_TRUE(cpu.ok());
     ASSERT_TRUE(renderer->render(camera_, settings, 56, 40).ok());
@@ -38,8 +39,11 @@ TEST_F(StatsTest, CountersEqualTheCpuFigures) {
     EXPECT_EQ(s.frame.rays_cast, cpu->stats.rays_cast) << "shadows " << shadows;
     EXPECT_EQ(s.frame.total_iterations, cpu->stats.total_iterations);
     EXPECT_DOUBLE_EQ(s.frame.mean_iterations, cpu->stats.mean_iterations);
+    EXPECT_EQ(s.frame.primary_rays, cpu->stats.primary_rays);
+    EXPECT_EQ(s.frame.beam_steps, cpu->stats.beam_steps);
+    EXPECT_GT(s.frame.beam_steps, 0u);
     if (shadows) {
-      EXPECT_GT(s.frame.rays_cast, 56u * 40u);
+      EXPECT_GT(s.frame.rays_cast, s.frame.primary_rays);
     }
   }
 }
@@ -63,7 +67,8 @@ TEST_F(StatsTest, FiguresComeFromTheNewestFinishedFrame) {
   EXPECT_EQ(s.frame_index, 6u);
   EXPECT_GT(s.raycast_ms, 0.0);
   EXPECT_GE(s.present_ms, 0.0);
-  EXPECT_EQ(s.frame.wall_ms, s.raycast_ms);
+  EXPECT_EQ(s.frame.wall_ms, s.beam_ms + s.reproject_ms + s.raycast_ms);
+  EXPECT_GT(s.beam_ms, 0.0);
   EXPECT_EQ(s.node_buffer_bytes, svo_->byte_size());
   EXPECT_GE(s.frame_buffer_bytes, 32u * 32u * (8u + 32u));
   std::printf("[ STATS    ] raycast %.3f ms, present %.3f ms, %.2f Mrays/s, %llu rays\n", s.raycast_ms, s.present_ms,

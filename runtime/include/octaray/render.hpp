@@ -37,6 +37,17 @@ struct RenderSettings {
   glm::vec3 ambient{0.32f, 0.36f, 0.42f};       // sky radiance
   float roughness = 0.75f;      // GGX roughness, 0.05..1
   float exposure = 1.0f;        // scales the shaded colour
+  // Beam pre-pass: a conservative walk per beam_tile x beam_tile pixels finds
+  // where the tile's rays may start; the image and hits are the same with it
+  // on or off (only iterations drop), as long as no ray reaches max_iterations.
+  bool beam = true;
+  int beam_tile = 8;            // tile edge in pixels, 1..64
+  // Reprojection (GPU renderer): the previous frame's hits are moved into
+  // the new view and reused; only holes, disocclusions, depth mismatches and
+  // pixels reused for refresh_period frames are cast again.
+  bool reprojection = true;
+  int refresh_period = 60;      // frames a pixel may be reused before it is cast again; 0 = no limit
+  float depth_tolerance = 0.01f;  // relative view-depth difference that rejects a reused pixel, (0, 1]
 };
 // Errors for NaN or out-of-range settings, naming the field.
 Status check_settings(const RenderSettings& settings);
@@ -63,9 +74,14 @@ struct PixelHit {
 
 // Figures of one frame.
 struct FrameStats {
-  std::uint64_t rays_cast = 0;         // primary + shadow rays
-  std::uint64_t total_iterations = 0;  // over primary rays
-  double mean_iterations = 0.0;        // per primary ray
+  std::uint64_t rays_cast = 0;         // primary + shadow + verification rays
+  std::uint64_t primary_rays = 0;      // pixels whose ray was cast in full (the others were reprojected,
+                                       // or misses the beam pre-pass proved)
+  std::uint64_t verified_rays = 0;     // reprojected pixels confirmed by a short ray (GPU reprojection)
+  std::uint64_t total_iterations = 0;  // over primary and verification rays
+  double mean_iterations = 0.0;        // total_iterations / (primary_rays + verified_rays)
+  std::uint64_t beam_steps = 0;        // cubes the beam pre-pass visited, all tiles
+  double recast_fraction = 1.0;        // primary_rays / pixels: the fraction of pixels cast in full
   double wall_ms = 0.0;
   double mrays_per_s = 0.0;            // rays_cast / wall time
 };

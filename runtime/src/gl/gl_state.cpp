@@ -5,7 +5,10 @@
 namespace octaray::gl {
 namespace {
 
-constexpr GLuint k_storage_slots[3] = {OCTARAY_BINDING_NODES, OCTARAY_BINDING_HITS, OCTARAY_BINDING_STATS};
+constexpr GLuint k_storage_slots[7] = {OCTARAY_BINDING_NODES,      OCTARAY_BINDING_HITS,        OCTARAY_BINDING_STATS,
+                                       OCTARAY_BINDING_BEAM,       OCTARAY_BINDING_HISTORY_IN,  OCTARAY_BINDING_HISTORY_OUT,
+                                       OCTARAY_BINDING_REPROJECT};
+constexpr GLuint k_uniform_slots[2] = {OCTARAY_BINDING_FRAME, OCTARAY_BINDING_REPROJECT_PARAMS};
 constexpr GLenum k_raster_enables[8] = {GL_BLEND,        GL_DEPTH_TEST,      GL_STENCIL_TEST, GL_CULL_FACE,
                                         GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB, GL_RASTERIZER_DISCARD,
                                         GL_COLOR_LOGIC_OP};
@@ -63,7 +66,7 @@ ScopedGlState::~ScopedGlState() {
 
 void ScopedGlState::save_compute() {
   for (std::size_t i = 0; i < storage_.size(); ++i) storage_[i] = save_slot<BufferSlot>(k_storage_names, k_storage_slots[i]);
-  uniform_ = save_slot<BufferSlot>(k_uniform_names, OCTARAY_BINDING_FRAME);
+  for (std::size_t i = 0; i < uniform_.size(); ++i) uniform_[i] = save_slot<BufferSlot>(k_uniform_names, k_uniform_slots[i]);
   generic_storage_ = get_int(GL_SHADER_STORAGE_BUFFER_BINDING);
   generic_uniform_ = get_int(GL_UNIFORM_BUFFER_BINDING);
   const GLuint unit = OCTARAY_IMAGE_COLOR;
@@ -78,7 +81,7 @@ void ScopedGlState::save_compute() {
 void ScopedGlState::restore_compute() const {
   // Indexed binds also set the generic binding point: restore that last.
   for (std::size_t i = 0; i < storage_.size(); ++i) restore_slot(GL_SHADER_STORAGE_BUFFER, k_storage_slots[i], storage_[i]);
-  restore_slot(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, uniform_);
+  for (std::size_t i = 0; i < uniform_.size(); ++i) restore_slot(GL_UNIFORM_BUFFER, k_uniform_slots[i], uniform_[i]);
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, static_cast<GLuint>(generic_storage_));
   glBindBuffer(GL_UNIFORM_BUFFER, static_cast<GLuint>(generic_uniform_));
   glBindImageTexture(OCTARAY_IMAGE_COLOR, static_cast<GLuint>(image_.texture), image_.level, image_.layered,

@@ -31,7 +31,7 @@ void GpuTimeline::begin_frame(std::uint64_t pixels) {
   s.stamped = {};
   if (counters_) {
     // Ordered before the dispatch that counts into it: no GPU hazard.
-    const std::uint32_t zero[4] = {0, 0, 0, 0};
+    const std::uint32_t zero[OCTARAY_STAT_WORDS] = {};
     glNamedBufferSubData(s.counters.id(), 0, k_counter_bytes, zero);
   }
 }
@@ -79,10 +79,14 @@ GpuFrameFigures GpuTimeline::read(const Slot& s) const {
     f.ms[p] = end > begin ? static_cast<double>(end - begin) * 1e-6 : 0.0;
   }
   if (counters_) {
-    std::uint32_t words[4] = {};
+    std::uint32_t words[OCTARAY_STAT_WORDS] = {};
     glGetNamedBufferSubData(s.counters.id(), 0, k_counter_bytes, words);
-    f.rays = words[0] | static_cast<std::uint64_t>(words[1]) << 32;
-    f.iterations = words[2] | static_cast<std::uint64_t>(words[3]) << 32;
+    auto sum = [&](unsigned at) { return words[at] | static_cast<std::uint64_t>(words[at + 1]) << 32; };
+    f.rays = sum(OCTARAY_STAT_RAYS);
+    f.iterations = sum(OCTARAY_STAT_ITERATIONS);
+    f.primary = sum(OCTARAY_STAT_PRIMARY);
+    f.beam_steps = sum(OCTARAY_STAT_BEAM_STEPS);
+    f.verified = sum(OCTARAY_STAT_VERIFIED);
   }
   return f;
 }

@@ -9,23 +9,25 @@
 #include <optional>
 
 #include "gl/gl_object.hpp"
+#include "octaray/layout.h"
 
 namespace octaray::gl {
 
-enum class GpuPass { raycast = 0, present = 1 };
-inline constexpr int k_gpu_passes = 2;
+enum class GpuPass { raycast = 0, present = 1, beam = 2, reproject = 3 };
+inline constexpr int k_gpu_passes = 4;
 
 struct GpuFrameFigures {
   std::uint64_t frame = 0;                // 1 = the first frame
   std::uint64_t pixels = 0;               // primary rays
   std::uint64_t rays = 0, iterations = 0;  // 0 without counters
+  std::uint64_t primary = 0, beam_steps = 0, verified = 0;
   std::array<double, k_gpu_passes> ms{};   // 0 when not measured
 };
 
 class GpuTimeline {
  public:
   static constexpr int k_slots = 4;
-  static constexpr std::uint64_t k_counter_bytes = 16;  // two 64-bit sums as (low, high) words
+  static constexpr std::uint64_t k_counter_bytes = 4 * OCTARAY_STAT_WORDS;  // 64-bit sums as (low, high) words
 
   GpuTimeline(bool timers, bool counters);
   ~GpuTimeline();

@@ -13,6 +13,7 @@
 #include "gl/gl_state.hpp"
 #include "gl/gpu_timeline.hpp"
 #include "gl/hit_record.hpp"
+#include "gl/reproject_params.hpp"
 #include "gl/shader_program.hpp"
 
 namespace octaray::gl {
@@ -34,6 +35,8 @@ std::string raycast_defines(const RendererDesc& d) {
   return std::string("#define OCTARAY_GPU_STATS ") + (d.gpu_stats ? "1" : "0") + "\n#define OCTARAY_WRITE_HITS " +
          (d.write_hits ? "1" : "0") + "\n";
 }
+
+std::string stats_define(const RendererDesc& d) { return std::string("#define OCTARAY_GPU_STATS ") + (d.gpu_stats ? "1\n" : "0\n"); }
 
 std::string present_defines() { return "#define OCTARAY_PRESENT_UNIT " + std::to_string(k_present_unit) + "\n"; }
 
@@ -79,24 +82,71 @@ PixelHit to_pixel_hit(const FrameSetup& setup, const HitRecord& r, int x, int y)
   h.level = h.hit ? r.level : 0;
   h.face = r.face;
   h.iterations = r.iterations;
+  h.lod_cut = false;
   return make_pixel_hit(setup, h, shader::frame_camera_ray(setup.params, {x, y}), x, y);
 }
 
 }  // namespace
 
+// A buffer that grows: reallocated (contents dropped) when more is needed.
+struct GrowingBuffer {
+  GlObject buffer;
+  std::uint64_t bytes = 0;
+  void reserve(std::uint64_t wanted, const char* name) {
+    wanted = std::max<std::uint64_t>(wanted, 16);
+    if (wanted <= bytes) return;
+    buffer = make_buffer();
+    glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(wanted), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    label(GL_BUFFER, buffer.id(), name);
+    bytes = wanted;
+  }
+};
+
+// The colour-relevant settings of a frame: reprojected colours are only
+// reused while these stay the same.
+bool same_shading(const RenderSettings& a, const RenderSettings& b) {
+  return a.mode == b.mode && a.lod_bias == b.lod_bias && a.max_iterations == b.max_iterations && a.shadows == b.shadows &&
+         a.sun_direction == b.sun_direction && a.sun_color == b.sun_color && a.ambient == b.ambient &&
+         a.roughness == b.roughness && a.exposure == b.exposure;
+}
+
+glm::vec3 xyz(glm::vec4 v) { return {v.x, v.y, v.z}; }
+
+// View depth of p is dot(p - origin, depth_axis) for every ray of the frame.
+glm::vec3 depth_axis(const shader::FrameParams& f) {
+  glm::vec3 m = glm::cross(xyz(f.cam_right), xyz(f.cam_up));
+  return m / glm::dot(xyz(f.cam_forward), m);
+}
+
+// What one frame needs to know about the one before it.
+struct PreviousFrame {
+  FrameSetup setup;
+  RenderSettings settings;
+  glm::mat4 world_from_volume{1.0f};
+  std::uint64_t generation = 0;
+};
+
 struct Renderer::Impl {
-  Impl(const RendererDesc& d, ShaderProgram raycast_program, ShaderProgram present_program);
+  Impl(const RendererDesc& d, ShaderProgram raycast_program, ShaderProgram present_program, ShaderProgram beam_program,
+       ShaderProgram splat_depth_program, ShaderProgram splat_pick_program);
 
   Target own_target(int width, int height);
   void reserve_hits(std::uint64_t pixels);
-  void raycast(const Target& target, const FrameSetup& frame);
+  void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
+               const VolumeTransform& transform);
+  ReprojectParams reproject_params(const FrameSetup& frame, const RenderSettings& settings, bool use_history) const;
   std::uint64_t frame_bytes() const;
 
   RendererDesc desc;
-  ShaderProgram raycast_program, present_program;
+  ShaderProgram raycast_program, present_program, beam_program, splat_depth_program, splat_pick_program;
   GpuTimeline timeline;
-  GlObject frame_ubo = make_buffer(), vertex_array = make_vertex_array(), sampler = make_sampler();
+  GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
+           sampler = make_sampler();
   GlObject nodes, hits, own_color;
+  GrowingBuffer beam, splat, history[2];
+  int history_in = 0;                 // history[history_in] holds the previous frame's samples
+  std::optional<PreviousFrame> previous;  // set when the previous frame wrote its samples
+  std::uint64_t generation = 1;       // bumped by upload, update_range and invalidate_history
   std::optional<SvoHeader> svo;   // of the uploaded tree
   std::uint64_t node_words = 0;   // size of the node buffer
   std::uint64_t hit_capacity = 0;  // records the hit buffer holds
@@ -105,10 +155,14 @@ struct Renderer::Impl {
   std::optional<FrameSetup> setup;  // the latest frame's parameters
 };
 
-Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgram present_p)
+Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgram present_p, ShaderProgram beam_p,
+                     ShaderProgram splat_depth_p, ShaderProgram splat_pick_p)
     : desc(d), raycast_program(std::move(raycast_p)), present_program(std::move(present_p)),
-      timeline(d.gpu_timers, d.gpu_stats) {
+      beam_program(std::move(beam_p)), splat_depth_program(std::move(splat_depth_p)),
+      splat_pick_program(std::move(splat_pick_p)), timeline(d.gpu_timers, d.gpu_stats) {
   glNamedBufferStorage(frame_ubo.id(), sizeof(shader::FrameParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(reproject_ubo.id(), sizeof(ReprojectParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  label(GL_BUFFER, reproject_ubo.id(), "octaray reprojection");
   label(GL_BUFFER, frame_ubo.id(), "octaray frame");
   label(GL_VERTEX_ARRAY, vertex_array.id(), "octaray present");
   label(GL_SAMPLER, sampler.id(), "octaray present");
@@ -136,21 +190,93 @@ void Renderer::Impl::reserve_hits(std::uint64_t pixels) {
   hit_capacity = pixels;
 }
 
-void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame) {
+ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const RenderSettings& settings,
+                                                 bool use_history) const {
+  const shader::FrameParams& f = frame.params;
+  ReprojectParams rp{};
+  glm::mat3 basis(xyz(f.cam_forward), xyz(f.cam_right), xyz(f.cam_up));  // columns
+  glm::mat3 inv = glm::inverse(basis);
+  rp.view_t = {inv[0][0], inv[1][0], inv[2][0], 0.0f};
+  rp.view_a = {inv[0][1], inv[1][1], inv[2][1], 0.0f};
+  rp.view_b = {inv[0][2], inv[1][2], inv[2][2], 0.0f};
+  rp.origin = glm::vec4(xyz(f.cam_origin), 1.0f);
+  rp.prev_origin = glm::vec4(xyz(f.cam_origin), settings.depth_tolerance);
+  rp.image = {f.image.x, f.image.y, 0, 0};
+  rp.flags = {0, 0, settings.reprojection ? 1 : 0, settings.refresh_period};
+  if (use_history) {
+    const shader::FrameParams& p = previous->setup.params;
+    float angle = 2.0f * frame.tan_half_y / static_cast<float>(f.image.y);
+    float prev_angle = 2.0f * previous->setup.tan_half_y / static_cast<float>(p.image.y);
+    rp.origin.w = prev_angle / angle;
+    rp.prev_origin = glm::vec4(xyz(p.cam_origin), settings.depth_tolerance);
+    rp.prev_depth = glm::vec4(depth_axis(p), 0.0f);
+    rp.image.z = p.image.x;
+    rp.image.w = p.image.y;
+    rp.flags.x = 1;
+    rp.flags.y = xyz(p.cam_origin) != xyz(f.cam_origin) ? 1 : 0;
+  }
+  return rp;
+}
+
+void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
+                             const VolumeTransform& transform) {
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
+  const shader::FrameParams& f = frame.params;
+  bool use_history = settings.reprojection && previous && previous->generation == generation &&
+                     previous->world_from_volume == transform.world_from_volume &&
+                     same_shading(previous->settings, settings);
+  int tile = f.svo_grid.z;
+  GLuint tiles_x = tile > 0 ? group_count(target.width, tile) : 1, tiles_y = tile > 0 ? group_count(target.height, tile) : 1;
+  beam.reserve(4ull * tiles_x * tiles_y, "octaray beam");
+  splat.reserve(use_history ? 8 * pixels : 16, "octaray reprojection splat");
+  int history_out = 1 - history_in;
+  history[history_out].reserve(settings.reprojection ? pixels * sizeof(HistoryRecord) : 16, "octaray history");
+  history[history_in].reserve(16, "octaray history");
+  ReprojectParams rp = reproject_params(frame, settings, use_history);
+
   ScopedGlState saved(k_compute_state);
   DebugGroup group("octaray raycast");
   timeline.begin_frame(pixels);
-  glNamedBufferSubData(frame_ubo.id(), 0, sizeof(shader::FrameParams), &frame.params);
-  glUseProgram(raycast_program.id());
+  glNamedBufferSubData(frame_ubo.id(), 0, sizeof(shader::FrameParams), &f);
+  glNamedBufferSubData(reproject_ubo.id(), 0, sizeof(ReprojectParams), &rp);
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
+  glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_REPROJECT_PARAMS, reproject_ubo.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, nodes.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_BEAM, beam.buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_REPROJECT, splat.buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HISTORY_IN, history[history_in].buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HISTORY_OUT, history[history_out].buffer.id());
   if (desc.write_hits) {
     glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
                       static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
   }
   if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
+
+  if (tile > 0) {
+    timeline.stamp(GpuPass::beam, false);
+    glUseProgram(beam_program.id());
+    glDispatchCompute(group_count(static_cast<int>(tiles_x), 8), group_count(static_cast<int>(tiles_y), 8), 1);
+    timeline.stamp(GpuPass::beam, true);
+  }
+  if (use_history) {
+    timeline.stamp(GpuPass::reproject, false);
+    const std::uint32_t none = 0xFFFFFFFFu, zero = 0;
+    glClearNamedBufferSubData(splat.buffer.id(), GL_R32UI, 0, static_cast<GLsizeiptr>(4 * pixels), GL_RED_INTEGER,
+                              GL_UNSIGNED_INT, &none);
+    glClearNamedBufferSubData(splat.buffer.id(), GL_R32UI, static_cast<GLintptr>(4 * pixels),
+                              static_cast<GLsizeiptr>(4 * pixels), GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    GLuint gx = group_count(rp.image.z, 8), gy = group_count(rp.image.w, 8);
+    glUseProgram(splat_depth_program.id());
+    glDispatchCompute(gx, gy, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glUseProgram(splat_pick_program.id());
+    glDispatchCompute(gx, gy, 1);
+    timeline.stamp(GpuPass::reproject, true);
+  }
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  glUseProgram(raycast_program.id());
   glBindImageTexture(OCTARAY_IMAGE_COLOR, target.texture, 0, GL_FALSE, 0, GL_WRITE_ONLY, target.format);
   timeline.stamp(GpuPass::raycast, false);
   glDispatchCompute(group_count(target.width, OCTARAY_WORKGROUP_X), group_count(target.height, OCTARAY_WORKGROUP_Y), 1);
@@ -159,11 +285,18 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame) {
   timeline.close_frame();
   latest = target;
   setup = frame;
+  if (settings.reprojection) {
+    history_in = history_out;
+    previous = PreviousFrame{frame, settings, transform.world_from_volume, generation};
+  } else {
+    previous.reset();
+  }
 }
 
 std::uint64_t Renderer::Impl::frame_bytes() const {
   return pixel_count(own.width, own.height) * texel_bytes(own.format) + hit_capacity * sizeof(HitRecord) +
-         sizeof(shader::FrameParams) + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
+         sizeof(shader::FrameParams) + sizeof(ReprojectParams) + beam.bytes + splat.bytes + history[0].bytes +
+         history[1].bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
 }
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -181,7 +314,15 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   if (!raycast) return raycast.error();
   auto present = ShaderProgram::graphics(files, "present.vert", "present.frag", present_defines());
   if (!present) return present.error();
-  return std::unique_ptr<Renderer>(new Renderer(std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present))));
+  auto beam = ShaderProgram::compute(files, "beam.comp", stats_define(desc));
+  if (!beam) return beam.error();
+  auto splat_depth = ShaderProgram::compute(files, "reproject.comp", "#define OCTARAY_REPROJECT_PASS 1\n");
+  if (!splat_depth) return splat_depth.error();
+  auto splat_pick = ShaderProgram::compute(files, "reproject.comp", "#define OCTARAY_REPROJECT_PASS 2\n");
+  if (!splat_pick) return splat_pick.error();
+  return std::unique_ptr<Renderer>(new Renderer(std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present),
+                                                                       std::move(*beam), std::move(*splat_depth),
+                                                                       std::move(*splat_pick))));
 }
 
 const RendererDesc& Renderer::desc() const { return impl_->desc; }
@@ -202,6 +343,7 @@ Status Renderer::upload(const Svo& svo) {
   impl_->nodes = std::move(buffer);
   impl_->node_words = words;
   impl_->svo = svo.header();
+  impl_->generation += 1;
   return {};
 }
 
@@ -218,15 +360,18 @@ Status Renderer::update_range(const Svo& svo, std::uint32_t first_word, std::uin
                          svo.words().data() + first_word);
   }
   impl_->svo = svo.header();
+  impl_->generation += 1;
   return {};
 }
+
+void Renderer::invalidate_history() { impl_->generation += 1; }
 
 Status Renderer::render(const Camera& camera, const RenderSettings& settings, int width, int height,
                         const VolumeTransform& transform) {
   if (!impl_->svo) return Error{"render: no volume uploaded (call upload() first)"};
   auto setup = make_frame_setup(*impl_->svo, camera, settings, width, height, transform);
   if (!setup) return Error{"render: " + setup.error().message};
-  impl_->raycast(impl_->own_target(width, height), *setup);
+  impl_->raycast(impl_->own_target(width, height), *setup, settings, transform);
   return {};
 }
 
@@ -237,7 +382,7 @@ Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, 
   if (!target) return target.error();
   auto setup = make_frame_setup(*impl_->svo, camera, settings, target->width, target->height, transform);
   if (!setup) return Error{"render_to_texture: " + setup.error().message};
-  impl_->raycast(*target, *setup);
+  impl_->raycast(*target, *setup, settings, transform);
   return {};
 }
 
@@ -314,11 +459,18 @@ RendererStats Renderer::stats() {
   s.frame_index = f->frame;
   s.raycast_ms = f->ms[static_cast<int>(GpuPass::raycast)];
   s.present_ms = f->ms[static_cast<int>(GpuPass::present)];
+  s.beam_ms = f->ms[static_cast<int>(GpuPass::beam)];
+  s.reproject_ms = f->ms[static_cast<int>(GpuPass::reproject)];
   s.frame.rays_cast = f->rays;
+  s.frame.primary_rays = f->primary;
   s.frame.total_iterations = f->iterations;
-  s.frame.mean_iterations = f->pixels ? static_cast<double>(f->iterations) / static_cast<double>(f->pixels) : 0.0;
-  s.frame.wall_ms = s.raycast_ms;
-  s.frame.mrays_per_s = s.raycast_ms > 0.0 ? static_cast<double>(f->rays) / (s.raycast_ms * 1000.0) : 0.0;
+  s.frame.verified_rays = f->verified;
+  std::uint64_t traced = f->primary + f->verified;
+  s.frame.mean_iterations = traced ? static_cast<double>(f->iterations) / static_cast<double>(traced) : 0.0;
+  s.frame.beam_steps = f->beam_steps;
+  s.frame.recast_fraction = f->pixels ? static_cast<double>(f->primary) / static_cast<double>(f->pixels) : 0.0;
+  s.frame.wall_ms = s.beam_ms + s.reproject_ms + s.raycast_ms;
+  s.frame.mrays_per_s = s.frame.wall_ms > 0.0 ? static_cast<double>(f->rays) / (s.frame.wall_ms * 1000.0) : 0.0;
   return s;
 }
 

@@ -16,7 +16,8 @@
 // GL state: every call saves and restores what it changes, and nothing else
 // is touched:
 //   render():  current program; the SSBO bindings at OCTARAY_BINDING_NODES,
-//              _HITS, _STATS and the UBO binding at OCTARAY_BINDING_FRAME
+//              _HITS, _STATS, _BEAM, _HISTORY_IN, _HISTORY_OUT, _REPROJECT and
+//              the UBO bindings at OCTARAY_BINDING_FRAME and _REPROJECT_PARAMS
 //              (indexed and generic); image unit OCTARAY_IMAGE_COLOR.
 //   present(): current program, vertex array, viewport, the GL_TEXTURE_2D
 //              binding and sampler of texture unit 0, the active texture,
@@ -73,9 +74,12 @@ struct RendererDesc {
 struct RendererStats {
   bool valid = false;                  // false until the GPU has finished a frame
   std::uint64_t frame_index = 0;       // which render() call (1 = the first) the figures describe
-  FrameStats frame;                    // rays_cast (primary + shadow) and total/mean iterations
-                                       // (0 when gpu_stats is off); wall_ms = raycast_ms; Mrays/s over it
+  FrameStats frame;                    // rays_cast (primary + shadow), primary rays, recast fraction,
+                                       // total/mean iterations, beam steps (0 when gpu_stats is off);
+                                       // wall_ms = beam + reprojection + raycast ms; Mrays/s over it
   double raycast_ms = 0.0;             // GPU time of the raycast pass (0 when gpu_timers is off)
+  double beam_ms = 0.0;                // GPU time of the beam pre-pass (0 when off)
+  double reproject_ms = 0.0;           // GPU time of the reprojection splat (0 without history)
   double present_ms = 0.0;             // GPU time of that frame's latest present() (0 if none)
   std::uint64_t node_buffer_bytes = 0;  // GPU memory of the node buffer
   std::uint64_t frame_buffer_bytes = 0;  // GPU memory of the owned colour texture, hit records, counters
@@ -101,6 +105,11 @@ class Renderer {
   // those words. Errors: nothing uploaded, a tree larger than the uploaded
   // one (upload() it instead), a range outside `svo`.
   Status update_range(const Svo& svo, std::uint32_t first_word, std::uint32_t count);
+
+  // The next frame casts every pixel (reprojection starts over). upload()
+  // and update_range() do this themselves; so does a change of the volume
+  // transform or of any shading setting between frames.
+  void invalidate_history();
 
   // Raycasts a width x height frame into the texture it owns (reallocated
   // when the size changes). Errors: nothing uploaded, bad camera/settings/size.

@@ -1,0 +1,31 @@
+#version 450 core
+// octaray beam pre-pass: one invocation per screen tile writes where the
+// tile's rays may start (shaders/beam.glsl, shared with the CPU reference).
+// The renderer inserts OCTARAY_GPU_STATS after #version.
+
+#include "octaray/layout.h"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+#include "nodes.glsl"
+#include "traverse.glsl"
+#include "frame.glsl"
+#include "beam.glsl"
+#include "counters.glsl"
+
+layout(std140, binding = OCTARAY_BINDING_FRAME) uniform Frame { FrameParams frame; };
+layout(std430, binding = OCTARAY_BINDING_BEAM) writeonly buffer Beam { float beam_start[]; };
+
+void main() {
+  int tile = frame.svo_grid.z;
+  ivec2 tiles = (frame.image.xy + ivec2(tile - 1)) / tile;
+  ivec2 t = ivec2(gl_GlobalInvocationID.xy);
+  if (tile <= 0 || t.x >= tiles.x || t.y >= tiles.y) return;
+  ivec2 lo = t * tile;
+  ivec2 hi = min(lo + ivec2(tile), frame.image.xy);
+  BeamResult r = beam_trace(0, frame_svo(frame), beam_frustum(frame, lo, hi), frame.svo_grid.w);
+  beam_start[t.y * tiles.x + t.x] = r.t_start;
+#if OCTARAY_GPU_STATS
+  stats_add(OCTARAY_STAT_BEAM_STEPS, uint(r.steps));
+#endif
+}

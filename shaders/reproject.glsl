@@ -1,0 +1,67 @@
+// octaray reprojection (GLSL only): the previous frame's samples, moved into
+// the new view. Mirrored in C++ by runtime/src/gl/reproject_params.hpp (a GL
+// test compares the offsets).
+//
+// A sample is one pixel of the previous frame: the grid-space point its ray
+// hit (or, for a miss, its direction), its colour and hit record, and how
+// many frames in a row it has been reused (its age). Each frame:
+//   1. reproject.comp pass 1 splats every sample's depth over the pixels its
+//      footprint covers in the new view (the previous pixel's square, scaled
+//      by the change of distance; at most k_max_half pixels from its centre),
+//      keeping the nearest (atomicMin on the depth bits);
+//   2. pass 2 records, per pixel, which sample won (the highest index among
+//      equal depths, so the result does not depend on thread order);
+//   3. raycast.comp reuses the winner where it still holds: its age is below
+//      the refresh period, and it lies on the pixel's own ray (within
+//      1/1000 pixel) or its surface plane (position and shading normal)
+//      meets the pixel's ray within the depth tolerance of its depth. A miss
+//      is reused only while the camera has not moved (a translation can
+//      uncover geometry anywhere behind the sky). Everything else (holes,
+//      disocclusions, mismatches, expired samples) is cast again.
+#ifndef OCTARAY_REPROJECT_GLSL
+#define OCTARAY_REPROJECT_GLSL
+
+struct ReprojectParams {
+  vec4 view_t;        // rows of the inverse of [forward right up] (grid space):
+  vec4 view_a;        //   (t, t * ndc_x, t * ndc_y) = M * (p - origin)
+  vec4 view_b;
+  vec4 origin;        // xyz: the camera, grid space; w: previous / current pixel angle
+  vec4 prev_origin;   // xyz: the previous frame's camera; w: depth tolerance
+  vec4 prev_depth;    // xyz: the previous frame's depth axis (view depth = dot(p - prev_origin, this))
+  ivec4 image;        // xy: this frame's size; zw: the previous frame's
+  ivec4 flags;        // x: the history is valid; y: the camera moved; z: write history; w: refresh period (0 = none)
+};
+
+struct HistoryRecord {
+  uvec4 position;  // xyz: float bits of the hit point (grid space) or, for a miss, the ray direction; w: payload
+  uvec4 color;     // xyz: float bits of the linear colour; w: unused
+  ivec4 cell;      // xyz: TraceHit.cell; w: (level + 1) | (face + 1) << 8 | age << 16 (level + 1 = 0: a miss)
+};
+
+const float k_max_half = 2.0f;  // footprints wider than 4 pixels are not splatted (their holes are cast)
+
+struct Projected {
+  bool ok;
+  float u, v;   // continuous pixel coordinates (pixel centres at k + 0.5; v = 0 at the top)
+  float depth;  // view depth (+inf for a direction)
+};
+
+Projected reproject_project(ReprojectParams rp, vec3 rel, bool direction) {
+  Projected p;
+  float t = dot(rp.view_t.xyz, rel);
+  float a = dot(rp.view_a.xyz, rel);
+  float b = dot(rp.view_b.xyz, rel);
+  p.ok = t > 0.0f;
+  p.u = (a / t + 1.0f) * 0.5f * float(rp.image.x);
+  p.v = (1.0f - b / t) * 0.5f * float(rp.image.y);
+  p.depth = direction ? uintBitsToFloat(0x7F800000u) : t;
+  p.ok = p.ok && abs(p.u) < 1.0e6f && abs(p.v) < 1.0e6f;
+  return p;
+}
+
+int history_level(HistoryRecord h) { return (h.cell.w & 255) - 1; }
+int history_face(HistoryRecord h) { return ((h.cell.w >> 8) & 255) - 1; }
+int history_age(HistoryRecord h) { return (h.cell.w >> 16) & 65535; }
+int history_pack(int level, int face, int age) { return (level + 1) | ((face + 1) << 8) | (min(age, 65535) << 16); }
+
+#endif  // OCTARAY_REPROJECT_GLSL

@@ -1,0 +1,215 @@
+// Reprojection on the GPU raycaster: a static view casts nothing after its
+// first frame and shows the same image; a smooth flight re-casts few pixels
+// and stays close to full renders; moving, editing or re-uploading the
+// volume (or changing how it is shaded) re-casts every pixel, so no stale
+// pixel survives (checked against the CPU reference, hit for hit).
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "gl_test.hpp"
+#include "hit_compare.hpp"
+#include "octaray/builder.hpp"
+#include "octaray/camera_path.hpp"
+#include "octaray/procgen/scenes.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace octaray::test {
+namespace {
+
+constexpr int k_size = 96;
+
+Svo build_scene(const char* name, int depth, Branching branching = Branching::b8) {
+  auto generator = procgen::make_scene(name);
+  EXPECT_TRUE(generator.ok());
+  auto svo = build(**generator, build_desc(depth, branching));
+  EXPECT_TRUE(svo.ok());
+  return std::move(*svo);
+}
+
+// The newest frame's figures, once the GPU has finished it.
+gl::RendererStats finished_stats(gl::Renderer& renderer) {
+  glFinish();
+  return renderer.stats();
+}
+
+// PSNR in dB of display-encoded (sRGB, clamped) colours; +inf when equal.
+double psnr(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  auto encode = [](float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  };
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      double d = encode(a[i][c]) - encode(b[i][c]);
+      sum += d * d;
+    }
+  }
+  double mse = sum / static_cast<double>(3 * a.size());
+  return mse == 0.0 ? INFINITY : 10.0 * std::log10(1.0 / mse);
+}
+
+RenderSettings reprojecting() {
+  RenderSettings s;
+  s.shadows = true;
+  s.reprojection = true;
+  s.refresh_period = 60;
+  return s;
+}
+
+TEST_F(GlTest, StaticViewCastsNothingAfterTheFirstFrame) {
+  Svo svo = build_scene("terrain", 8);
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(svo).ok());
+  Camera camera = look_at({1.45f, 1.05f, 1.75f}, {0.5f, 0.35f, 0.5f});
+  ASSERT_TRUE(renderer->render(camera, reprojecting(), k_size, k_size).ok());
+  gl::RendererStats first = finished_stats(*renderer);
+  // Every pixel cast but those the beam pre-pass proved misses: as on the CPU.
+  auto cpu = render_cpu(svo, camera, reprojecting(), {.width = k_size, .height = k_size});
+  ASSERT_TRUE(cpu.ok());
+  EXPECT_EQ(first.frame.primary_rays, cpu->stats.primary_rays);
+  EXPECT_GT(first.frame.primary_rays, static_cast<std::uint64_t>(k_size * k_size / 4));
+  auto color = renderer->read_color();
+  auto hits = renderer->read_hits();
+  ASSERT_TRUE(color.ok() && hits.ok());
+  for (int frame = 2; frame <= 8; ++frame) {
+    ASSERT_TRUE(renderer->render(camera, reprojecting(), k_size, k_size).ok());
+    gl::RendererStats s = finished_stats(*renderer);
+    EXPECT_EQ(s.frame.primary_rays, 0u) << "frame " << frame;
+    EXPECT_EQ(s.frame.rays_cast, 0u) << "frame " << frame;
+    EXPECT_EQ(s.frame.recast_fraction, 0.0);
+    auto again = renderer->read_color();
+    auto again_hits = renderer->read_hits();
+    ASSERT_TRUE(again.ok() && again_hits.ok());
+    EXPECT_EQ(*again, *color) << "frame " << frame;
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < hits->size(); ++i) {
+      const PixelHit& a = (*hits)[i];
+      const PixelHit& b = (*again_hits)[i];
+      bool same = a.hit == b.hit && a.payload == b.payload && a.node_origin == b.node_origin && a.level == b.level &&
+                  (!a.hit || std::abs(a.t - b.t) <= 1e-5f * a.t) && b.iterations == 0;
+      off += same ? 0 : 1;
+    }
+    EXPECT_EQ(off, 0u) << "frame " << frame;
+  }
+}
+
+// A smooth flight over the terrain (a slow orbit and descent, the view
+// tilted down), 24 frames. Stated bounds, on these 128x128 frames: every
+// frame at 40 dB PSNR or better against the full render of the same camera,
+// and on average under 15% of the pixels cast in full after the first frame. Reprojected pixels are confirmed by a short ray (counted
+// apart: verified_rays) and shaded again, so the error comes only from a
+// surface never seen that lies more than two nodes in front, and from sun
+// visibility carried over within a quarter voxel.
+TEST_F(GlTest, SmoothFlightReusesMostPixelsCloseToFullRenders) {
+  const int size = 128;
+  Svo svo = build_scene("terrain", 9);
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  auto full = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_TRUE(renderer && full);
+  ASSERT_TRUE(renderer->upload(svo).ok() && full->upload(svo).ok());
+  CameraPath path;
+  path.duration = 1.0;
+  for (int k = 0; k < 4; ++k) {
+    float a = 0.55f + 0.1f * static_cast<float>(k);
+    float r = 0.95f - 0.04f * static_cast<float>(k);
+    path.keys.push_back({{0.5f + r * std::cos(a), 1.05f - 0.03f * static_cast<float>(k), 0.5f + r * std::sin(a)},
+                         {0.5f, 0.2f, 0.5f}, 50.0f, static_cast<double>(k) / 3.0});
+  }
+  ASSERT_TRUE(check_camera_path(path).ok());
+  RenderSettings cast_all = reprojecting();
+  cast_all.reprojection = false;
+  double recast = 0.0, verified = 0.0, worst = INFINITY, mean_psnr = 0.0;
+  std::vector<Camera> cameras = sample_camera_path(path, 24);
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    ASSERT_TRUE(renderer->render(cameras[i], reprojecting(), size, size).ok());
+    gl::RendererStats s = finished_stats(*renderer);
+    ASSERT_TRUE(full->render(cameras[i], cast_all, size, size).ok());
+    gl::RendererStats f = finished_stats(*full);
+    auto reused = renderer->read_color();
+    auto truth = full->read_color();
+    ASSERT_TRUE(reused.ok() && truth.ok());
+    double db = psnr(*reused, *truth);
+    if (i == 0) {
+      EXPECT_EQ(s.frame.primary_rays, f.frame.primary_rays);
+      EXPECT_EQ(db, INFINITY);
+      continue;
+    }
+    recast += s.frame.recast_fraction;
+    verified += static_cast<double>(s.frame.verified_rays) / static_cast<double>(size * size);
+    worst = std::min(worst, db);
+    mean_psnr += std::min(db, 99.0);
+    EXPECT_GE(db, 40.0) << "frame " << i;
+  }
+  double n = static_cast<double>(cameras.size() - 1);
+  std::printf("[ REPROJ   ] %zu frames %dx%d: mean %.1f%% cast in full, %.1f%% verified; PSNR mean %.1f dB, worst %.1f dB\n",
+              cameras.size(), size, size, 100.0 * recast / n, 100.0 * verified / n, mean_psnr / n, worst);
+  EXPECT_LT(recast / n, 0.15);
+  EXPECT_GT(recast / n + verified / n, 0.0);  // the flight moved: rays were traced
+}
+
+// Each kind of change, then the frame must be the CPU reference's, hit for hit.
+TEST_F(GlTest, MovingEditingOrReshadingAVolumeRecastsItsPixels) {
+  Svo svo = build_scene("csg", 7, Branching::b64);
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(svo).ok());
+  Camera camera = look_at({1.5f, 1.1f, 1.8f}, {0.5f, 0.35f, 0.5f});
+  RenderSettings settings = reprojecting();
+  VolumeTransform placed;
+  auto expect_full_frame = [&](const Svo& tree, const RenderSettings& s, const VolumeTransform& t, const char* what) {
+    ASSERT_TRUE(renderer->render(camera, s, k_size, k_size, t).ok());
+    gl::RendererStats stats = finished_stats(*renderer);
+    RenderSettings reference = s;
+    reference.reprojection = false;
+    auto cpu = render_cpu(tree, camera, reference, {.width = k_size, .height = k_size}, t);
+    ASSERT_TRUE(cpu.ok());
+    EXPECT_EQ(stats.frame.primary_rays, cpu->stats.primary_rays) << what;
+    EXPECT_EQ(stats.frame.rays_cast, cpu->stats.rays_cast) << what;
+    HitDiff diff;
+    compare_hits(*cpu, *renderer->read_hits(), diff);
+    compare_colors(*cpu, *renderer->read_color(), diff);
+    EXPECT_EQ(diff.differing, 0u) << what << ": " << diff.first;
+    EXPECT_LT(diff.max_color_error, 1e-4f) << what;
+  };
+  ASSERT_TRUE(renderer->render(camera, settings, k_size, k_size).ok());
+  ASSERT_TRUE(renderer->render(camera, settings, k_size, k_size).ok());
+  EXPECT_EQ(finished_stats(*renderer).frame.primary_rays, 0u);
+
+  placed.world_from_volume = glm::translate(glm::mat4(1.0f), glm::vec3(0.04f, 0.0f, -0.03f));
+  expect_full_frame(svo, settings, placed, "moved");
+
+  // An edit: the root's first child block keeps its shape, every payload of
+  // its nodes turns red.
+  Svo edited = svo;
+  std::vector<std::uint32_t> words(edited.words().begin(), edited.words().end());
+  std::uint32_t block = edited.header().root.child;
+  std::uint32_t first = block + OCTARAY_BLOCK_HEADER_WORDS(2);
+  std::uint32_t children = 0;
+  for (std::uint32_t w = 0; w < OCTARAY_MASK_WORDS(2); ++w) children += static_cast<std::uint32_t>(std::popcount(words[block + w]));
+  for (std::uint32_t c = 0; c < children; ++c) {
+    std::uint32_t& payload = words[first + c * OCTARAY_NODE_WORDS];
+    if (payload != 0) payload = (payload & OCTARAY_NORMAL_MASK) | (0xF800u << OCTARAY_COLOR_SHIFT);
+  }
+  const Svo rebuilt(edited.header(), std::move(words));
+  ASSERT_TRUE(renderer->update_range(rebuilt, first, children * OCTARAY_NODE_WORDS).ok());
+  expect_full_frame(rebuilt, settings, placed, "edited");
+
+  RenderSettings turned = settings;
+  turned.sun_direction = {-0.3f, 0.9f, 0.2f};
+  expect_full_frame(rebuilt, turned, placed, "sun moved");
+
+  ASSERT_TRUE(renderer->upload(svo).ok());
+  expect_full_frame(svo, turned, placed, "re-uploaded");
+
+  renderer->invalidate_history();
+  expect_full_frame(svo, turned, placed, "invalidated");
+}
+
+}  // namespace
+}  // namespace octaray::test
