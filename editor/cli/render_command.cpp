@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "octaray/atomic_file.hpp"
 #include "octaray/builder.hpp"
+#include "octaray/camera_path.hpp"
 #include "octaray/gl/headless_context.hpp"
 #include "octaray/gl/renderer.hpp"
 #include "octaray/image_io.hpp"
@@ -39,6 +40,9 @@ struct RenderOptions {
   std::string aov, stats_json;
   std::string backend = "auto";  // auto: gpu where a GL 4.5 context can be made, else cpu
   int threads = 0;
+  std::optional<std::string> beam, reprojection;  // on|off
+  std::string path;                               // camera path (.json)
+  int frames = 0;                                 // frames along the path
 };
 
 bool ends_with(const std::string& s, std::string_view suffix) {
@@ -93,6 +97,8 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
   if (opt.lod_bias) scene.render.lod_bias = *opt.lod_bias;
   if (opt.max_iterations) scene.render.max_iterations = *opt.max_iterations;
   if (opt.shadows >= 0) scene.render.shadows = opt.shadows == 1;
+  if (opt.beam) scene.render.beam = *opt.beam == "on";
+  if (opt.reprojection) scene.render.reprojection = *opt.reprojection == "on";
   if (opt.mode) {
     auto m = render_mode_from_string(*opt.mode);
     if (!m) return Error{"--mode: " + m.error().message};
@@ -154,8 +160,10 @@ Result<CpuFrame> render_gpu(const Svo& svo, const editor::SceneFile& scene) {
   if (!renderer) return renderer.error();
   if (Status s = (*renderer)->upload(svo); !s) return s.error();
   Camera camera = editor::scene_camera(scene);
-  // The first frame pays for shader compilation on some drivers; time the second.
+  // The first frame pays for shader compilation on some drivers; time the
+  // second, cast in full (not reprojected from the first).
   for (int pass = 0; pass < 2; ++pass) {
+    (*renderer)->invalidate_history();
     if (Status s = (*renderer)->render(camera, scene.render, scene.width, scene.height); !s) return s.error();
   }
   CpuFrame frame{scene.width, scene.height, {}, {}, {}};
@@ -186,27 +194,128 @@ Result<CpuFrame> render_frame(const Svo& svo, const editor::SceneFile& scene, co
                     {.width = scene.width, .height = scene.height, .threads = opt.threads});
 }
 
+// The figures of one frame, as --stats-json writes them.
+Json frame_json(const FrameStats& s, const editor::SceneFile& scene) {
+  return Json{{"pixels", static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height)},
+              {"rays_cast", s.rays_cast},
+              {"primary_rays", s.primary_rays},
+              {"verified_rays", s.verified_rays},
+              {"recast_fraction", s.recast_fraction},
+              {"total_iterations", s.total_iterations},
+              {"mean_iterations", s.mean_iterations},
+              {"beam_steps", s.beam_steps},
+              {"wall_ms", s.wall_ms},
+              {"mrays_per_s", s.mrays_per_s}};
+}
+
 Status write_stats_json(const std::string& path, const editor::SceneFile& scene, const FrameStats& s,
                         const std::string& backend) {
-  Json j{{"width", scene.width},
-         {"height", scene.height},
-         {"mode", std::string(to_string(scene.render.mode))},
-         {"backend", backend},
-         {"rays_cast", s.rays_cast},
-         {"total_iterations", s.total_iterations},
-         {"mean_iterations", s.mean_iterations},
-         {"wall_ms", s.wall_ms},
-         {"mrays_per_s", s.mrays_per_s}};
+  Json j{{"width", scene.width}, {"height", scene.height}, {"mode", std::string(to_string(scene.render.mode))},
+         {"backend", backend}};
+  j.update(frame_json(s, scene));
   return write_file_atomic(path, j.dump(2) + "\n");
+}
+
+// "frames/%04d.png" with frame number n; errors for a pattern without
+// exactly one integer conversion.
+Result<std::string> frame_name(const std::string& pattern, int n) {
+  std::size_t at = pattern.find('%');
+  std::size_t end = at == std::string::npos ? at : pattern.find_first_not_of("0123456789", at + 1);
+  if (at == std::string::npos || end == std::string::npos || pattern[end] != 'd' ||
+      pattern.find('%', end) != std::string::npos) {
+    return Error{"-o " + pattern + ": a path needs one frame number in the name, e.g. frames/%04d.png"};
+  }
+  std::string spec = pattern.substr(at, end - at + 1);
+  char number[32];
+  std::snprintf(number, sizeof number, spec.c_str(), n);
+  return pattern.substr(0, at) + number + pattern.substr(end + 1);
+}
+
+// Renders every frame of a camera path: on the GPU through one renderer,
+// so reprojection carries from frame to frame; on the CPU each frame in full.
+int run_path(const RenderOptions& opt, const editor::SceneFile& scene, const Svo& svo, const std::string& label) {
+  constexpr std::string_view k_cmd = "render";
+  auto path = load_camera_path(opt.path);
+  if (!path) return fail(k_cmd, path.error().message, k_exit_error);
+  std::string pattern = opt.output.empty() ? "frames/%04d.png" : opt.output;
+  if (auto first = frame_name(pattern, 1); !first) return fail(k_cmd, first.error().message, k_exit_usage);
+  std::filesystem::path dir = std::filesystem::path(*frame_name(pattern, 1)).parent_path();
+  std::error_code ec;
+  if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+  if (ec) return fail(k_cmd, "cannot create " + dir.string() + ": " + ec.message(), k_exit_error);
+
+  std::vector<Camera> cameras = sample_camera_path(*path, opt.frames);
+  for (Camera& c : cameras) c.near_plane = scene.near_plane, c.far_plane = scene.far_plane;
+  std::unique_ptr<gl::HeadlessContext> context;
+  std::unique_ptr<gl::Renderer> renderer;
+  std::string backend = "cpu";
+  if (opt.backend != "cpu") {
+    auto made = gl::HeadlessContext::create();
+    Result<std::unique_ptr<gl::Renderer>> r = Error{"no context"};
+    if (made) r = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
+    if (made && r && (*r)->upload(svo)) {
+      context = std::move(*made);
+      renderer = std::move(*r);
+      backend = "gpu";
+    } else if (opt.backend == "gpu") {
+      return fail(k_cmd, made ? r ? "upload failed" : r.error().message : made.error().message, k_exit_error);
+    } else {
+      std::fprintf(stderr, "octaray render: no GPU backend; using the CPU (no reprojection)\n");
+    }
+  }
+  Json frames = Json::array();
+  double recast = 0.0;
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    CpuFrame frame{scene.width, scene.height, {}, {}, {}};
+    if (renderer) {
+      if (Status s = renderer->render(cameras[i], scene.render, scene.width, scene.height); !s) return fail(k_cmd, s.error().message, k_exit_error);
+      auto color = renderer->read_color();
+      if (!color) return fail(k_cmd, color.error().message, k_exit_error);
+      frame.color = std::move(*color);
+      renderer->finish();
+      frame.stats = renderer->stats().frame;
+    } else {
+      auto f = render_cpu(svo, cameras[i], scene.render, {.width = scene.width, .height = scene.height, .threads = opt.threads});
+      if (!f) return fail(k_cmd, f.error().message, k_exit_error);
+      frame = std::move(*f);
+    }
+    std::string name = *frame_name(pattern, static_cast<int>(i) + 1);
+    if (Status s = save_image(name, frame.width, frame.height, frame.color); !s) return fail(k_cmd, s.error().message, k_exit_error);
+    const FrameStats& st = frame.stats;
+    if (i > 0) recast += st.recast_fraction;
+    std::printf("%s: frame %zu/%zu, %s, %.1f%% cast in full, %llu verified, %llu rays, %.2f iterations/ray, %.2f ms\n",
+                name.c_str(), i + 1, cameras.size(), backend.c_str(), 100.0 * st.recast_fraction,
+                static_cast<unsigned long long>(st.verified_rays), static_cast<unsigned long long>(st.rays_cast),
+                st.mean_iterations, st.wall_ms);
+    Json j = frame_json(st, scene);
+    j["file"] = name;
+    frames.push_back(j);
+  }
+  double mean_recast = cameras.size() > 1 ? recast / static_cast<double>(cameras.size() - 1) : 1.0;
+  std::printf("%zu frames of %s (%s): %.1f%% of the pixels cast in full per frame after the first\n", cameras.size(),
+              label.c_str(), backend.c_str(), 100.0 * mean_recast);
+  if (!opt.stats_json.empty()) {
+    Json j{{"path", opt.path}, {"backend", backend}, {"width", scene.width}, {"height", scene.height},
+           {"mean_recast_fraction", mean_recast}, {"frames", frames}};
+    if (Status s = write_file_atomic(opt.stats_json, j.dump(2) + "\n"); !s) return fail(k_cmd, s.error().message, k_exit_error);
+  }
+  return k_exit_ok;
 }
 
 int run_render(const RenderOptions& opt) {
   constexpr std::string_view k_cmd = "render";
+  if (opt.path.empty() && opt.frames != 0) return fail(k_cmd, "--frames needs --path", k_exit_usage);
+  if (!opt.path.empty() && !opt.aov.empty()) return fail(k_cmd, "--aov writes one frame; not with --path", k_exit_usage);
   auto scene = scene_for(opt);
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_usage);
   std::string label;
   auto svo = tree_for(*scene, opt, label);
   if (!svo) return fail(k_cmd, svo.error().message, svo.error().message == "cancelled" ? k_exit_cancelled : k_exit_error);
+  if (!opt.path.empty()) {
+    RenderOptions with_frames = opt;
+    if (with_frames.frames == 0) with_frames.frames = 60;
+    return run_path(with_frames, *scene, *svo, label);
+  }
 
   std::string backend;
   auto frame = render_frame(*svo, *scene, opt, backend);
@@ -255,6 +364,11 @@ Command add_render_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--aov", opt->aov, "Also write hit data as a float EXR (channels t, x, y, z, level, iterations)");
   sub->add_option("--stats-json", opt->stats_json, "Write rays, iterations, ms and Mrays/s as JSON");
+  sub->add_option("--beam", opt->beam, "Beam pre-pass: on (default) or off")->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--reprojection", opt->reprojection, "Reuse the previous frame along a --path (GPU): on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--path", opt->path, "Render a camera path (.json): -o takes a frame pattern, e.g. frames/%04d.png");
+  sub->add_option("--frames", opt->frames, "Frames along --path (default 60)")->check(CLI::Range(1, 100000));
   sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);
   return {sub, [opt] { return run_render(*opt); }};
 }

@@ -186,7 +186,8 @@ Status read_camera(const Reader& r, SceneFile& scene) {
 Status read_render(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.check_object());
   OCTARAY_TRY(r.unknown_keys({"width", "height", "mode", "lod_bias", "max_iterations", "shadows", "sun_direction",
-                              "sun_color", "ambient", "roughness", "exposure"}));
+                              "sun_color", "ambient", "roughness", "exposure", "beam", "beam_tile", "reprojection",
+                              "refresh_period", "depth_tolerance"}));
   RenderSettings& s = scene.render;
   OCTARAY_TRY(r.integer("width", scene.width, 1, 16384));
   OCTARAY_TRY(r.integer("height", scene.height, 1, 16384));
@@ -204,6 +205,11 @@ Status read_render(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.vec3("ambient", s.ambient, 0.0, 1e3));
   OCTARAY_TRY(r.number("roughness", s.roughness, 0.05, 1.0));
   OCTARAY_TRY(r.number("exposure", s.exposure, 1e-3, 1e3));
+  OCTARAY_TRY(r.boolean("beam", s.beam));
+  OCTARAY_TRY(r.integer("beam_tile", s.beam_tile, 1, 64));
+  OCTARAY_TRY(r.boolean("reprojection", s.reprojection));
+  OCTARAY_TRY(r.integer("refresh_period", s.refresh_period, 0, 1000000));
+  OCTARAY_TRY(r.number("depth_tolerance", s.depth_tolerance, 1e-4, 1.0));
   if (Status st = check_settings(s); !st) return Error{r.where("") + st.error().message};
   return {};
 }
@@ -294,7 +300,9 @@ std::string scene_to_json(const SceneFile& scene) {
   root["render"] = {{"width", scene.width}, {"height", scene.height}, {"mode", std::string(to_string(s.mode))},
                     {"lod_bias", s.lod_bias}, {"max_iterations", s.max_iterations}, {"shadows", s.shadows},
                     {"sun_direction", vec_json(s.sun_direction)}, {"sun_color", vec_json(s.sun_color)},
-                    {"ambient", vec_json(s.ambient)}, {"roughness", s.roughness}, {"exposure", s.exposure}};
+                    {"ambient", vec_json(s.ambient)}, {"roughness", s.roughness}, {"exposure", s.exposure},
+                    {"beam", s.beam}, {"beam_tile", s.beam_tile}, {"reprojection", s.reprojection},
+                    {"refresh_period", s.refresh_period}, {"depth_tolerance", s.depth_tolerance}};
   return root.dump(2) + "\n";
 }
 

@@ -141,3 +141,15 @@ if(EXISTS ${bunny})
 else()
   message(STATUS "cli.mesh_bunny skipped: ${bunny} not found (the generated cube.gltf tests still run)")
 endif()
+
+# Camera paths and the beam/reprojection switches.
+add_test(NAME cli.path_render COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DDATA=${data} -DWORK=${work}
+                                      -P ${CMAKE_CURRENT_SOURCE_DIR}/path_render.cmake)
+set_tests_properties(cli.path_render PROPERTIES LABELS cli TIMEOUT 120)
+cli_expect(path_missing nonzero "${cli}|render|sphere|--depth|4|--path|${work}/no_path.json|-o|${work}/p%d.png" EXPECT "no_path.json: cannot open")
+cli_expect(path_bad_key nonzero "${cli}|render|sphere|--depth|4|--path|${data}/bad_path.json|-o|${work}/p%d.png"
+           EXPECT "bad_path.json: keys\\[0\\].fvo: unknown key")
+cli_expect(path_bad_pattern nonzero "${cli}|render|sphere|--depth|4|--path|${data}/orbit_path.json|-o|${work}/plain.png"
+           EXPECT "one frame number" ABSENT ${work}/plain.png)
+cli_expect(frames_without_path nonzero "${cli}|render|sphere|--depth|4|--frames|3|-o|${work}/f.png" EXPECT "--frames needs --path")
+cli_expect(beam_bad_value nonzero "${cli}|render|sphere|--depth|4|--beam|maybe|-o|${work}/b.png" EXPECT "--beam")

@@ -449,6 +449,8 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
   return out;
 }
 
+void Renderer::finish() { glFinish(); }
+
 RendererStats Renderer::stats() {
   RendererStats s;
   s.node_buffer_bytes = impl_->node_words * 4;

@@ -138,6 +138,9 @@ class Renderer {
 
   // Figures of the newest frame the GPU has finished; never waits.
   RendererStats stats();
+  // Waits until the GPU has finished every frame recorded, so that stats()
+  // describes the latest one. For tools, tests and benchmarks, not per frame.
+  void finish();
 
  private:
   struct Impl;
