@@ -9,6 +9,7 @@ add_executable(octaray
   build_command.cpp
   info_command.cpp
   render_command.cpp
+  bench_command.cpp
 )
 target_link_libraries(octaray PRIVATE octaray::editor_common octaray::gl CLI11::CLI11 nlohmann_json::nlohmann_json octaray_options)
 target_compile_definitions(octaray PRIVATE OCTARAY_VERSION="${PROJECT_VERSION}")

@@ -26,6 +26,7 @@ Command add_build_command(CLI::App& app);
 Command add_info_command(CLI::App& app);
 // `octaray render SCENE -o FILE.png ...` (render_command.cpp).
 Command add_render_command(CLI::App& app);
-// New commands (bench) get an add_*_command here and a line in main.cpp.
+// `octaray bench ...` (bench_command.cpp).
+Command add_bench_command(CLI::App& app);
 
 }  // namespace octaray::cli

@@ -21,6 +21,7 @@ int run(int argc, char** argv) {
   commands.push_back(octaray::cli::add_build_command(app));
   commands.push_back(octaray::cli::add_info_command(app));
   commands.push_back(octaray::cli::add_render_command(app));
+  commands.push_back(octaray::cli::add_bench_command(app));
 
   // CLI11 only says "a subcommand is required" for a misspelt one: name it.
   if (argc > 1 && argv[1][0] != '-' &&

@@ -153,3 +153,8 @@ cli_expect(path_bad_pattern nonzero "${cli}|render|sphere|--depth|4|--path|${dat
            EXPECT "one frame number" ABSENT ${work}/plain.png)
 cli_expect(frames_without_path nonzero "${cli}|render|sphere|--depth|4|--frames|3|-o|${work}/f.png" EXPECT "--frames needs --path")
 cli_expect(beam_bad_value nonzero "${cli}|render|sphere|--depth|4|--beam|maybe|-o|${work}/b.png" EXPECT "--beam")
+
+# The benchmark protocol, end to end, tiny.
+add_test(NAME cli.bench_quick COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DWORK=${work}
+                                      -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick.cmake)
+set_tests_properties(cli.bench_quick PROPERTIES LABELS cli TIMEOUT 300)

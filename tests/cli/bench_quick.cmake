@@ -1,0 +1,32 @@
+# `octaray bench --quick`: the protocol runs end to end and its JSON holds
+# every figure (a smoke test of the command, not a measurement; cmake -P).
+#   -DOCTARAY=exe -DWORK=dir
+set(json "${WORK}/bench.json")
+file(REMOVE "${json}")
+execute_process(COMMAND ${OCTARAY} bench sphere --quick --runs 1 --frames 3 --width 32 --height 24 --json "${json}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "bench failed (${rc}):\n${out}${err}")
+endif()
+foreach(row "branching +build ms +builder peak" "backend +branching +LOD +beam +ms +Mrays/s" "b64 \\+ LOD \\+ beam vs plain b8")
+  if(NOT out MATCHES "${row}")
+    message(FATAL_ERROR "the table lacks '${row}':\n${out}")
+  endif()
+endforeach()
+file(READ "${json}" j)
+string(JSON scene GET "${j}" scenes 0 scene)
+string(JSON builds LENGTH "${j}" scenes 0 builds)
+string(JSON renders LENGTH "${j}" scenes 0 renders)
+string(JSON depth GET "${j}" scenes 0 depth)
+if(NOT scene STREQUAL "sphere" OR NOT builds EQUAL 3 OR NOT depth EQUAL 7)
+  message(FATAL_ERROR "unexpected bench JSON: ${j}")
+endif()
+# 3 branchings x LOD off/on x beam off/on per backend.
+if(NOT renders EQUAL 12 AND NOT renders EQUAL 24)
+  message(FATAL_ERROR "expected 12 (cpu) or 24 (cpu+gpu) render rows, got ${renders}")
+endif()
+if(renders EQUAL 24)
+  string(JSON psnr GET "${j}" scenes 0 reprojection worst_psnr_db)
+  message("gpu reprojection worst PSNR ${psnr} dB")
+endif()
+message("bench: ${builds} builds, ${renders} render rows")
