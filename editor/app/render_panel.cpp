@@ -83,6 +83,21 @@ void draw_render_panel(EditorState& state, UiState& ui) {
   changed |= ImGui::SliderFloat("roughness", &s.roughness, 0.05f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::SliderFloat("exposure", &s.exposure, 0.05f, 16.0f, "%.3f",
                                 ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  section("Optimisations");
+  changed |= ImGui::Checkbox("beam pre-pass", &s.beam);
+  item_help("One conservative walk per screen tile tells its rays where they may start; same image, fewer iterations");
+  if (s.beam) {
+    changed |= ImGui::SliderInt("beam tile", &s.beam_tile, 1, 64, "%d px", ImGuiSliderFlags_AlwaysClamp);
+  }
+  changed |= ImGui::Checkbox("reprojection", &s.reprojection);
+  item_help("Reuse the previous frame: a still view casts no rays, a moving one mostly short confirming rays");
+  if (s.reprojection) {
+    changed |= ImGui::SliderInt("refresh period", &s.refresh_period, 0, 600, "%d frames", ImGuiSliderFlags_AlwaysClamp);
+    item_help("A pixel reused this many frames in a row is cast in full again; 0 = never");
+    changed |= ImGui::SliderFloat("depth tolerance", &s.depth_tolerance, 0.001f, 0.2f, "%.3f",
+                                  ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    item_help("How far (relative to depth) in front of the surfaces seen last frame a confirming ray starts");
+  }
   s.sun_color = glm::max(s.sun_color, glm::vec3(0.0f));
   s.ambient = glm::max(s.ambient, glm::vec3(0.0f));
   if (changed) ui.report(state.set_render_settings(s));

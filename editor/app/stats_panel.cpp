@@ -36,8 +36,14 @@ void gpu_figures(const EditorStats& stats) {
     return;
   }
   ImGui::Text("raycast   %.3f ms GPU (frame %llu)", g.raycast_ms, static_cast<unsigned long long>(g.frame_index));
+  double pixels = static_cast<double>(stats.viewport_width) * static_cast<double>(stats.viewport_height);
+  ImGui::Text("beam      %.3f ms GPU, %.3f steps/pixel", g.beam_ms,
+              pixels > 0.0 ? static_cast<double>(g.frame.beam_steps) / pixels : 0.0);
+  ImGui::Text("reproject %.3f ms GPU", g.reproject_ms);
   ImGui::Text("present   %.3f ms GPU", g.present_ms);
-  ImGui::Text("rays      %llu (primary + shadow)", static_cast<unsigned long long>(g.frame.rays_cast));
+  ImGui::Text("rays      %llu (primary + shadow + confirming)", static_cast<unsigned long long>(g.frame.rays_cast));
+  ImGui::Text("re-cast   %.1f%% of pixels in full, %llu confirmed by short rays", 100.0 * g.frame.recast_fraction,
+              static_cast<unsigned long long>(g.frame.verified_rays));
   // Some drivers (llvmpipe) time a compute dispatch as ~0 ms; then the
   // frame time gives a lower bound instead.
   if (g.raycast_ms > 1e-3) {

@@ -244,6 +244,36 @@ TEST(EditorState, OpensAGltfMesh) {
   EXPECT_FALSE(state->build_info().mesh);
 }
 
+// The Render panel's beam and reprojection switches go through
+// set_render_settings like every other widget: the beam changes no pixel; a
+// still view with reprojection casts nothing after its first frame.
+TEST(EditorState, BeamAndReprojectionSwitches) {
+  auto state = make_state();
+  ASSERT_TRUE(state);
+  ASSERT_TRUE(state->open_scene(data("csg6.json")));
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  RenderSettings s = state->render_settings();
+  s.beam = false;
+  s.reprojection = false;
+  ASSERT_TRUE(state->set_render_settings(s));
+  auto plain = frame(*state, 64, 48);
+  s.beam = true;
+  ASSERT_TRUE(state->set_render_settings(s));
+  EXPECT_EQ(frame(*state, 64, 48), plain);
+  s.reprojection = true;
+  ASSERT_TRUE(state->set_render_settings(s));
+  frame(*state, 64, 48);
+  auto still = frame(*state, 64, 48);
+  state->renderer().finish();
+  state->poll();
+  EXPECT_EQ(state->stats().gpu.frame.primary_rays, 0u);
+  EXPECT_EQ(state->stats().gpu.frame.recast_fraction, 0.0);
+  EXPECT_EQ(still, plain);
+  s.beam_tile = 0;
+  EXPECT_FALSE(state->set_render_settings(s));  // rejected, nothing changes
+  EXPECT_EQ(state->render_settings().beam_tile, 8);
+}
+
 TEST(EditorState, BookmarksLiveInTheSceneFile) {
   auto state = make_state();
   ASSERT_TRUE(state);
