@@ -1,0 +1,101 @@
+// Camera paths: the spline passes through every key, moves smoothly between
+// them, and bad files are errors that name the fault.
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "octaray/camera_path.hpp"
+
+namespace octaray {
+namespace {
+
+CameraPath three_keys() {
+  CameraPath p;
+  p.duration = 2.0;
+  p.keys = {{{2.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 40.0f, 0.0},
+            {{0.0f, 1.0f, 2.0f}, {0.0f, 0.0f, 0.0f}, 60.0f, 1.0},
+            {{-2.0f, 1.0f, 0.0f}, {0.0f, 0.5f, 0.0f}, 60.0f, 2.0}};
+  return p;
+}
+
+TEST(CameraPath, PassesThroughEveryKey) {
+  CameraPath p = three_keys();
+  ASSERT_TRUE(check_camera_path(p).ok());
+  for (const CameraKey& k : p.keys) {
+    Camera c = camera_at(p, k.time);
+    Camera want = look_at(k.position, k.target, k.fov_y_degrees);
+    EXPECT_LT(glm::distance(c.position, want.position), 1e-5f) << "t " << k.time;
+    EXPECT_GT(glm::dot(camera_forward(c), camera_forward(want)), 0.99999f);
+    EXPECT_FLOAT_EQ(c.fov_y_degrees, k.fov_y_degrees);
+  }
+  EXPECT_FLOAT_EQ(camera_at(p, 0.5).fov_y_degrees, 50.0f);  // linear between keys
+  EXPECT_LT(glm::distance(camera_at(p, -1.0).position, p.keys[0].position), 1e-6f);  // clamped
+}
+
+TEST(CameraPath, MovesSmoothly) {
+  std::vector<Camera> frames = sample_camera_path(three_keys(), 201);
+  ASSERT_EQ(frames.size(), 201u);
+  // Steps of a smooth curve at even times: no jump, and neighbouring steps
+  // nearly alike (continuous tangent through the middle key).
+  float largest = 0.0f, turn = 0.0f;
+  for (std::size_t i = 1; i + 1 < frames.size(); ++i) {
+    glm::vec3 a = frames[i].position - frames[i - 1].position;
+    glm::vec3 b = frames[i + 1].position - frames[i].position;
+    largest = std::max(largest, glm::length(b));
+    turn = std::max(turn, glm::length(b - a));
+  }
+  EXPECT_LT(largest, 0.05f);
+  EXPECT_LT(turn, 0.01f);
+}
+
+TEST(CameraPath, ParsesEvenlySpacedKeys) {
+  auto p = parse_camera_path(R"({"octaray_camera_path": 1, "duration": 3,
+      "keys": [{"position": [1, 1, 1], "target": [0, 0, 0]}, {"position": [2, 1, 1], "target": [0, 0, 0], "fov": 30},
+               {"position": [3, 1, 1], "target": [0, 0, 0]}, {"position": [4, 1, 1], "target": [0, 0, 0]}]})",
+                             "p.json");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  ASSERT_EQ(p->keys.size(), 4u);
+  EXPECT_DOUBLE_EQ(p->keys[1].time, 1.0);
+  EXPECT_DOUBLE_EQ(p->keys[3].time, 3.0);
+  EXPECT_FLOAT_EQ(p->keys[1].fov_y_degrees, 30.0f);
+  EXPECT_FLOAT_EQ(p->keys[0].fov_y_degrees, 50.0f);
+}
+
+TEST(CameraPath, BadInputNamesTheFault) {
+  struct Case {
+    const char* json;
+    const char* error;
+  };
+  const Case cases[] = {
+      {"{", "not valid JSON"},
+      {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,0]}]})", "at least 2 keys"},
+      {R"({"keys": []})", "duration"},
+      {R"({"duration": -1, "keys": []})", "duration: must be positive"},
+      {R"({"duration": 1, "keyz": []})", "keyz: unknown key"},
+      {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,0]}, {"position": [0,0,2]}]})",
+       "keys[1]: needs position and target"},
+      {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,1]}, {"position": [0,0,2], "target": [0,0,0]}]})",
+       "keys[0]: target must differ"},
+      {R"({"duration": 1, "keys": [{"position": [0,0,"x"], "target": [0,0,0]}, {"position": [0,0,2], "target": [0,0,0]}]})",
+       "keys[0].position: components must be numbers"},
+      {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,0], "fov": 500}, {"position": [0,0,2], "target": [0,0,0]}]})",
+       "keys[0].fov: must be in 1..170"},
+      {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,0], "time": 0}, {"position": [0,0,2], "target": [0,0,0], "time": 0}]})",
+       "keys[1].time: times must increase"},
+      {R"({"duration": 2, "keys": [{"position": [0,0,1], "target": [0,0,0], "time": 0}, {"position": [0,0,2], "target": [0,0,0], "time": 1}]})",
+       "the last key is at the duration"},
+  };
+  for (const Case& c : cases) {
+    auto p = parse_camera_path(c.json, "p.json");
+    ASSERT_FALSE(p.ok()) << c.json;
+    EXPECT_NE(p.error().message.find(c.error), std::string::npos) << p.error().message;
+    EXPECT_EQ(p.error().message.rfind("p.json: ", 0), 0u) << p.error().message;
+  }
+  auto missing = load_camera_path("/nonexistent/path.json");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace octaray
