@@ -41,9 +41,11 @@ void gpu_figures(const EditorStats& stats) {
               pixels > 0.0 ? static_cast<double>(g.frame.beam_steps) / pixels : 0.0);
   ImGui::Text("reproject %.3f ms GPU", g.reproject_ms);
   ImGui::Text("present   %.3f ms GPU", g.present_ms);
-  ImGui::Text("rays      %llu (primary + shadow + confirming)", static_cast<unsigned long long>(g.frame.rays_cast));
-  ImGui::Text("re-cast   %.1f%% of pixels in full, %llu confirmed by short rays", 100.0 * g.frame.recast_fraction,
-              static_cast<unsigned long long>(g.frame.verified_rays));
+  ImGui::Text("rays      %llu (all kinds)", static_cast<unsigned long long>(g.frame.rays_cast));
+  item_help("Primary, shadow and the short rays that confirm reprojected pixels");
+  ImGui::Text("re-cast   %.1f%% in full, %.1f%% short", 100.0 * g.frame.recast_fraction,
+              pixels > 0.0 ? 100.0 * static_cast<double>(g.frame.verified_rays) / pixels : 0.0);
+  item_help("Pixels cast in full, and pixels reprojected from the previous frame and confirmed by a short ray");
   // Some drivers (llvmpipe) time a compute dispatch as ~0 ms; then the
   // frame time gives a lower bound instead.
   if (g.raycast_ms > 1e-3) {
