@@ -98,7 +98,10 @@ TEST_P(BeamTest, SameImageAndHitsInFewerIterations) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Branchings, BeamTest, ::testing::Values(8, 64, 512),
-                         [](const ::testing::TestParamInfo<int>& i) { return "b" + std::to_string(i.param); });
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           std::string name(1, 'b');  // built in place: GCC 12 warns (-Wrestrict) on "b" + std::string
+                           return name.append(std::to_string(i.param));
+                         });
 
 TEST(Beam, BadTileSizesAreErrors) {
   RenderSettings s;
