@@ -39,6 +39,8 @@ void draw_stats_panel(EditorState& state, UiState& ui);
 void section(const char* title);
 // A tooltip with `text` when the last item is hovered (nothing for "").
 void item_help(const std::string& text);
+// The branching of the tree (Scene and Render panels): a change rebuilds.
+void branching_combo(EditorState& state, UiState& ui);
 // Where a panel starts the first time (no imgui.ini yet): in the column at
 // the left or right edge of the display, from `top` to `bottom` (fractions
 // of the column's height), `width` pixels wide. In a window under

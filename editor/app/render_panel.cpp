@@ -68,6 +68,7 @@ void draw_render_panel(EditorState& state, UiState& ui) {
     ui.report(state.set_resolution_scale(scale));
   }
   item_help("Raycast size relative to the window (the image is scaled to fit)");
+  branching_combo(state, ui);
   changed |= ImGui::SliderFloat("LOD bias", &s.lod_bias, 0.0f, 8.0f, "%.2f px", ImGuiSliderFlags_AlwaysClamp);
   item_help("Stop descending at nodes smaller than this many pixels; 0 = always the finest level");
   changed |= ImGui::SliderInt("iterations", &s.max_iterations, 1, 1 << 16, "%d",

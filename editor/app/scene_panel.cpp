@@ -91,16 +91,7 @@ void build_widgets(EditorState& state, UiState& ui) {
     ui.report(state.set_depth(depth));
   }
   item_help("2^depth voxels per axis; every level doubles the resolution (and roughly quadruples the build time)");
-  const Branching choices[] = {Branching::b8, Branching::b64, Branching::b512};
-  int current = static_cast<int>(scene.branching);
-  if (ImGui::BeginCombo("branching", std::to_string(current).c_str())) {
-    for (Branching b : choices) {
-      std::string name = std::to_string(static_cast<int>(b));
-      if (ImGui::Selectable(name.c_str(), b == scene.branching)) ui.report(state.set_branching(b));
-    }
-    ImGui::EndCombo();
-  }
-  item_help("Children per node: 8 (octree), 64 or 512 (wider, shallower trees)");
+  branching_combo(state, ui);
   bool dag = scene.dag;
   if (ImGui::Checkbox("share identical blocks (DAG)", &dag)) ui.report(state.set_dag(dag));
 }

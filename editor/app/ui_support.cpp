@@ -41,4 +41,17 @@ void place_panel(bool right, int slot, float top, float bottom, float width) {
   ImGui::SetNextWindowCollapsed(compact, ImGuiCond_FirstUseEver);
 }
 
+void branching_combo(EditorState& state, UiState& ui) {
+  const Branching choices[] = {Branching::b8, Branching::b64, Branching::b512};
+  Branching current = state.scene().branching;
+  if (ImGui::BeginCombo("branching", std::to_string(static_cast<int>(current)).c_str())) {
+    for (Branching b : choices) {
+      std::string name = std::to_string(static_cast<int>(b));
+      if (ImGui::Selectable(name.c_str(), b == current)) ui.report(state.set_branching(b));
+    }
+    ImGui::EndCombo();
+  }
+  item_help("Children per node: 8 (octree), 64 or 512 (wider, shallower trees); a change rebuilds the tree");
+}
+
 }  // namespace octaray::editor
