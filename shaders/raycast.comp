@@ -70,14 +70,23 @@ struct PixelOut {
 // Where `ray` enters the node of sample `h` (a box of 2^log2 voxels), as
 // the traversal would: the entry face is the slab entered last (ties to the
 // lower axis), the entry cell settled there.
-TraceHit enter_node(TraceRay ray, SvoInfo svo, HistoryRecord h, out bool enters) {
+// The hit a (non-miss) sample recorded, as found by its own ray.
+TraceHit history_hit(HistoryRecord h, SvoInfo svo) {
   TraceHit e;
   e.hit = true;
   e.payload = h.position.w;
+  e.t = 0.0f;
+  e.cell = h.cell.xyz;
   e.level = history_level(h);
   e.node_log2 = svo_node_log2(svo, e.level);
+  e.face = history_face(h);
   e.iterations = 0;
   e.lod_cut = (h.color.w & 2u) != 0u;
+  return e;
+}
+
+TraceHit enter_node(TraceRay ray, SvoInfo svo, HistoryRecord h, out bool enters) {
+  TraceHit e = history_hit(h, svo);
   ivec3 lo = h.cell.xyz & ivec3(~((1 << e.node_log2) - 1));
   int grid = 1 << svo.depth;
   ivec3 hi = min(lo + ivec3(1 << e.node_log2), ivec3(grid));
@@ -156,15 +165,7 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
       // A miss: kept on its own ray (a still camera) or where this ray
       // misses the whole volume.
       if (k != 0 || (p != ray.dir && !misses_volume(ray, svo))) continue;
-      o.hit.hit = false;
-      o.hit.payload = 0u;
-      o.hit.t = ray.t_max;
-      o.hit.cell = ivec3(0);
-      o.hit.level = 0;
-      o.hit.node_log2 = 0;
-      o.hit.face = -1;
-      o.hit.iterations = 0;
-      o.hit.lod_cut = false;
+      o.hit = svo_miss(ray.t_max);
       o.point = ray.dir;
       o.age = age + 1;
       o.color = p == ray.dir ? uintBitsToFloat(h.color.xyz) : shade_pixel(frame, o.hit, ray, 1.0f);
@@ -173,15 +174,8 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     if (k == 0) {
       Projected pr = reproject_project(rp, p - rp.origin.xyz, false);
       if (pr.ok && abs(pr.u - (float(px.x) + 0.5f)) < 1.0e-3f && abs(pr.v - (float(px.y) + 0.5f)) < 1.0e-3f) {
-        o.hit.hit = true;
-        o.hit.payload = h.position.w;
+        o.hit = history_hit(h, svo);
         o.hit.t = pr.depth;
-        o.hit.cell = h.cell.xyz;
-        o.hit.level = history_level(h);
-        o.hit.node_log2 = svo_node_log2(svo, o.hit.level);
-        o.hit.face = history_face(h);
-        o.hit.iterations = 0;
-        o.hit.lod_cut = (h.color.w & 2u) != 0u;
         o.point = p;
         o.age = age + 1;
         o.sun_visible = (h.color.w & 1u) != 0u ? 1.0f : 0.0f;

@@ -108,15 +108,7 @@ OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixe
     // The beam pre-pass proved that nothing of the tile can be hit: a miss
     // without a traversal.
     px.ray.t_min = px.ray.t_max;
-    px.hit.hit = false;
-    px.hit.payload = 0u;
-    px.hit.t = px.ray.t_max;
-    px.hit.cell = ivec3(0);
-    px.hit.level = 0;
-    px.hit.node_log2 = 0;
-    px.hit.face = -1;
-    px.hit.iterations = 0;
-    px.hit.lod_cut = false;
+    px.hit = svo_miss(px.ray.t_max);
     px.rays = 0;
   } else {
     px.hit = svo_trace(buf, info, px.ray);

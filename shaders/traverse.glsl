@@ -108,17 +108,23 @@ OCTARAY_FN int svo_settle_axis(float o, float d, float inv, float t_now, int axi
   return c;
 }
 
-OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
+// The record of a ray that meets nothing before t_max.
+OCTARAY_FN TraceHit svo_miss(float t_max) {
   TraceHit h;
   h.hit = false;
   h.payload = 0u;
-  h.t = ray.t_max;
+  h.t = t_max;
   h.cell = ivec3(0);
   h.level = 0;
   h.node_log2 = 0;
   h.face = -1;
   h.iterations = 0;
   h.lod_cut = false;
+  return h;
+}
+
+OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
+  TraceHit h = svo_miss(ray.t_max);
 
   int grid = 1 << svo.depth;
   vec3 o = ray.origin;

@@ -139,10 +139,16 @@ struct Gpu {
 Gpu make_gpu() {
   Gpu g;
   auto context = gl::HeadlessContext::create();
-  if (!context) return g.error = context.error().message, std::move(g);
+  if (!context) {
+    g.error = context.error().message;
+    return g;
+  }
   auto r = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
   auto f = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
-  if (!r || !f) return g.error = (r ? f.error() : r.error()).message, std::move(g);
+  if (!r || !f) {
+    g.error = (r ? f.error() : r.error()).message;
+    return g;
+  }
   g.context = std::move(*context);
   g.renderer = std::move(*r);
   g.full = std::move(*f);

@@ -253,12 +253,13 @@ int run_path(const RenderOptions& opt, const editor::SceneFile& scene, const Svo
     auto made = gl::HeadlessContext::create();
     Result<std::unique_ptr<gl::Renderer>> r = Error{"no context"};
     if (made) r = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
-    if (made && r && (*r)->upload(svo)) {
+    Status uploaded = made && r ? (*r)->upload(svo) : Status(Error{made ? r.error().message : made.error().message});
+    if (uploaded) {
       context = std::move(*made);
       renderer = std::move(*r);
       backend = "gpu";
     } else if (opt.backend == "gpu") {
-      return fail(k_cmd, made ? r ? "upload failed" : r.error().message : made.error().message, k_exit_error);
+      return fail(k_cmd, uploaded.error().message, k_exit_error);
     } else {
       std::fprintf(stderr, "octaray render: no GPU backend; using the CPU (no reprojection)\n");
     }

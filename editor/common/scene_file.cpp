@@ -3,7 +3,6 @@
 #include "octaray/atomic_file.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -253,11 +252,9 @@ Result<SceneFile> parse_scene_json(const std::string& text, const std::string& w
 }
 
 Result<SceneFile> load_scene_file(const std::filesystem::path& path) {
-  std::ifstream f(path);
-  if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
-  std::stringstream text;
-  text << f.rdbuf();
-  auto scene = parse_scene_json(text.str(), path.string());
+  auto text = read_file(path);
+  if (!text) return text.error();
+  auto scene = parse_scene_json(*text, path.string());
   if (scene && !scene->svo.empty() && scene->svo.is_relative()) scene->svo = path.parent_path() / scene->svo;
   if (scene && !scene->mesh.empty() && scene->mesh.is_relative()) scene->mesh = path.parent_path() / scene->mesh;
   return scene;

@@ -1,6 +1,7 @@
 #include "octaray/atomic_file.hpp"
 
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 
@@ -34,6 +35,15 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
     }
   }
   return replace_with(tmp, path);
+}
+
+Result<std::string> read_file(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
+  std::stringstream text;
+  text << f.rdbuf();
+  if (f.bad()) return Error{path.string() + ": read error"};
+  return text.str();
 }
 
 }  // namespace octaray

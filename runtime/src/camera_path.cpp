@@ -1,9 +1,9 @@
 #include "octaray/camera_path.hpp"
 
+#include "octaray/atomic_file.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -127,11 +127,9 @@ Result<CameraPath> parse_camera_path(const std::string& text, const std::string&
 }
 
 Result<CameraPath> load_camera_path(const std::filesystem::path& path) {
-  std::ifstream f(path);
-  if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
-  std::stringstream text;
-  text << f.rdbuf();
-  return parse_camera_path(text.str(), path.string());
+  auto text = read_file(path);
+  if (!text) return text.error();
+  return parse_camera_path(*text, path.string());
 }
 
 }  // namespace octaray

@@ -134,6 +134,8 @@ cli_expect(mesh_with_param nonzero "${cli}|build|${data}/cube.gltf|-p|radius=1|-
 cli_expect(mesh_scene_with_params nonzero "${cli}|render|${data}/mesh_with_params.json|-o|${work}/mp.png"
            EXPECT "generator.params: applies to \"name\" only")
 cli_expect(solid_on_builtin nonzero "${cli}|build|sphere|--solid|-o|${work}/ss.svo" EXPECT "--solid applies to meshes")
+# A real scanned mesh where ../shared/models is checked out beside the
+# repository (it is optional); the generated cube.gltf cases above always run.
 set(bunny ${PROJECT_SOURCE_DIR}/../shared/models/stanford-bunny/bun_zipper.glb)
 if(EXISTS ${bunny})
   cli_expect(mesh_bunny 0 "${cli}|render|${bunny}|--depth|7|--width|64|--height|48|--backend|cpu|-o|${work}/bunny.png"

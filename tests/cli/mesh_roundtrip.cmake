@@ -6,14 +6,7 @@
 # 2% margin it spans [0.02, 0.98]; on a 64^3 grid that is [1.28, 62.72], so the
 # voxels its faces touch are the shell of the 62^3 block 1..62: 62^3 - 60^3
 # surface voxels, and all 62^3 when filled.
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    string(REPLACE ";" " " line "${ARGN}")
-    message(FATAL_ERROR "${line}\nexit ${rc}\n${out}${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run.cmake)
 
 math(EXPR surface "62 * 62 * 62 - 60 * 60 * 60")
 math(EXPR filled "62 * 62 * 62")

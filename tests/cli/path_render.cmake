@@ -1,14 +1,7 @@
 # `octaray render --path`: every frame of a camera path written under the
 # pattern, per-frame figures in --stats-json; the beam pre-pass changes no
 # pixel (cmake -P).   -DOCTARAY=exe -DDATA=dir -DWORK=dir
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    string(REPLACE ";" " " line "${ARGN}")
-    message(FATAL_ERROR "${line}\nexit ${rc}\n${out}${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run.cmake)
 
 file(REMOVE_RECURSE "${WORK}/path_frames")
 run(${OCTARAY} render terrain --depth 6 --width 48 --height 32 --path "${DATA}/orbit_path.json" --frames 5

@@ -1,14 +1,7 @@
 # Builds the sphere scene with the CLI, then checks `octaray info` against a
 # solid-voxel count computed independently by cli_test_tool (cmake -P).
 #   -DOCTARAY=exe -DTOOL=exe -DDEPTH=N -DBRANCHING=8|64|512 -DDAG=ON|OFF -DOUT=file.svo
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    string(REPLACE ";" " " line "${ARGN}")
-    message(FATAL_ERROR "${line}\nexit ${rc}\n${out}${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run.cmake)
 
 run(${TOOL} sphere-count ${DEPTH})
 string(STRIP "${out}" expected)

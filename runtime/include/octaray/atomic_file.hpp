@@ -1,9 +1,11 @@
 // octaray: files written whole or not at all. Everything octaray saves goes
 // to a temporary name beside the target and is renamed over it, so a crash
-// or a full disk never leaves a user's file half-written.
+// or a full disk never leaves a user's file half-written. Small files are
+// read whole, with one error wording for a missing or unreadable file.
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "octaray/result.hpp"
@@ -17,5 +19,8 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path);
 // Writes `bytes` to `path` through a temporary file and a rename.
 Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+// The whole of `path` (scene files, camera paths); Error "PATH: cannot open
+// (missing or unreadable)".
+Result<std::string> read_file(const std::filesystem::path& path);
 
 }  // namespace octaray
