@@ -13,6 +13,9 @@ add_library(octaray_core
   src/cpu_raycaster.cpp
   src/fly_camera.cpp
   src/atomic_file.cpp
+  src/world.cpp
+  src/world_draw.cpp
+  src/world_raycaster.cpp
 )
 add_library(octaray::core ALIAS octaray_core)
 target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)

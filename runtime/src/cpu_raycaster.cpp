@@ -4,22 +4,12 @@
 #include <chrono>
 #include <cmath>
 
-#include <tbb/blocked_range2d.h>
-#include <tbb/combinable.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
+#include "cpu_pixels.hpp"
 #include "frame_params.hpp"
 #include "octaray/render.hpp"
 
 namespace octaray {
 namespace {
-
-constexpr int k_tile = 16;
-
-struct TileCounts {
-  std::uint64_t rays = 0, primary = 0, iterations = 0;
-};
 
 }  // namespace
 
@@ -72,7 +62,6 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
   frame.hits.resize(pixels);
   const shader::FrameParams& f = setup->params;
   shader::NodeBuf buf{svo.words().data(), static_cast<std::uint32_t>(svo.words().size())};
-  tbb::combinable<TileCounts> counts;
   int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
 
@@ -97,39 +86,18 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
     });
   }
 
-  auto render_tile = [&](const tbb::blocked_range2d<int>& r) {
-    TileCounts& c = counts.local();
-    for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
-      for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
-        float t_start = beam > 0 ? beam_start[static_cast<std::size_t>(y / beam) * static_cast<std::size_t>(tiles_x) +
-                                              static_cast<std::size_t>(x / beam)]
-                                 : f.cam_origin.w;
-        shader::PixelResult px = shader::shade_render_pixel(buf, f, {x, y}, t_start);
-        c.rays += static_cast<std::uint64_t>(px.rays), c.iterations += static_cast<std::uint64_t>(px.hit.iterations);
-        c.primary += px.rays > 0 ? 1u : 0u;  // 0: a miss the beam pre-pass proved
-        std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(desc.width) + static_cast<std::size_t>(x);
-        frame.color[i] = px.color;
-        frame.hits[i] = make_pixel_hit(*setup, px.hit, px.ray, x, y);
-      }
-    }
-  };
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, desc.height, k_tile, 0, desc.width, k_tile), render_tile,
-                      tbb::simple_partitioner());
-  });
-
-  TileCounts total = counts.combine([](TileCounts a, TileCounts b) {
-    return TileCounts{a.rays + b.rays, a.primary + b.primary, a.iterations + b.iterations};
-  });
-  FrameStats& st = frame.stats;
-  st.rays_cast = total.rays;
-  st.primary_rays = total.primary;
-  st.total_iterations = total.iterations;
-  st.beam_steps = beam_steps.combine([](std::uint64_t a, std::uint64_t b) { return a + b; });
-  st.recast_fraction = static_cast<double>(total.primary) / static_cast<double>(pixels);
-  st.mean_iterations = total.primary ? static_cast<double>(total.iterations) / static_cast<double>(total.primary) : 0.0;
-  st.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  st.mrays_per_s = st.wall_ms > 0.0 ? static_cast<double>(total.rays) / (st.wall_ms * 1000.0) : 0.0;
+  run_pixels(arena, desc.width, desc.height, start, [&](int x, int y) {
+    float t_start = beam > 0 ? beam_start[static_cast<std::size_t>(y / beam) * static_cast<std::size_t>(tiles_x) +
+                                          static_cast<std::size_t>(x / beam)]
+                             : f.cam_origin.w;
+    shader::PixelResult px = shader::shade_render_pixel(buf, f, {x, y}, t_start);
+    std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(desc.width) + static_cast<std::size_t>(x);
+    frame.color[i] = px.color;
+    frame.hits[i] = make_pixel_hit(*setup, px.hit, px.ray, x, y);
+    // primary 0: a miss the beam pre-pass proved
+    return PixelCounts{static_cast<std::uint64_t>(px.rays), px.rays > 0 ? 1u : 0u, static_cast<std::uint64_t>(px.hit.iterations)};
+  }, frame.stats);
+  frame.stats.beam_steps = beam_steps.combine([](std::uint64_t a, std::uint64_t b) { return a + b; });
   return frame;
 }
 

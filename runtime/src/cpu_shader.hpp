@@ -8,6 +8,7 @@
 #include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 #include <glm/integer.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -38,6 +39,15 @@ inline int findMSB(int v) { return v == 0 ? -1 : 31 - std::countl_zero(static_ca
 #include "frame.glsl"
 #include "shade.glsl"
 #include "beam.glsl"
+#include "instance.glsl"
+// A world's draw list as world.glsl reads it.
+struct WorldBuf {
+  const InstanceParams* instances = nullptr;
+  const NodeBuf* nodes = nullptr;  // per draw-list entry
+};
+inline const InstanceParams& world_instance(WorldBuf w, int i) { return w.instances[i]; }
+inline NodeBuf world_nodes(WorldBuf w, int i) { return w.nodes[i]; }
+#include "world.glsl"
 #undef OCTARAY_PRECISE
 #undef OCTARAY_FN
 

@@ -26,14 +26,15 @@ struct HitDiff {
 inline bool same_hit(const PixelHit& a, const PixelHit& b) {
   // t and depth exactly: +inf on both sides for a miss.
   return a.hit == b.hit && a.payload == b.payload && a.t == b.t && a.depth == b.depth &&
-         a.node_origin == b.node_origin && a.level == b.level && a.iterations == b.iterations;
+         a.node_origin == b.node_origin && a.level == b.level && a.iterations == b.iterations &&
+         a.instance == b.instance;
 }
 
 inline std::string describe(const PixelHit& h) {
   std::ostringstream s;
   s << (h.hit ? "hit" : "miss") << " payload " << h.payload << " t " << h.t << " depth " << h.depth << " node ("
     << h.node_origin.x << "," << h.node_origin.y << "," << h.node_origin.z << ") level " << h.level << " iterations "
-    << h.iterations;
+    << h.iterations << " instance " << h.instance;
   return s.str();
 }
 

@@ -69,7 +69,8 @@ struct PixelHit {
   float depth = 0.0f;           // view depth of the hit (+inf on a miss)
   glm::ivec3 node_origin{0};    // hit node's lowest corner, finest voxels
   int level = 0;                // hit node's tree level (0 = root)
-  int iterations = 0;           // loop steps of the primary ray
+  int iterations = 0;           // loop steps of the primary ray (over every instance traced, for a world)
+  std::uint32_t instance = 0;   // world renders: InstanceHandle::index of the instance hit (0 otherwise)
 };
 
 // Figures of one frame.

@@ -1,0 +1,102 @@
+#include "world_draw.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <glm/geometric.hpp>
+
+namespace octaray {
+namespace {
+
+// Nothing of the instance is on screen: traced by shadow rays only.
+constexpr float k_off_screen = 3.0e38f;
+
+
+// The screen rectangle and view-depth bound of the grid box of `p`, from its
+// eight corners: conservative by two pixels and a relative 1e-5 in depth.
+void bound_instance(shader::InstanceParams& p, const Camera& camera, const FrameSetup& world, int width, int height) {
+  glm::vec3 forward = camera_forward(camera), right = camera_right(camera), up = camera_up(camera);
+  float cells = std::ldexp(1.0f, p.f.svo_grid.x);
+  float near = camera.near_plane, far = camera.far_plane;
+  float z_min = 3.0e38f, z_max = -3.0e38f;
+  glm::vec2 lo(3.0e38f), hi(-3.0e38f);
+  bool straddles = false;
+  for (int c = 0; c < 8; ++c) {
+    glm::vec4 g((c & 1) ? cells : 0.0f, (c & 2) ? cells : 0.0f, (c & 4) ? cells : 0.0f, 1.0f);
+    glm::vec3 d = glm::vec3(p.world_from_grid * g) - camera.position;
+    float z = glm::dot(d, forward);
+    z_min = std::min(z_min, z), z_max = std::max(z_max, z);
+    if (!(z > near * 0.5f)) {
+      straddles = true;
+      continue;
+    }
+    glm::vec2 ndc(glm::dot(d, right) / (z * world.tan_half_x), glm::dot(d, up) / (z * world.tan_half_y));
+    glm::vec2 px((ndc.x + 1.0f) * 0.5f * static_cast<float>(width), (1.0f - ndc.y) * 0.5f * static_cast<float>(height));
+    lo = glm::min(lo, px), hi = glm::max(hi, px);
+  }
+  p.bound = {z_min - std::abs(z_min) * 1.0e-5f - 1.0e-6f, 0.0f, 0.0f, 0.0f};
+  if (!(z_max >= near) || !(z_min <= far)) {
+    p.rect = {0, 0, 0, 0};
+    p.bound.x = k_off_screen;
+    return;
+  }
+  if (straddles) {
+    p.rect = {0, 0, width, height};
+    return;
+  }
+  auto clamp_x = [&](float v) { return static_cast<int>(std::clamp(v, -1.0f, static_cast<float>(width) + 1.0f)); };
+  auto clamp_y = [&](float v) { return static_cast<int>(std::clamp(v, -1.0f, static_cast<float>(height) + 1.0f)); };
+  p.rect = {std::max(clamp_x(std::floor(lo.x)) - 2, 0), std::max(clamp_y(std::floor(lo.y)) - 2, 0),
+            std::min(clamp_x(std::ceil(hi.x)) + 2, width), std::min(clamp_y(std::ceil(hi.y)) + 2, height)};
+  if (p.rect.x >= p.rect.z || p.rect.y >= p.rect.w) {
+    p.rect = {0, 0, 0, 0};
+    p.bound.x = k_off_screen;
+  }
+}
+
+}  // namespace
+
+Status make_world_draw(const World& world, const Camera& camera, const RenderSettings& settings, int width,
+                       int height, WorldDraw& out) {
+  SvoHeader unit;  // grid = world space
+  auto ws = make_frame_setup(unit, camera, settings, width, height, {});
+  if (!ws) return ws.error();
+  out.world = *ws;
+  out.params.clear();
+  out.entries.clear();
+  out.unsorted_params.clear();
+  out.unsorted_entries.clear();
+  std::span<const World::VolumeSlot> volumes = world.volume_slots();
+  std::span<const World::InstanceSlot> instances = world.instance_slots();
+  for (std::uint32_t i = 0; i < instances.size(); ++i) {
+    const World::InstanceSlot& slot = instances[i];
+    if (!slot.alive || !slot.instance.visible) continue;
+    const World::VolumeSlot& v = volumes[slot.instance.volume.index];
+    auto setup = make_frame_setup(v.svo.header(), camera, settings, width, height, slot.instance.transform);
+    if (!setup) return Error{"instance " + std::to_string(i) + ": " + setup.error().message};
+    shader::InstanceParams p{};
+    p.f = setup->params;
+    p.grid_from_world = setup->grid_from_world;
+    p.world_from_grid = world_from_grid(v.svo.header(), slot.instance.transform);
+    p.nodes = {0u, static_cast<std::uint32_t>(v.svo.words().size()), i, 0u};
+    bound_instance(p, camera, out.world, width, height);
+    out.unsorted_params.push_back(p);
+    out.unsorted_entries.push_back({*setup, &v, slot.instance.volume.index});
+  }
+  // Front to back by bound, ties by instance index: the same order on every
+  // renderer, so equal-depth ties resolve alike.
+  const std::vector<shader::InstanceParams>& u = out.unsorted_params;
+  out.order.resize(u.size());
+  std::iota(out.order.begin(), out.order.end(), 0u);
+  std::sort(out.order.begin(), out.order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return u[a].bound.x < u[b].bound.x || (u[a].bound.x == u[b].bound.x && u[a].nodes.z < u[b].nodes.z);
+  });
+  for (std::uint32_t k : out.order) {
+    out.params.push_back(u[k]);
+    out.entries.push_back(out.unsorted_entries[k]);
+  }
+  return {};
+}
+
+}  // namespace octaray
