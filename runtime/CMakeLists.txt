@@ -18,10 +18,16 @@ add_library(octaray_core
   src/world_raycaster.cpp
 )
 add_library(octaray::core ALIAS octaray_core)
-target_include_directories(octaray_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+# Build-only helpers (warnings, shader sources, header-only JSON) are linked
+# through $<BUILD_INTERFACE:>, so the installed package does not need them
+# (cmake/install.cmake).
+target_include_directories(octaray_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(octaray_core PUBLIC glm::glm TBB::tbb Threads::Threads
-                      PRIVATE octaray_options octaray_shaders nlohmann_json::nlohmann_json)
+                      PRIVATE $<BUILD_INTERFACE:octaray_options> $<BUILD_INTERFACE:octaray_shaders>
+                              $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_definitions(octaray_core PUBLIC GLM_FORCE_XYZW_ONLY)
+target_compile_features(octaray_core PUBLIC cxx_std_20)
 
 # octaray::import: images (OpenImageIO) and glTF meshes (tinygltf, stb_image: header-only).
 # Debian's OpenImageIO CMake config wants optional tools and OpenCV; pkg-config does not.
@@ -42,8 +48,9 @@ add_library(octaray_import
   src/import/triangle_octree.cpp
 )
 add_library(octaray::import ALIAS octaray_import)
-target_include_directories(octaray_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
-target_link_libraries(octaray_import PUBLIC octaray::core PRIVATE PkgConfig::OpenImageIO octaray_options)
+target_include_directories(octaray_import PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
+target_link_libraries(octaray_import PUBLIC octaray::core PRIVATE PkgConfig::OpenImageIO $<BUILD_INTERFACE:octaray_options>)
 
 # ---- octaray::gl: GPU raycaster, GPU stats, headless EGL context -----------
 # GL calls live only in this target. It is part of the runtime, so it shares
@@ -62,7 +69,9 @@ add_library(octaray_gl
   src/gl/shader_source.cpp
 )
 add_library(octaray::gl ALIAS octaray_gl)
-target_include_directories(octaray_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_include_directories(octaray_gl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(octaray_gl PUBLIC octaray::core
-                      PRIVATE PkgConfig::octaray_epoxy octaray_options octaray_shaders octaray_shaders_embedded)
+                      PRIVATE PkgConfig::octaray_epoxy $<BUILD_INTERFACE:octaray_options> $<BUILD_INTERFACE:octaray_shaders>
+                              $<BUILD_INTERFACE:octaray_shaders_embedded>)
 # ---- end of octaray::gl -----------------------------------------------------
