@@ -23,7 +23,7 @@ void main() {
   if (tile <= 0 || t.x >= tiles.x || t.y >= tiles.y) return;
   ivec2 lo = t * tile;
   ivec2 hi = min(lo + ivec2(tile), frame.image.xy);
-  BeamResult r = beam_trace(0, frame_svo(frame), beam_frustum(frame, lo, hi), frame.svo_grid.w);
+  BeamResult r = beam_trace(all_nodes(), frame_svo(frame), beam_frustum(frame, lo, hi), frame.svo_grid.w);
   beam_start[t.y * tiles.x + t.x] = r.t_start;
 #if OCTARAY_GPU_STATS
   stats_add(OCTARAY_STAT_BEAM_STEPS, uint(r.steps));

@@ -5,8 +5,14 @@
 #define OCTARAY_NODES_GLSL
 
 layout(std430, binding = OCTARAY_BINDING_NODES) readonly buffer Nodes { uint nodes[]; };
-#define NodeBuf int
-uint svo_word(NodeBuf buf, uint i) { return i < uint(nodes.length()) ? nodes[i] : 0u; }
+// One tree's words in the buffer: x: first word, y: word count (a world
+// pool holds many trees; a single volume is the whole buffer).
+#define NodeBuf uvec2
+uint svo_word(NodeBuf buf, uint i) {
+  uint at = buf.x + i;
+  return i < buf.y && at < uint(nodes.length()) ? nodes[at] : 0u;
+}
+NodeBuf all_nodes() { return uvec2(0u, uint(nodes.length())); }
 // No multiply-add fusion where rounding decides which cell a ray is in.
 #define OCTARAY_PRECISE precise
 // Function prefix of the shared sources (C++: inline).

@@ -38,7 +38,7 @@ struct HitRecord {
   float t;         // TraceHit.t: view depth of the entry point, grid rays
   uint payload;
   int iterations;  // loop steps of the primary ray (0 when reused)
-  int face;        // entry face axis, -1 when the ray started inside
+  int face;        // entry face axis + 1 (0: the ray started inside) + 4 x draw-list index (worlds)
 };
 layout(std430, binding = OCTARAY_BINDING_HITS) writeonly buffer Hits { HitRecord hits[]; };
 #endif
@@ -209,7 +209,7 @@ float sun_visibility(SvoInfo svo, TraceHit hit, TraceRay ray, inout uint rays) {
     return 1.0f;
   }
   rays += 1u;
-  return svo_trace(0, svo, shade_shadow_ray(hit, ray, sun)).hit ? 0.0f : 1.0f;
+  return svo_trace(all_nodes(), svo, shade_shadow_ray(hit, ray, sun)).hit ? 0.0f : 1.0f;
 }
 
 PixelCounts raycast_pixel(ivec2 px) {
@@ -227,7 +227,7 @@ PixelCounts raycast_pixel(ivec2 px) {
     // of them, can escape it.
     TraceRay short_ray = ray;
     short_ray.t_min = max(ray.t_min, o.hit.t);
-    TraceHit v = svo_trace(0, svo, short_ray);
+    TraceHit v = svo_trace(all_nodes(), svo, short_ray);
     counts.rays += 1u;
     counts.verified += 1u;
     counts.iterations += uint(v.iterations);
@@ -254,7 +254,7 @@ PixelCounts raycast_pixel(ivec2 px) {
       int tiles_x = (frame.image.x + tile - 1) / tile;
       t_start = beam_start[(px.y / tile) * tiles_x + px.x / tile];
     }
-    PixelResult r = shade_render_pixel(0, frame, px, t_start);
+    PixelResult r = shade_render_pixel(all_nodes(), frame, px, t_start);
     o.color = r.color;
     o.hit = r.hit;
     o.point = r.hit.hit ? r.ray.origin + r.ray.dir * r.hit.t : r.ray.dir;
@@ -266,7 +266,7 @@ PixelCounts raycast_pixel(ivec2 px) {
   }
   imageStore(color_image, ivec2(px.x, frame.image.y - 1 - px.y), vec4(o.color, 1.0f));
 #if OCTARAY_WRITE_HITS
-  hits[q] = HitRecord(o.hit.cell, o.hit.hit ? o.hit.level : -1, o.hit.t, o.hit.payload, o.hit.iterations, o.hit.face);
+  hits[q] = HitRecord(o.hit.cell, o.hit.hit ? o.hit.level : -1, o.hit.t, o.hit.payload, o.hit.iterations, o.hit.face + 1);
 #endif
   if (rp.flags.z != 0) {
     history_out[q] = HistoryRecord(uvec4(floatBitsToUint(o.point), o.hit.hit ? o.hit.payload : 0u),

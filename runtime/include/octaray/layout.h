@@ -53,6 +53,7 @@
 #define OCTARAY_BINDING_HISTORY_OUT 6
 #define OCTARAY_BINDING_REPROJECT 7
 #define OCTARAY_BINDING_REPROJECT_PARAMS 8
+#define OCTARAY_BINDING_INSTANCES 9
 /* Counter words of the Stats buffer: 64-bit sums as (low, high) pairs. */
 #define OCTARAY_STAT_RAYS 0u
 #define OCTARAY_STAT_ITERATIONS 2u

@@ -13,8 +13,10 @@
 #include "gl/gl_state.hpp"
 #include "gl/gpu_timeline.hpp"
 #include "gl/hit_record.hpp"
+#include "gl/node_pool.hpp"
 #include "gl/reproject_params.hpp"
 #include "gl/shader_program.hpp"
+#include "world_draw.hpp"
 
 namespace octaray::gl {
 namespace {
@@ -72,6 +74,9 @@ Result<Target> host_target(GLuint texture) {
   return Target{texture, static_cast<GLenum>(format), width, height};
 }
 
+// The draw-list index a hit record names (0 for a single volume).
+int record_draw(const HitRecord& r) { return r.face >> 2; }
+
 // The public record of a pixel, through the same function the CPU uses.
 PixelHit to_pixel_hit(const FrameSetup& setup, const HitRecord& r, int x, int y) {
   shader::TraceHit h;
@@ -80,7 +85,7 @@ PixelHit to_pixel_hit(const FrameSetup& setup, const HitRecord& r, int x, int y)
   h.t = r.t;
   h.cell = glm::ivec3(r.cell[0], r.cell[1], r.cell[2]);
   h.level = h.hit ? r.level : 0;
-  h.face = r.face;
+  h.face = (r.face & 3) - 1;
   h.iterations = r.iterations;
   h.lod_cut = false;
   return make_pixel_hit(setup, h, shader::frame_camera_ray(setup.params, {x, y}), x, y);
@@ -128,17 +133,18 @@ struct PreviousFrame {
 
 struct Renderer::Impl {
   Impl(const RendererDesc& d, ShaderProgram raycast_program, ShaderProgram present_program, ShaderProgram beam_program,
-       ShaderProgram splat_depth_program, ShaderProgram splat_pick_program);
+       ShaderProgram splat_depth_program, ShaderProgram splat_pick_program, ShaderProgram world_program);
 
   Target own_target(int width, int height);
   void reserve_hits(std::uint64_t pixels);
   void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
                const VolumeTransform& transform);
+  void raycast_world(const Target& target, std::uint32_t world_id);
   ReprojectParams reproject_params(const FrameSetup& frame, const RenderSettings& settings, bool use_history) const;
   std::uint64_t frame_bytes() const;
 
   RendererDesc desc;
-  ShaderProgram raycast_program, present_program, beam_program, splat_depth_program, splat_pick_program;
+  ShaderProgram raycast_program, present_program, beam_program, splat_depth_program, splat_pick_program, world_program;
   GpuTimeline timeline;
   GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
            sampler = make_sampler();
@@ -153,13 +159,20 @@ struct Renderer::Impl {
   Target own{};                   // the owned colour texture
   Target latest{};                // the latest frame's target
   std::optional<FrameSetup> setup;  // the latest frame's parameters
+  // World renders: the node pool, the draw list (kept for read_hits, reused
+  // frame to frame without allocating) and its instance buffer.
+  NodePool pool;
+  WorldDraw draw;
+  GrowingBuffer instances;
+  PoolFigures pool_figures;
+  bool latest_is_world = false;
 };
 
 Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgram present_p, ShaderProgram beam_p,
-                     ShaderProgram splat_depth_p, ShaderProgram splat_pick_p)
+                     ShaderProgram splat_depth_p, ShaderProgram splat_pick_p, ShaderProgram world_p)
     : desc(d), raycast_program(std::move(raycast_p)), present_program(std::move(present_p)),
       beam_program(std::move(beam_p)), splat_depth_program(std::move(splat_depth_p)),
-      splat_pick_program(std::move(splat_pick_p)), timeline(d.gpu_timers, d.gpu_stats) {
+      splat_pick_program(std::move(splat_pick_p)), world_program(std::move(world_p)), timeline(d.gpu_timers, d.gpu_stats) {
   glNamedBufferStorage(frame_ubo.id(), sizeof(shader::FrameParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferStorage(reproject_ubo.id(), sizeof(ReprojectParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
   label(GL_BUFFER, reproject_ubo.id(), "octaray reprojection");
@@ -284,6 +297,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   glMemoryBarrier(k_after_raycast);
   timeline.close_frame();
   latest = target;
+  latest_is_world = false;
   setup = frame;
   if (settings.reprojection) {
     history_in = history_out;
@@ -293,10 +307,50 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   }
 }
 
+void Renderer::Impl::raycast_world(const Target& target, std::uint32_t world_id) {
+  pool_figures = pool.prepare(world_id, draw, desc.upload_budget_bytes);
+  std::uint64_t pixels = pixel_count(target.width, target.height);
+  if (desc.write_hits) reserve_hits(pixels);
+  std::size_t n = draw.params.size();
+  instances.reserve(std::max<std::size_t>(n, 1) * sizeof(shader::InstanceParams), "octaray instances");
+  shader::FrameParams f = draw.world.params;
+  f.svo_root.x = static_cast<int>(n);
+
+  ScopedGlState saved(k_compute_state);
+  DebugGroup group("octaray world raycast");
+  timeline.begin_frame(pixels);
+  glNamedBufferSubData(frame_ubo.id(), 0, sizeof(shader::FrameParams), &f);
+  if (n > 0) {
+    glNamedBufferSubData(instances.buffer.id(), 0, static_cast<GLsizeiptr>(n * sizeof(shader::InstanceParams)),
+                         draw.params.data());
+  }
+  glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
+  // No volume resident yet: any buffer will do, nothing reads it.
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, pool.buffer() ? pool.buffer() : instances.buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_INSTANCES, instances.buffer.id());
+  if (desc.write_hits) {
+    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
+                      static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
+  }
+  if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  glUseProgram(world_program.id());
+  glBindImageTexture(OCTARAY_IMAGE_COLOR, target.texture, 0, GL_FALSE, 0, GL_WRITE_ONLY, target.format);
+  timeline.stamp(GpuPass::raycast, false);
+  glDispatchCompute(group_count(target.width, OCTARAY_WORKGROUP_X), group_count(target.height, OCTARAY_WORKGROUP_Y), 1);
+  timeline.stamp(GpuPass::raycast, true);
+  glMemoryBarrier(k_after_raycast);
+  timeline.close_frame();
+  latest = target;
+  latest_is_world = true;
+  setup = draw.world;
+  previous.reset();  // the single-volume history no longer matches the colour target
+}
+
 std::uint64_t Renderer::Impl::frame_bytes() const {
   return pixel_count(own.width, own.height) * texel_bytes(own.format) + hit_capacity * sizeof(HitRecord) +
          sizeof(shader::FrameParams) + sizeof(ReprojectParams) + beam.bytes + splat.bytes + history[0].bytes +
-         history[1].bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
+         history[1].bytes + instances.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
 }
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -320,9 +374,11 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   if (!splat_depth) return splat_depth.error();
   auto splat_pick = ShaderProgram::compute(files, "reproject.comp", "#define OCTARAY_REPROJECT_PASS 2\n");
   if (!splat_pick) return splat_pick.error();
+  auto world = ShaderProgram::compute(files, "world_raycast.comp", raycast_defines(desc));
+  if (!world) return world.error();
   return std::unique_ptr<Renderer>(new Renderer(std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present),
                                                                        std::move(*beam), std::move(*splat_depth),
-                                                                       std::move(*splat_pick))));
+                                                                       std::move(*splat_pick), std::move(*world))));
 }
 
 const RendererDesc& Renderer::desc() const { return impl_->desc; }
@@ -386,6 +442,25 @@ Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, 
   return {};
 }
 
+Status Renderer::render(const World& world, const Camera& camera, const RenderSettings& settings, int width, int height) {
+  if (Status s = make_world_draw(world, camera, settings, width, height, impl_->draw); !s) {
+    return Error{"render: " + s.error().message};
+  }
+  impl_->raycast_world(impl_->own_target(width, height), world.id());
+  return {};
+}
+
+Status Renderer::render_to_texture(std::uint32_t texture, const World& world, const Camera& camera,
+                                   const RenderSettings& settings) {
+  auto target = host_target(texture);
+  if (!target) return target.error();
+  if (Status s = make_world_draw(world, camera, settings, target->width, target->height, impl_->draw); !s) {
+    return Error{"render_to_texture: " + s.error().message};
+  }
+  impl_->raycast_world(*target, world.id());
+  return {};
+}
+
 Status Renderer::present(int x, int y, int width, int height) {
   if (!impl_->latest.texture) return Error{"present: nothing rendered yet"};
   if (width < 1 || height < 1) return Error{"present: empty viewport"};
@@ -443,7 +518,16 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      out[i] = to_pixel_hit(*impl_->setup, records[i], x, y);
+      if (!impl_->latest_is_world) {
+        out[i] = to_pixel_hit(*impl_->setup, records[i], x, y);
+        continue;
+      }
+      // A world frame: the hit instance's own frame decodes the record.
+      const WorldDraw& d = impl_->draw;
+      std::size_t draw = static_cast<std::size_t>(record_draw(records[i]));
+      bool hit = records[i].level >= 0 && draw < d.entries.size();
+      out[i] = to_pixel_hit(hit ? d.entries[draw].setup : d.world, records[i], x, y);
+      if (hit) out[i].instance = d.params[draw].nodes.z;
     }
   }
   return out;
@@ -453,7 +537,11 @@ void Renderer::finish() { glFinish(); }
 
 RendererStats Renderer::stats() {
   RendererStats s;
-  s.node_buffer_bytes = impl_->node_words * 4;
+  s.node_buffer_bytes = impl_->node_words * 4 + impl_->pool.bytes();
+  s.volumes_resident = impl_->pool_figures.resident;
+  s.instances_waiting = impl_->pool_figures.waiting;
+  s.instances_too_large = impl_->pool_figures.too_large;
+  s.upload_bytes = impl_->pool_figures.upload_bytes;
   s.frame_buffer_bytes = impl_->frame_bytes();
   std::optional<GpuFrameFigures> f = impl_->timeline.poll();
   if (!f) return s;

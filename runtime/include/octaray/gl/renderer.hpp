@@ -16,7 +16,8 @@
 // GL state: every call saves and restores what it changes, and nothing else
 // is touched:
 //   render():  current program; the SSBO bindings at OCTARAY_BINDING_NODES,
-//              _HITS, _STATS, _BEAM, _HISTORY_IN, _HISTORY_OUT, _REPROJECT and
+//              _HITS, _STATS, _BEAM, _HISTORY_IN, _HISTORY_OUT, _REPROJECT,
+//              _INSTANCES and
 //              the UBO bindings at OCTARAY_BINDING_FRAME and _REPROJECT_PARAMS
 //              (indexed and generic); image unit OCTARAY_IMAGE_COLOR.
 //   present(): current program, vertex array, viewport, the GL_TEXTURE_2D
@@ -48,6 +49,7 @@
 #include "octaray/render.hpp"
 #include "octaray/result.hpp"
 #include "octaray/svo.hpp"
+#include "octaray/world.hpp"
 
 namespace octaray::gl {
 
@@ -67,6 +69,8 @@ struct RendererDesc {
   bool debug_output = false;                       // install a KHR_debug callback that forwards the
                                                    // context's messages to octaray::log (replaces the
                                                    // host's callback; HeadlessContext does this itself)
+  std::uint64_t upload_budget_bytes = 32ull << 20;  // world renders: node bytes uploaded per frame at most
+                                                   // (one volume always goes); 0 = no limit
 };
 
 // Figures of one finished GPU frame, from an earlier frame than the one just
@@ -81,7 +85,12 @@ struct RendererStats {
   double beam_ms = 0.0;                // GPU time of the beam pre-pass (0 when off)
   double reproject_ms = 0.0;           // GPU time of the reprojection splat (0 without history)
   double present_ms = 0.0;             // GPU time of that frame's latest present() (0 if none)
-  std::uint64_t node_buffer_bytes = 0;  // GPU memory of the node buffer
+  std::uint64_t node_buffer_bytes = 0;  // GPU memory of the node buffers (single volume + world pool)
+  // World renders (the latest render(World) call):
+  std::uint32_t volumes_resident = 0;     // volumes in the GPU node pool
+  std::uint32_t instances_waiting = 0;    // not drawn: their volume waits for the upload budget
+  std::uint32_t instances_too_large = 0;  // not drawn: their volume exceeds the GPU buffer limit (logged)
+  std::uint64_t upload_bytes = 0;      // node bytes that frame uploaded
   std::uint64_t frame_buffer_bytes = 0;  // GPU memory of the owned colour texture, hit records, counters
 };
 
@@ -119,6 +128,17 @@ class Renderer {
   // GL_RGBA8, GL_RGBA16F or GL_RGBA32F; its level-0 size is the frame size.
   Status render_to_texture(std::uint32_t texture, const Camera& camera, const RenderSettings& settings,
                            const VolumeTransform& transform = {});
+  // Draws every visible instance of `world`: the nearest hit over
+  // instances, identical hit for hit to render_cpu(world, ...). First
+  // uploads the volumes it lacks (or holds an older revision of) into one
+  // node pool, nearest first, within desc().upload_budget_bytes; instances
+  // of volumes still waiting are not drawn that frame (stats() counts
+  // them). Every pixel is cast (no beam pre-pass or reprojection for
+  // worlds yet). Errors: bad camera/settings/size.
+  Status render(const World& world, const Camera& camera, const RenderSettings& settings, int width, int height);
+  Status render_to_texture(std::uint32_t texture, const World& world, const Camera& camera,
+                           const RenderSettings& settings);
+
   // Draws the latest frame, sRGB-encoded, over the viewport rectangle
   // (x, y, width, height) of the bound draw framebuffer (draw buffer 0).
   Status present(int x, int y, int width, int height);
@@ -132,7 +152,8 @@ class Renderer {
   // The latest frame as linear RGB, row 0 at the top (like CpuFrame::color).
   // Waits for the GPU: for tools and tests, not per frame.
   Result<std::vector<glm::vec3>> read_color();
-  // The latest frame's hits, identical in meaning to CpuFrame::hits. Waits
+  // The latest frame's hits, identical in meaning to CpuFrame::hits (for a
+  // world frame: PixelHit::instance names the instance hit). Waits
   // for the GPU. Errors: no frame yet, write_hits off.
   Result<std::vector<PixelHit>> read_hits();
 

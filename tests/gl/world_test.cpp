@@ -1,0 +1,182 @@
+// Worlds on the GPU: the same hits as the CPU reference's world render
+// (itself checked against single-volume renders), the node pool's upload
+// budget and re-uploads, and two worlds on two renderers side by side.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gl_test.hpp"
+#include "hit_compare.hpp"
+#include "octaray/procgen/scenes.hpp"
+#include "octaray/world.hpp"
+
+namespace octaray::test {
+namespace {
+
+Svo build_scene(const char* name, int depth, Branching b = Branching::b8) {
+  auto gen = procgen::make_scene(name);
+  EXPECT_TRUE(gen) << gen.error().message;
+  auto svo = build(**gen, build_desc(depth, b));
+  EXPECT_TRUE(svo) << svo.error().message;
+  return std::move(*svo);
+}
+
+constexpr int k_w = 128, k_h = 96;
+
+CpuRenderDesc frame_size() {
+  CpuRenderDesc d;
+  d.width = k_w, d.height = k_h;
+  return d;
+}
+
+// A sphere, a second one moved, a rotated csg at branching 64 and a
+// flattened sphere as the floor (shadows fall across instances).
+struct Scene {
+  World world;
+  VolumeHandle sphere, csg;
+  std::vector<InstanceHandle> instances;
+  Scene() {
+    sphere = *world.add_volume(build_scene("sphere", 6));
+    csg = *world.add_volume(build_scene("csg", 6, Branching::b64));
+    add(sphere, glm::mat4(1.0f));
+    add(sphere, glm::translate(glm::mat4(1.0f), {0.7f, 0.2f, -0.4f}));
+    add(csg, glm::rotate(glm::translate(glm::mat4(1.0f), {-0.6f, -0.1f, 0.3f}), 0.6f, glm::vec3(0.3f, 1.0f, 0.2f)));
+    add(sphere, glm::scale(glm::translate(glm::mat4(1.0f), {-1.5f, -0.6f, -1.5f}), {4.0f, 0.125f, 4.0f}));
+  }
+  void add(VolumeHandle v, glm::mat4 m) {
+    auto h = world.add_instance(v, {m});
+    EXPECT_TRUE(h) << h.error().message;
+    instances.push_back(*h);
+  }
+};
+
+RenderSettings settings() {
+  RenderSettings s;
+  s.shadows = true;
+  s.sun_direction = {0.3f, 1.0f, 0.2f};
+  return s;
+}
+
+const Camera k_camera = look_at({2.2f, 1.7f, 2.6f}, {0.2f, 0.1f, 0.2f});
+
+// Returns the CPU frame it compared with.
+CpuFrame expect_same_as_cpu(gl::Renderer& renderer, const World& world, const Camera& camera, const RenderSettings& s,
+                            const char* what, std::size_t min_hits = k_w * k_h / 4) {
+  auto cpu = render_cpu(world, camera, s, frame_size());
+  EXPECT_TRUE(cpu) << cpu.error().message;
+  auto hits = renderer.read_hits();
+  auto color = renderer.read_color();
+  EXPECT_TRUE(hits && color);
+  if (!cpu || !hits || !color) return {};
+  HitDiff diff;
+  compare_hits(*cpu, *hits, diff);
+  compare_colors(*cpu, *color, diff);
+  std::size_t hit_pixels = 0;
+  for (const PixelHit& h : cpu->hits) hit_pixels += h.hit ? 1 : 0;
+  std::printf("[ WORLD ] %s: %zu of %zu pixels differ (%zu hits), max colour error %.2g\n", what, diff.differing,
+              diff.compared, hit_pixels, static_cast<double>(diff.max_color_error));
+  EXPECT_EQ(diff.differing, 0u) << what << ": " << diff.first;
+  EXPECT_LT(diff.max_color_error, 2e-3f) << what;  // half-float colour texture
+  EXPECT_GE(hit_pixels, min_hits) << what;
+  renderer.finish();
+  gl::RendererStats st = renderer.stats();
+  EXPECT_TRUE(st.valid);
+  EXPECT_EQ(st.frame.rays_cast, cpu->stats.rays_cast) << what;
+  EXPECT_EQ(st.frame.total_iterations, cpu->stats.total_iterations) << what;
+  return std::move(*cpu);
+}
+
+std::size_t pixels_of(const CpuFrame& f, std::uint32_t instance) {
+  std::size_t n = 0;
+  for (const PixelHit& h : f.hits) n += h.hit && h.instance == instance ? 1 : 0;
+  return n;
+}
+
+class WorldGpu : public GlTest {};
+
+TEST_F(WorldGpu, SameHitsAsTheCpuWorldRender) {
+  Scene scene;
+  auto renderer = make_renderer();
+  ASSERT_TRUE(renderer);
+  RenderSettings s = settings();
+  ASSERT_TRUE(renderer->render(scene.world, k_camera, s, k_w, k_h));
+  CpuFrame all = expect_same_as_cpu(*renderer, scene.world, k_camera, s, "4 instances, shadows");
+  for (InstanceHandle h : scene.instances) EXPECT_GT(pixels_of(all, h.index), 100u) << "instance " << h.index;
+  gl::RendererStats st = renderer->stats();
+  EXPECT_EQ(st.volumes_resident, 2u);  // four instances, two volumes
+  EXPECT_EQ(st.instances_waiting, 0u);
+  // Move an instance, hide one, change the view and the mode.
+  ASSERT_TRUE(scene.world.set_transform(scene.instances[1], {glm::translate(glm::mat4(1.0f), {0.3f, 0.6f, 0.1f})}));
+  ASSERT_TRUE(scene.world.set_visible(scene.instances[0], false));
+  Camera near = look_at({0.9f, 0.8f, 1.2f}, {0.3f, 0.4f, 0.2f});
+  ASSERT_TRUE(renderer->render(scene.world, near, s, k_w, k_h));
+  expect_same_as_cpu(*renderer, scene.world, near, s, "moved, hidden, near");
+  EXPECT_EQ(renderer->stats().upload_bytes, 0u);  // nothing new to upload
+  s.mode = RenderMode::normals;
+  s.lod_bias = 2.0f;
+  ASSERT_TRUE(renderer->render(scene.world, k_camera, s, k_w, k_h));
+  expect_same_as_cpu(*renderer, scene.world, k_camera, s, "normals, LOD bias 2");
+  // An empty world draws the sky.
+  World empty;
+  ASSERT_TRUE(renderer->render(empty, k_camera, settings(), k_w, k_h));
+  expect_same_as_cpu(*renderer, empty, k_camera, settings(), "empty world", 0);
+}
+
+TEST_F(WorldGpu, UploadsWithinTheBudgetAndReuploadsReplacedVolumes) {
+  Scene scene;
+  gl::RendererDesc desc;
+  desc.upload_budget_bytes = 1;  // one volume per frame
+  auto renderer = make_renderer(desc);
+  ASSERT_TRUE(renderer);
+  RenderSettings s = settings();
+  ASSERT_TRUE(renderer->render(scene.world, k_camera, s, k_w, k_h));
+  renderer->finish();
+  gl::RendererStats first = renderer->stats();
+  std::printf("[ WORLD ] budget 1 byte: frame 1 uploads %llu bytes, %u volume resident, %u instance(s) waiting\n",
+              static_cast<unsigned long long>(first.upload_bytes), first.volumes_resident, first.instances_waiting);
+  EXPECT_EQ(first.instances_waiting, 1u);  // the csg instance
+  EXPECT_EQ(first.volumes_resident, 1u);
+  EXPECT_EQ(first.upload_bytes, (*scene.world.svo(scene.sphere))->byte_size());  // the nearest volume first
+  ASSERT_TRUE(renderer->render(scene.world, k_camera, s, k_w, k_h));
+  renderer->finish();
+  gl::RendererStats second = renderer->stats();
+  EXPECT_EQ(second.instances_waiting, 0u);
+  EXPECT_EQ(second.volumes_resident, 2u);
+  EXPECT_EQ(second.upload_bytes, (*scene.world.svo(scene.csg))->byte_size());
+  CpuFrame before = expect_same_as_cpu(*renderer, scene.world, k_camera, s, "after two budgeted frames");
+  // An edit: the csg volume replaced by a coarser tree is uploaded again.
+  ASSERT_TRUE(scene.world.replace_volume(scene.csg, build_scene("csg", 5, Branching::b8)));
+  ASSERT_TRUE(renderer->render(scene.world, k_camera, s, k_w, k_h));
+  renderer->finish();
+  EXPECT_EQ(renderer->stats().upload_bytes, (*scene.world.svo(scene.csg))->byte_size());
+  CpuFrame after = expect_same_as_cpu(*renderer, scene.world, k_camera, s, "after replace_volume");
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < after.hits.size(); ++i) changed += test::same_hit(before.hits[i], after.hits[i]) ? 0 : 1;
+  std::printf("[ WORLD ] replace_volume changed %zu pixels\n", changed);
+  EXPECT_GT(changed, 100u);
+}
+
+TEST_F(WorldGpu, TwoWorldsOnTwoRenderersStayIndependent) {
+  Scene a;
+  World b;
+  auto v = b.add_volume(build_scene("menger", 5));
+  ASSERT_TRUE(v);
+  ASSERT_TRUE(b.add_instance(*v, {glm::translate(glm::mat4(1.0f), {-0.5f, -0.5f, -0.5f})}));
+  auto ra = make_renderer(), rb = make_renderer();
+  ASSERT_TRUE(ra && rb);
+  // Interleaved frames, and a single-volume frame on the same renderer too.
+  Svo single = build_scene("sphere", 5);
+  ASSERT_TRUE(ra->upload(single));
+  for (int round = 0; round < 2; ++round) {
+    ASSERT_TRUE(ra->render(a.world, k_camera, settings(), k_w, k_h));
+    ASSERT_TRUE(rb->render(b, k_camera, settings(), k_w, k_h));
+    expect_same_as_cpu(*ra, a.world, k_camera, settings(), "world a");
+    expect_same_as_cpu(*rb, b, k_camera, settings(), "world b", 500);
+    ASSERT_TRUE(ra->render(k_camera, settings(), k_w, k_h));
+  }
+  // A handle of world b means nothing to world a.
+  auto hb = b.add_instance(*v);
+  ASSERT_TRUE(hb);
+  EXPECT_FALSE(a.world.set_visible(*hb, false));
+}
+
+}  // namespace
+}  // namespace octaray::test
