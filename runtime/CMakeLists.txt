@@ -16,6 +16,7 @@ add_library(octaray_core
   src/world.cpp
   src/world_draw.cpp
   src/world_raycaster.cpp
+  src/chunk_streamer.cpp
 )
 add_library(octaray::core ALIAS octaray_core)
 # Build-only helpers (warnings, shader sources, header-only JSON) are linked

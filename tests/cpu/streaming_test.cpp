@@ -1,0 +1,255 @@
+// Chunk streaming and edits over the unbounded terrain: budgets, LOD rings,
+// thread-count independence, and edits that rebuild only what they touch.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <random>
+#include <tuple>
+
+#include "octaray/procgen/world_terrain.hpp"
+#include "octaray/streaming.hpp"
+
+namespace octaray {
+namespace {
+
+std::shared_ptr<const WorldField> terrain() {
+  procgen::WorldTerrainDesc t;
+  t.feature = 128.0;
+  t.height = 24.0;
+  auto f = procgen::make_world_terrain(t);
+  EXPECT_TRUE(f) << f.error().message;
+  return std::shared_ptr<const WorldField>(std::move(*f));
+}
+
+StreamingDesc small_desc(int threads = 2) {
+  StreamingDesc d;
+  d.field = terrain();
+  d.chunk_log2 = 5;  // 32^3 voxels per chunk
+  d.voxel_size = 1.0f / 32.0f;  // one world unit per chunk edge
+  d.chunk_y_min = -1, d.chunk_y_max = 1;
+  d.near_radius = 1.5f;
+  d.ring_width = 1.0f;
+  d.max_coarsening = 2;
+  d.far_radius = 4.0f;
+  d.threads = threads;
+  return d;
+}
+
+using Key = std::tuple<int, int, int>;
+
+// Every resident chunk's depth and words, by key.
+std::map<Key, std::pair<int, std::vector<std::uint32_t>>> snapshot(const ChunkStreamer& s, const World& w) {
+  std::map<Key, std::pair<int, std::vector<std::uint32_t>>> out;
+  for (const ChunkStreamer::Chunk& c : s.resident_chunks()) {
+    std::vector<std::uint32_t> words;
+    if (c.volume.generation) {
+      auto svo = w.svo(c.volume);
+      EXPECT_TRUE(svo);
+      words.assign((*svo)->words().begin(), (*svo)->words().end());
+      words.push_back((*svo)->root().payload);
+    }
+    out[{c.key.x, c.key.y, c.key.z}] = {c.depth, std::move(words)};
+  }
+  return out;
+}
+
+TEST(WorldTerrain, ClassifyIsConservative) {
+  auto field = terrain();
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> xz(-5000, 5000), y(-40, 40), size(0, 4);
+  int decided = 0;
+  for (int n = 0; n < 400; ++n) {
+    glm::ivec3 o{xz(rng), y(rng), xz(rng)};
+    int log2 = size(rng);
+    Classification c = field->classify(o, log2);
+    if (c.coverage == Coverage::mixed) continue;
+    decided += 1;
+    int e = 1 << log2;
+    for (int k = 0; k < e * e * e; ++k) {
+      glm::ivec3 v = o + glm::ivec3(k % e, (k / e) % e, k / (e * e));
+      Payload p = field->sample(v);
+      ASSERT_EQ(p, c.coverage == Coverage::empty ? k_empty : c.payload) << "box " << n << " voxel " << k;
+    }
+  }
+  EXPECT_GT(decided, 100);
+}
+
+TEST(Streaming, BadDescriptionsAreErrors) {
+  World world;
+  StreamingDesc d = small_desc();
+  d.field = nullptr;
+  EXPECT_FALSE(ChunkStreamer::create(world, d));
+  d = small_desc();
+  d.chunk_log2 = 2;
+  EXPECT_FALSE(ChunkStreamer::create(world, d));
+  d = small_desc();
+  d.far_radius = 1.0f;  // below near
+  EXPECT_FALSE(ChunkStreamer::create(world, d));
+  d = small_desc();
+  d.threads = 0;
+  EXPECT_FALSE(ChunkStreamer::create(world, d));
+  d = small_desc();
+  auto s = ChunkStreamer::create(world, d);
+  ASSERT_TRUE(s);
+  Brush b;
+  b.half_extent = glm::vec3(-1.0f);
+  EXPECT_FALSE((*s)->carve(b));
+  b.half_extent = glm::vec3(std::nanf(""));
+  EXPECT_FALSE((*s)->fill(b, glm::vec3(1.0f)));
+}
+
+// Once the queue drains, every chunk within the near radius is resident at
+// full depth, farther ones at their ring's depth; 1 and 2 workers give the
+// same trees; the streamed world spans 2^20 voxels per axis, and a camera far
+// from the origin works the same.
+TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
+  glm::vec3 camera{1000.3f, 0.4f, -2000.6f};  // 32000 voxels from the origin
+  std::map<Key, std::pair<int, std::vector<std::uint32_t>>> results[2];
+  for (int t = 1; t <= 2; ++t) {
+    World world;
+    auto s = ChunkStreamer::create(world, small_desc(t));
+    ASSERT_TRUE(s) << s.error().message;
+    (*s)->drain(camera);
+    StreamingStats st = (*s)->stats();
+    std::printf("[ STREAM ] %d thread(s): %u chunks resident (%u drawn), %llu bytes, %llu built, %.1f ms building\n", t,
+                st.resident, st.drawn, static_cast<unsigned long long>(st.resident_bytes),
+                static_cast<unsigned long long>(st.built), st.build_ms);
+    EXPECT_EQ(st.queued, 0u);
+    EXPECT_EQ(st.building, 0u);
+    EXPECT_EQ(world.instance_count(), st.drawn);
+    results[t - 1] = snapshot(**s, world);
+    // Every wanted chunk, checked independently of the streamer's loop.
+    std::size_t wanted = 0;
+    glm::vec3 cam_chunk = camera;  // one world unit per chunk edge
+    for (int y = -1; y < 1; ++y) {
+      for (int z = -6; z <= 6; ++z) {
+        for (int x = -6; x <= 6; ++x) {
+          glm::ivec3 key = glm::ivec3(glm::floor(cam_chunk)) + glm::ivec3(x, 0, z);
+          key.y = y;
+          glm::vec3 d = glm::max(glm::abs(cam_chunk - (glm::vec3(key) + 0.5f)) - 0.5f, glm::vec3(0.0f));
+          float dist = glm::length(d);
+          if (dist > 4.0f) continue;
+          wanted += 1;
+          auto it = results[t - 1].find({key.x, key.y, key.z});
+          ASSERT_NE(it, results[t - 1].end()) << "chunk " << key.x << "," << key.y << "," << key.z << " missing";
+          int expected = dist <= 1.5f ? 5 : std::max(3, 5 - (1 + static_cast<int>(dist - 1.5f)));
+          EXPECT_EQ(it->second.first, expected) << "chunk at distance " << dist;
+        }
+      }
+    }
+    EXPECT_EQ(results[t - 1].size(), wanted);
+    EXPECT_GT(st.drawn, 10u);
+  }
+  EXPECT_TRUE(results[0] == results[1]) << "1 and 2 workers built different trees";
+}
+
+// A scripted flight: resident memory never exceeds the budget, even when the
+// budget holds fewer chunks than the rings want.
+TEST(Streaming, ResidentMemoryStaysWithinTheBudget) {
+  World world;
+  StreamingDesc d = small_desc();
+  d.memory_budget_bytes = 600 * 1024;
+  auto s = ChunkStreamer::create(world, d);
+  ASSERT_TRUE(s);
+  std::uint64_t worst = 0;
+  for (int frame = 0; frame < 240; ++frame) {
+    glm::vec3 camera{frame * 0.05f, 0.3f, 0.5f + 0.02f * frame};
+    (*s)->update(camera);
+    if (frame % 40 == 39) (*s)->drain(camera);
+    StreamingStats st = (*s)->stats();
+    worst = std::max(worst, st.resident_bytes);
+    ASSERT_LE(st.resident_bytes, d.memory_budget_bytes) << "frame " << frame;
+    std::uint64_t world_bytes = 0;
+    for (const World::VolumeSlot& v : world.volume_slots()) world_bytes += v.alive ? v.svo.byte_size() : 0;
+    ASSERT_EQ(world_bytes, st.resident_bytes) << "frame " << frame;
+  }
+  StreamingStats st = (*s)->stats();
+  std::printf("[ STREAM ] budget %llu bytes: peak %llu, %llu built, %llu evicted, %llu refused\n",
+              static_cast<unsigned long long>(d.memory_budget_bytes), static_cast<unsigned long long>(st.peak_resident_bytes),
+              static_cast<unsigned long long>(st.built), static_cast<unsigned long long>(st.evicted),
+              static_cast<unsigned long long>(st.refused));
+  EXPECT_LE(st.peak_resident_bytes, d.memory_budget_bytes);
+  EXPECT_GT(st.evicted + st.refused, 0u);  // the budget did bind
+  EXPECT_GT(worst, d.memory_budget_bytes / 2);
+}
+
+TEST(Streaming, EditsRebuildOnlyTheChunksTheyTouch) {
+  World world;
+  auto s = ChunkStreamer::create(world, small_desc());
+  ASSERT_TRUE(s);
+  glm::vec3 camera{0.5f, 0.2f, 0.5f};
+  (*s)->drain(camera);
+  // Revisions of every drawn chunk before the edit.
+  std::map<Key, std::uint64_t> before;
+  for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) {
+    if (c.volume.generation) before[{c.key.x, c.key.y, c.key.z}] = *world.revision(c.volume);
+  }
+  // A sphere brush at the ground near the camera, and the points it covers.
+  Brush brush;
+  brush.center = {0.9f, 0.0f, 0.6f};
+  brush.half_extent = glm::vec3(0.3f);
+  const float voxel = 1.0f / 32.0f;
+  std::vector<glm::vec3> in, out;
+  std::vector<Payload> out_before;
+  for (float z = 0.2f; z < 1.0f; z += voxel) {
+    for (float y = -0.4f; y < 0.4f; y += voxel) {
+      for (float x = 0.5f; x < 1.3f; x += voxel) {
+        glm::vec3 p = (glm::floor(glm::vec3(x, y, z) / voxel) + 0.5f) * voxel;  // a voxel centre
+        float r = glm::length(p - brush.center);
+        if (r < 0.3f - voxel) in.push_back(p);
+        if (r > 0.3f + voxel) out.push_back(p), out_before.push_back((*s)->lookup(p));
+      }
+    }
+  }
+  std::size_t solid_in = 0;
+  for (glm::vec3 p : in) solid_in += (*s)->lookup(p) != k_empty ? 1 : 0;
+  ASSERT_GT(solid_in, 100u);  // the brush bites into the ground
+  // The chunks it touches, independently: drawn chunks whose box meets the brush's box.
+  std::size_t touched = 0;
+  for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) {
+    glm::vec3 lo = glm::vec3(c.key), hi = lo + 1.0f;
+    bool meets = glm::all(glm::lessThanEqual(brush.center - 0.3f - voxel, hi)) &&
+                 glm::all(glm::lessThanEqual(lo, brush.center + 0.3f + voxel));
+    touched += meets ? 1 : 0;
+  }
+  StreamingStats st0 = (*s)->stats();
+  ASSERT_TRUE((*s)->carve(brush));
+  (*s)->drain(camera);
+  StreamingStats st1 = (*s)->stats();
+  std::printf("[ STREAM ] carve: %zu voxels were solid inside, %llu chunks rebuilt (%zu touched)\n", solid_in,
+              static_cast<unsigned long long>(st1.rebuilt_for_edits - st0.rebuilt_for_edits), touched);
+  EXPECT_EQ(st1.rebuilt_for_edits - st0.rebuilt_for_edits, touched);
+  EXPECT_EQ(st1.built - st0.built, touched);
+  for (glm::vec3 p : in) ASSERT_EQ((*s)->lookup(p), k_empty) << p.x << "," << p.y << "," << p.z;
+  for (std::size_t i = 0; i < out.size(); ++i) ASSERT_EQ((*s)->lookup(out[i]), out_before[i]);
+  // Untouched chunks kept their trees (same revision).
+  std::size_t kept = 0;
+  for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) {
+    auto it = before.find({c.key.x, c.key.y, c.key.z});
+    if (it == before.end() || !c.volume.generation) continue;
+    kept += *world.revision(c.volume) == it->second ? 1 : 0;
+  }
+  EXPECT_EQ(kept + touched, before.size());
+
+  // Fill a box in the air, then paint part of it.
+  Brush box;
+  box.shape = Brush::Shape::box;
+  box.center = {0.4f, 0.6f, 0.4f};
+  box.half_extent = {0.1f, 0.1f, 0.1f};
+  ASSERT_TRUE((*s)->fill(box, {1.0f, 0.0f, 0.0f}));
+  Brush dab;
+  dab.center = {0.5f, 0.6f, 0.4f};
+  dab.half_extent = glm::vec3(0.06f);
+  ASSERT_TRUE((*s)->paint(dab, {0.0f, 0.0f, 1.0f}));
+  (*s)->drain(camera);
+  glm::vec3 red_at = (glm::floor(glm::vec3(0.33f, 0.6f, 0.4f) / voxel) + 0.5f) * voxel;
+  glm::vec3 blue_at = (glm::floor(glm::vec3(0.46f, 0.6f, 0.4f) / voxel) + 0.5f) * voxel;  // in the box and the dab
+  glm::vec3 air_at = (glm::floor(glm::vec3(0.4f, 0.8f, 0.4f) / voxel) + 0.5f) * voxel;
+  EXPECT_NEAR(payload_color((*s)->lookup(red_at)).x, 1.0f, 0.05f);
+  EXPECT_NEAR(payload_color((*s)->lookup(blue_at)).z, 1.0f, 0.05f);
+  EXPECT_EQ((*s)->lookup(air_at), k_empty);
+}
+
+}  // namespace
+}  // namespace octaray
