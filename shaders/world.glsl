@@ -6,9 +6,16 @@
 //
 // The including side includes instance.glsl, then defines WorldBuf and
 //   InstanceParams world_instance(WorldBuf w, int i)   draw-list entry i
+//   FrameParams world_frame(WorldBuf w, int i)          its frame
+//   ivec4 world_rect(WorldBuf w, int i)                 its screen rectangle
+//   float world_bound(WorldBuf w, int i)                its view-depth bound
 //   NodeBuf world_nodes(WorldBuf w, int i)             its volume's words
-// Instances come sorted by bound.x, so a pixel stops at the first instance
-// that cannot be nearer than what it has found.
+//   uint world_tiles(WorldBuf w, uint k)               the tile lists (below)
+// The tile lists: per OCTARAY_WORLD_TILE-pixel square (row major), the
+// draw-list entries whose rectangle meets it, in draw-list order: words
+// [world_tiles(t), world_tiles(t + 1)) of the same array. Entries come
+// sorted by bound, so a pixel stops at the first that cannot be nearer than
+// what it has found.
 #ifndef OCTARAY_WORLD_GLSL
 #define OCTARAY_WORLD_GLSL
 
@@ -41,13 +48,18 @@ OCTARAY_FN WorldPixel world_render_pixel(WorldBuf w, int count, FrameParams worl
   o.rays = 0;
   o.iterations = 0;
   float best = o.ray.t_max;
-  for (int i = 0; i < count; ++i) {
-    InstanceParams p = world_instance(w, i);
-    if (!(p.bound.x < best)) break;
-    if (px.x < p.rect.x || px.x >= p.rect.z || px.y < p.rect.y || px.y >= p.rect.w) continue;
-    TraceRay r = frame_camera_ray(p.f, px);
+  int tiles_x = (world_f.image.x + OCTARAY_WORLD_TILE - 1) / OCTARAY_WORLD_TILE;
+  uint tile = uint((px.y / OCTARAY_WORLD_TILE) * tiles_x + px.x / OCTARAY_WORLD_TILE);
+  uint end = world_tiles(w, tile + 1u);
+  for (uint k = world_tiles(w, tile); k < end; ++k) {
+    int i = int(world_tiles(w, k));
+    if (!(world_bound(w, i) < best)) break;
+    ivec4 rect = world_rect(w, i);
+    if (px.x < rect.x || px.x >= rect.z || px.y < rect.y || px.y >= rect.w) continue;
+    FrameParams f = world_frame(w, i);
+    TraceRay r = frame_camera_ray(f, px);
     r.t_max = min(r.t_max, best);
-    TraceHit h = svo_trace(world_nodes(w, i), frame_svo(p.f), r);
+    TraceHit h = svo_trace(world_nodes(w, i), frame_svo(f), r);
     o.rays = 1;
     o.iterations += h.iterations;
     if (h.hit && h.t < best) {

@@ -22,10 +22,15 @@ layout(local_size_x = OCTARAY_WORKGROUP_X, local_size_y = OCTARAY_WORKGROUP_Y) i
 // The frame in world space; svo_root.x: the draw-list size.
 layout(std140, binding = OCTARAY_BINDING_FRAME) uniform Frame { FrameParams frame; };
 layout(std430, binding = OCTARAY_BINDING_INSTANCES) readonly buffer Instances { InstanceParams instances[]; };
+layout(std430, binding = OCTARAY_BINDING_TILES) readonly buffer Tiles { uint tiles[]; };
 
 #define WorldBuf int
 InstanceParams world_instance(WorldBuf w, int i) { return instances[i]; }
+FrameParams world_frame(WorldBuf w, int i) { return instances[i].f; }
+ivec4 world_rect(WorldBuf w, int i) { return instances[i].rect; }
+float world_bound(WorldBuf w, int i) { return instances[i].bound.x; }
 NodeBuf world_nodes(WorldBuf w, int i) { return NodeBuf(instances[i].nodes.x, instances[i].nodes.y); }
+uint world_tiles(WorldBuf w, uint k) { return tiles[k]; }
 
 #include "world.glsl"
 

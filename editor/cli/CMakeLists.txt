@@ -10,6 +10,7 @@ add_executable(octaray
   info_command.cpp
   render_command.cpp
   bench_command.cpp
+  stream_bench.cpp
 )
 target_link_libraries(octaray PRIVATE octaray::editor_common octaray::gl CLI11::CLI11 nlohmann_json::nlohmann_json octaray_options)
 target_compile_definitions(octaray PRIVATE OCTARAY_VERSION="${PROJECT_VERSION}")

@@ -36,6 +36,7 @@
 #include "octaray/gl/renderer.hpp"
 #include "octaray/render.hpp"
 #include "scene_source.hpp"
+#include "stream_bench.hpp"
 
 namespace octaray::cli {
 namespace {
@@ -50,6 +51,8 @@ struct BenchOptions {
   std::string json = "octaray-bench.json";
   std::string models = "../shared/models";
   bool quick = false;
+  bool streaming = false;  // run the streaming fly-through instead
+  StreamBenchOptions stream;
 };
 
 struct BenchScene {
@@ -360,8 +363,19 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--json", opt->json, "Where to write the figures")->capture_default_str();
   sub->add_option("--models", opt->models, "Folder of the shared models (the dragon)")->capture_default_str();
   sub->add_flag("--quick", opt->quick, "Depth 7 at most: a smoke run of the protocol, not a measurement");
+  sub->add_flag("--streaming", opt->streaming, "Run the chunk-streaming fly-through instead (stream_bench.cpp)");
+  sub->add_option("--stream-frames", opt->stream.frames, "Frames of the streaming flight (60 Hz)")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  sub->add_option("--budget-mib", opt->stream.budget_mib, "Streaming memory budget in MiB")
+      ->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  sub->add_option("--stream-threads", opt->stream.threads, "Streaming worker threads")->check(CLI::Range(1, 64))->capture_default_str();
   sub->footer("Protocol: see the top of editor/cli/bench_command.cpp and the README's Benchmark section.");
-  return {sub, [opt] { return run_bench(*opt); }};
+  return {sub, [opt] {
+            if (!opt->streaming) return run_bench(*opt);
+            opt->stream.width = opt->width, opt->stream.height = opt->height;
+            opt->stream.backend = opt->backend, opt->stream.json = opt->json;
+            return run_stream_bench(opt->stream);
+          }};
 }
 
 }  // namespace octaray::cli

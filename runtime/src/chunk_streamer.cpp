@@ -161,6 +161,10 @@ struct ChunkStreamer::Impl {
   KeyMap<std::uint64_t> touched;  // latest edit version that touched a chunk
   std::unordered_set<glm::ivec3, KeyHash> refused;  // over budget since the camera entered its chunk
   StreamingStats st;
+  // Scratch kept between updates (update() allocates only for new chunks).
+  std::vector<Job> jobs;
+  std::vector<Done> finished;
+  std::vector<glm::ivec3> gone;
 
   // Shared with the workers, under `m`.
   std::mutex m;
@@ -304,7 +308,7 @@ void ChunkStreamer::Impl::take(Done& d) {
 // The queue becomes the wanted chunks that lack a current build, nearest
 // first (workers take the nearest).
 void ChunkStreamer::Impl::requeue() {
-  std::vector<Job> jobs;
+  jobs.clear();
   int r = static_cast<int>(std::ceil(desc.far_radius)) + 1;
   for (int y = desc.chunk_y_min; y < desc.chunk_y_max; ++y) {
     for (int z = camera_key.z - r; z <= camera_key.z + r; ++z) {
@@ -399,19 +403,20 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
   if (key != s.camera_key) s.refused.clear();
   s.camera_key = key;
   for (auto& [k, c] : s.resident) c.distance = s.distance(k);
-  std::vector<Done> finished;
+  s.finished.clear();
   {
     std::lock_guard lock(s.m);
-    finished.swap(s.done);
+    s.finished.swap(s.done);
   }
-  std::sort(finished.begin(), finished.end(), [](const Done& a, const Done& b) { return a.job.distance < b.job.distance; });
-  for (Done& d : finished) s.take(d);
-  std::vector<glm::ivec3> gone;
+  std::sort(s.finished.begin(), s.finished.end(), [](const Done& a, const Done& b) { return a.job.distance < b.job.distance; });
+  for (Done& d : s.finished) s.take(d);
+  s.finished.clear();
+  s.gone.clear();
   for (const auto& [k, c] : s.resident) {
     int depth = 0;
-    if (!s.wanted(k, depth)) gone.push_back(k);
+    if (!s.wanted(k, depth)) s.gone.push_back(k);
   }
-  for (glm::ivec3 k : gone) s.evict(k);
+  for (glm::ivec3 k : s.gone) s.evict(k);
   s.requeue();
 }
 

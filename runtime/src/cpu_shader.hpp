@@ -44,9 +44,14 @@ inline int findMSB(int v) { return v == 0 ? -1 : 31 - std::countl_zero(static_ca
 struct WorldBuf {
   const InstanceParams* instances = nullptr;
   const NodeBuf* nodes = nullptr;  // per draw-list entry
+  const std::uint32_t* tiles = nullptr;
 };
 inline const InstanceParams& world_instance(WorldBuf w, int i) { return w.instances[i]; }
+inline const FrameParams& world_frame(WorldBuf w, int i) { return w.instances[i].f; }
+inline ivec4 world_rect(WorldBuf w, int i) { return w.instances[i].rect; }
+inline float world_bound(WorldBuf w, int i) { return w.instances[i].bound.x; }
 inline NodeBuf world_nodes(WorldBuf w, int i) { return w.nodes[i]; }
+inline uint world_tiles(WorldBuf w, uint k) { return w.tiles[k]; }
 #include "world.glsl"
 #undef OCTARAY_PRECISE
 #undef OCTARAY_FN

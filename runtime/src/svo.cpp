@@ -1,5 +1,7 @@
 #include "octaray/svo.hpp"
 
+#include <glm/common.hpp>
+
 #include <bit>
 #include <cassert>
 #include <map>
@@ -153,6 +155,32 @@ std::uint64_t Svo::solid_voxels() const {
     return sum;
   };
   return volume(volume, root(), glm::ivec3(0), 0);
+}
+
+CellBox occupied_cells(const Svo& svo, std::uint32_t node_budget) {
+  const int bits = svo.bits(), grid = 1 << svo.depth();
+  CellBox box{glm::ivec3(grid), glm::ivec3(0)};
+  std::uint32_t visited = 0;
+  auto add = [&](glm::ivec3 origin, int log2) {
+    box.lo = glm::min(box.lo, origin);
+    box.hi = glm::max(box.hi, glm::min(origin + (1 << log2), glm::ivec3(grid)));
+  };
+  // Depth first, so the budget refines one region fully before the next.
+  auto walk = [&](auto&& self, const Node& node, glm::ivec3 origin, int level) -> void {
+    if (node.payload == k_empty && node.is_leaf()) return;
+    int log2 = (svo.levels() - level) * bits;
+    if (node.is_leaf() || ++visited > node_budget) return add(origin, log2);
+    int child_log2 = log2 - bits, side = 1 << bits;
+    for (int slot = 0; slot < side * side * side; ++slot) {
+      glm::ivec3 sub{slot & (side - 1), (slot >> bits) & (side - 1), slot >> (2 * bits)};
+      glm::ivec3 o = origin + (sub << child_log2);
+      if (o.x >= grid || o.y >= grid || o.z >= grid) continue;
+      Node c = svo.child(node, static_cast<std::uint32_t>(slot));
+      if (c.payload != k_empty || !c.is_leaf()) self(self, c, o, level + 1);
+    }
+  };
+  walk(walk, svo.root(), glm::ivec3(0), 0);
+  return box;
 }
 
 }  // namespace octaray

@@ -22,18 +22,24 @@ std::string name(const char* kind, std::uint32_t index, std::uint32_t generation
   return s;
 }
 
+// The handle's slot index; the message is only built for an error (a
+// valid handle is checked on every ECS sync without allocating).
 template <class Handle, class Slot>
 Result<std::uint32_t> check_handle(const Handle& h, const std::vector<Slot>& slots, std::uint32_t world,
                                    const char* what, const char* kind) {
-  std::string prefix = std::string(what) + ": " + name(kind, h.index, h.generation);
-  if (h.generation == 0) return Error{prefix + " is null"};
-  if (h.world != world) return Error{prefix + " belongs to another world"};
-  if (h.index >= slots.size()) return Error{prefix + " is out of range"};
-  const Slot& s = slots[h.index];
-  if (!s.alive || s.generation != h.generation) {
-    return Error{prefix + " is stale: what it named was removed"};
+  const char* problem = nullptr;
+  if (h.generation == 0) {
+    problem = " is null";
+  } else if (h.world != world) {
+    problem = " belongs to another world";
+  } else if (h.index >= slots.size()) {
+    problem = " is out of range";
+  } else if (!slots[h.index].alive || slots[h.index].generation != h.generation) {
+    problem = " is stale: what it named was removed";
+  } else {
+    return h.index;
   }
-  return h.index;
+  return Error{std::string(what) + ": " + name(kind, h.index, h.generation) + problem};
 }
 
 Status check_transform(const VolumeTransform& t, const char* what) {
@@ -77,6 +83,7 @@ Result<VolumeHandle> World::add_volume(Svo svo, VolumeSource source) {
   std::uint32_t i = take_slot(volumes_, free_volumes_);
   VolumeSlot& s = volumes_[i];
   s.svo = std::move(svo);
+  s.occupied = occupied_cells(s.svo);
   s.source = std::move(source);
   s.generation += 1;
   s.revision = next_revision_++;
@@ -98,6 +105,7 @@ Status World::replace_volume(VolumeHandle volume, Svo svo, VolumeSource source) 
   if (svo.depth() < 1) return Error{"replace_volume: the tree is empty (depth 0)"};
   VolumeSlot& s = volumes_[*i];
   s.svo = std::move(svo);
+  s.occupied = occupied_cells(s.svo);
   s.source = std::move(source);
   s.revision = next_revision_++;
   return {};

@@ -13,17 +13,19 @@ namespace {
 constexpr float k_off_screen = 3.0e38f;
 
 
-// The screen rectangle and view-depth bound of the grid box of `p`, from its
-// eight corners: conservative by two pixels and a relative 1e-5 in depth.
-void bound_instance(shader::InstanceParams& p, const Camera& camera, const FrameSetup& world, int width, int height) {
+// The screen rectangle and view-depth bound of the occupied cells of `p`'s
+// volume, from the box's eight corners: conservative by two pixels and a
+// relative 1e-5 in depth.
+void bound_instance(shader::InstanceParams& p, const CellBox& cells, const Camera& camera, const FrameSetup& world,
+                    int width, int height) {
   glm::vec3 forward = camera_forward(camera), right = camera_right(camera), up = camera_up(camera);
-  float cells = std::ldexp(1.0f, p.f.svo_grid.x);
   float near = camera.near_plane, far = camera.far_plane;
   float z_min = 3.0e38f, z_max = -3.0e38f;
   glm::vec2 lo(3.0e38f), hi(-3.0e38f);
   bool straddles = false;
   for (int c = 0; c < 8; ++c) {
-    glm::vec4 g((c & 1) ? cells : 0.0f, (c & 2) ? cells : 0.0f, (c & 4) ? cells : 0.0f, 1.0f);
+    glm::vec4 g(static_cast<float>((c & 1) ? cells.hi.x : cells.lo.x), static_cast<float>((c & 2) ? cells.hi.y : cells.lo.y),
+                static_cast<float>((c & 4) ? cells.hi.z : cells.lo.z), 1.0f);
     glm::vec3 d = glm::vec3(p.world_from_grid * g) - camera.position;
     float z = glm::dot(d, forward);
     z_min = std::min(z_min, z), z_max = std::max(z_max, z);
@@ -73,6 +75,7 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     const World::InstanceSlot& slot = instances[i];
     if (!slot.alive || !slot.instance.visible) continue;
     const World::VolumeSlot& v = volumes[slot.instance.volume.index];
+    if (v.occupied.empty()) continue;  // nothing to hit or to shadow
     auto setup = make_frame_setup(v.svo.header(), camera, settings, width, height, slot.instance.transform);
     if (!setup) return Error{"instance " + std::to_string(i) + ": " + setup.error().message};
     shader::InstanceParams p{};
@@ -80,7 +83,7 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     p.grid_from_world = setup->grid_from_world;
     p.world_from_grid = world_from_grid(v.svo.header(), slot.instance.transform);
     p.nodes = {0u, static_cast<std::uint32_t>(v.svo.words().size()), i, 0u};
-    bound_instance(p, camera, out.world, width, height);
+    bound_instance(p, v.occupied, camera, out.world, width, height);
     out.unsorted_params.push_back(p);
     out.unsorted_entries.push_back({*setup, &v, slot.instance.volume.index});
   }
@@ -96,7 +99,35 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     out.params.push_back(u[k]);
     out.entries.push_back(out.unsorted_entries[k]);
   }
+  bin_world_draw(out, width, height);
   return {};
+}
+
+void bin_world_draw(WorldDraw& draw, int width, int height) {
+  constexpr int t = OCTARAY_WORLD_TILE;
+  int tiles_x = (width + t - 1) / t, tiles_y = (height + t - 1) / t;
+  std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
+  auto for_tiles = [&](const glm::ivec4& r, auto&& fn) {
+    if (r.x >= r.z || r.y >= r.w) return;
+    for (int ty = r.y / t; ty <= (r.w - 1) / t; ++ty) {
+      for (int tx = r.x / t; tx <= (r.z - 1) / t; ++tx) fn(static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx));
+    }
+  };
+  // Counts, then absolute offsets (the lists follow the n_tiles + 1 offsets).
+  draw.cursor.assign(n_tiles, 0u);
+  for (const shader::InstanceParams& p : draw.params) for_tiles(p.rect, [&](std::size_t k) { draw.cursor[k] += 1; });
+  draw.tiles.resize(n_tiles + 1);
+  std::uint32_t at = static_cast<std::uint32_t>(n_tiles + 1);
+  for (std::size_t k = 0; k < n_tiles; ++k) {
+    draw.tiles[k] = at;
+    at += draw.cursor[k];
+    draw.cursor[k] = draw.tiles[k];
+  }
+  draw.tiles[n_tiles] = at;
+  draw.tiles.resize(at);
+  for (std::uint32_t i = 0; i < draw.params.size(); ++i) {
+    for_tiles(draw.params[i].rect, [&](std::size_t k) { draw.tiles[draw.cursor[k]++] = i; });
+  }
 }
 
 }  // namespace octaray

@@ -21,11 +21,15 @@ struct WorldDraw {
   FrameSetup world;                            // the frame in world space (sky, misses)
   std::vector<shader::InstanceParams> params;  // the draw list, front to back
   std::vector<Entry> entries;                  // params[i]'s frame and volume
+  std::vector<std::uint32_t> tiles;            // the tile lists world.glsl reads (offsets, then entries)
   // Scratch for the sort.
   std::vector<shader::InstanceParams> unsorted_params;
   std::vector<Entry> unsorted_entries;
-  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> order, cursor;
 };
+
+// Bins the draw list into the tile lists (after a NodePool dropped entries).
+void bin_world_draw(WorldDraw& draw, int width, int height);
 
 // Errors name the bad size, camera field or setting.
 Status make_world_draw(const World& world, const Camera& camera, const RenderSettings& settings, int width,

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "hit_compare.hpp"
+#include "test_generators.hpp"
 #include "octaray/builder.hpp"
 #include "octaray/procgen/scenes.hpp"
 #include "octaray/world.hpp"
@@ -48,6 +49,33 @@ VolumeTransform exact_transform() {
   m[2] = {2.0f, 0.0f, 0.0f, 0.0f};   // z -> x
   m[3] = {3.0f, -1.0f, 0.5f, 1.0f};
   return {m};
+}
+
+// occupied_cells() against the solid voxels found one by one.
+TEST(WorldRender, OccupiedCellsBoundTheSolidVoxels) {
+  for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
+    for (std::uint32_t seed : {3u, 4u}) {
+      test::BoxesGenerator gen(seed, 6, 3, 5);
+      BuildDesc d;
+      d.depth = 6;
+      d.branching = b;
+      auto svo = build(gen, d);
+      ASSERT_TRUE(svo);
+      CellBox exact{glm::ivec3(64), glm::ivec3(0)};
+      for (int z = 0; z < 64; ++z)
+        for (int y = 0; y < 64; ++y)
+          for (int x = 0; x < 64; ++x) {
+            if (svo->payload_at({x, y, z}) == k_empty) continue;
+            exact.lo = glm::min(exact.lo, glm::ivec3(x, y, z));
+            exact.hi = glm::max(exact.hi, glm::ivec3(x, y, z) + 1);
+          }
+      CellBox full = occupied_cells(*svo, 1u << 30), coarse = occupied_cells(*svo, 2);
+      EXPECT_EQ(full.lo, exact.lo);
+      EXPECT_EQ(full.hi, exact.hi);
+      EXPECT_TRUE(glm::all(glm::lessThanEqual(coarse.lo, exact.lo)) && glm::all(glm::greaterThanEqual(coarse.hi, exact.hi)));
+    }
+  }
+  EXPECT_TRUE(occupied_cells(Svo{}).empty());  // an all-empty tree
 }
 
 TEST(WorldHandles, StaleDoubleDestroyForeignAndNullAreErrors) {
@@ -131,7 +159,8 @@ TEST(WorldHandles, BadInputIsRejected) {
 }
 
 // A world of one transformed instance draws what the single-volume renderer
-// draws for that transform, hit for hit and colour for colour (shadows on).
+// draws for that transform, hit for hit and colour for colour (shadows on);
+// misses may take fewer iterations (culled by the occupied box).
 TEST(WorldRender, OneInstanceEqualsTheSingleVolumeRender) {
   Svo svo = build_scene("csg", 6);
   World world;
@@ -152,6 +181,11 @@ TEST(WorldRender, OneInstanceEqualsTheSingleVolumeRender) {
   for (std::size_t i = 0; i < ref->hits.size(); ++i) {
     PixelHit expected = ref->hits[i];
     expected.instance = a->index;
+    if (!expected.hit) {
+      // A miss outside the occupied cells' screen rectangle is not traced.
+      EXPECT_LE(got->hits[i].iterations, expected.iterations);
+      expected.iterations = got->hits[i].iterations;
+    }
     ASSERT_TRUE(test::same_hit(expected, got->hits[i])) << "pixel " << i << ": " << test::describe(expected) << " | "
                                                         << test::describe(got->hits[i]);
     if (expected.hit) {

@@ -3,9 +3,12 @@
 // budget and re-uploads, and two worlds on two renderers side by side.
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "allocation_count.hpp"
 #include "gl_test.hpp"
 #include "hit_compare.hpp"
 #include "octaray/procgen/scenes.hpp"
+#include "octaray/procgen/world_terrain.hpp"
+#include "octaray/streaming.hpp"
 #include "octaray/world.hpp"
 
 namespace octaray::test {
@@ -176,6 +179,141 @@ TEST_F(WorldGpu, TwoWorldsOnTwoRenderersStayIndependent) {
   auto hb = b.add_instance(*v);
   ASSERT_TRUE(hb);
   EXPECT_FALSE(a.world.set_visible(*hb, false));
+}
+
+// The instance seen by a camera equals the volume seen by the camera moved
+// by the inverse transform, on the GPU too (rotation, translation, scale 2,
+// all exact in float).
+TEST_F(WorldGpu, TransformedInstanceEqualsTheInverseTransformedCamera) {
+  Svo svo = build_scene("csg", 6);
+  glm::mat4 m(0.0f);
+  m[0] = {0.0f, 0.0f, -2.0f, 0.0f};
+  m[1] = {0.0f, 2.0f, 0.0f, 0.0f};
+  m[2] = {2.0f, 0.0f, 0.0f, 0.0f};
+  m[3] = {3.0f, -1.0f, 0.5f, 1.0f};
+  World world;
+  auto v = world.add_volume(svo);
+  ASSERT_TRUE(v);
+  auto a = world.add_instance(*v, {m});
+  ASSERT_TRUE(a);
+  Box box = *world.bounds(*a);
+  glm::vec3 centre = (box.min + box.max) * 0.5f, eye = centre + glm::vec3(-1.0f, 1.2f, 1.9f);
+  glm::mat4 inv = glm::inverse(m);
+  Camera local = look_at(glm::vec3(inv * glm::vec4(eye, 1.0f)), glm::vec3(inv * glm::vec4(centre, 1.0f)));
+  RenderSettings s = settings();
+  s.shadows = false;
+  auto renderer = make_renderer();
+  ASSERT_TRUE(renderer);
+  ASSERT_TRUE(renderer->render(world, look_at(eye, centre), s, k_w, k_h));
+  auto world_hits = renderer->read_hits();
+  ASSERT_TRUE(renderer->upload(svo));
+  ASSERT_TRUE(renderer->render(local, s, k_w, k_h));
+  auto local_hits = renderer->read_hits();
+  ASSERT_TRUE(world_hits && local_hits);
+  std::size_t same = 0, hits = 0;
+  for (std::size_t i = 0; i < world_hits->size(); ++i) {
+    const PixelHit &w = (*world_hits)[i], &l = (*local_hits)[i];
+    hits += l.hit ? 1 : 0;
+    same += w.hit == l.hit && w.payload == l.payload && w.node_origin == l.node_origin && w.level == l.level &&
+                    (!w.hit || std::abs(w.t - 2.0f * l.t) <= 1e-4f * w.t)
+                ? 1
+                : 0;
+  }
+  std::printf("[ WORLD ] GPU, inverse-transformed camera: %zu of %zu pixels agree (%zu hits)\n", same,
+              world_hits->size(), hits);
+  EXPECT_GT(hits, world_hits->size() / 8);
+  EXPECT_GE(same, world_hits->size() - world_hits->size() / 200);
+}
+
+// A streamed terrain drawn on the GPU: the pool holds no more than the
+// streamer's budget, and the frames match the CPU reference.
+TEST_F(WorldGpu, StreamedChunksStayWithinTheBudgetOnTheGpu) {
+  procgen::WorldTerrainDesc t;
+  t.feature = 128.0;
+  t.height = 24.0;
+  auto field = procgen::make_world_terrain(t);
+  ASSERT_TRUE(field);
+  StreamingDesc d;
+  d.field = std::shared_ptr<const WorldField>(std::move(*field));
+  d.chunk_log2 = 5;
+  d.voxel_size = 1.0f / 32.0f;
+  d.chunk_y_min = -1, d.chunk_y_max = 1;
+  d.near_radius = 1.5f, d.ring_width = 1.0f, d.max_coarsening = 2, d.far_radius = 4.0f;
+  d.memory_budget_bytes = 400 * 1024;
+  World world;
+  auto streamer = ChunkStreamer::create(world, d);
+  ASSERT_TRUE(streamer);
+  gl::RendererDesc rd;
+  rd.upload_budget_bytes = 64 * 1024;
+  auto renderer = make_renderer(rd);
+  ASSERT_TRUE(renderer);
+  RenderSettings s = settings();
+  std::uint64_t worst = 0, uploaded_max = 0;
+  Camera camera;
+  for (int frame = 0; frame < 40; ++frame) {
+    glm::vec3 eye{0.1f * frame, 0.9f, 0.5f + 0.03f * frame};
+    camera = look_at(eye, eye + glm::vec3(1.0f, -0.6f, 0.4f));
+    if (frame % 10 == 9) {
+      (*streamer)->drain(eye);
+    } else {
+      (*streamer)->update(eye);
+    }
+    ASSERT_TRUE(renderer->render(world, camera, s, k_w, k_h));
+    gl::RendererStats st = renderer->stats();
+    worst = std::max(worst, st.world_node_bytes);
+    uploaded_max = std::max(uploaded_max, st.upload_bytes);
+    ASSERT_LE(st.world_node_bytes, d.memory_budget_bytes) << "frame " << frame;
+  }
+  std::printf("[ WORLD ] streamed on the GPU: pool peak %llu bytes (budget %llu), largest frame upload %llu bytes\n",
+              static_cast<unsigned long long>(worst), static_cast<unsigned long long>(d.memory_budget_bytes),
+              static_cast<unsigned long long>(uploaded_max));
+  // Every volume uploaded (a frame with no budget left over), then the same as the CPU.
+  for (int k = 0; k < 40 && renderer->stats().instances_waiting + renderer->stats().upload_bytes > 0; ++k) {
+    ASSERT_TRUE(renderer->render(world, camera, s, k_w, k_h));
+  }
+  EXPECT_EQ(renderer->stats().instances_waiting, 0u);
+  expect_same_as_cpu(*renderer, world, camera, s, "streamed terrain", 1000);
+}
+
+// After warm-up frames, a frame (an ECS transform sync, a world and a
+// single-volume render, present, stats) allocates nothing on the calling
+// thread.
+TEST_F(WorldGpu, FramesAllocateNothing) {
+  Scene scene;
+  Svo single = build_scene("sphere", 6);
+  gl::RendererDesc desc;
+  desc.gpu_timers = true;
+  desc.gpu_stats = true;
+  auto renderer = make_renderer(desc);
+  ASSERT_TRUE(renderer);
+  ASSERT_TRUE(renderer->upload(single));
+  RenderSettings s = settings();
+  for (int warm = 0; warm < 3; ++warm) {
+    ASSERT_TRUE(renderer->render(scene.world, k_camera, s, k_w, k_h));
+    ASSERT_TRUE(renderer->render(k_camera, s, k_w, k_h));
+    (void)renderer->stats();
+  }
+  DrawTarget target(k_w, k_h);
+  ASSERT_TRUE(renderer->present(0, 0, k_w, k_h));
+  renderer->finish();
+  // The same flight twice: the first pass grows the per-frame lists to their
+  // steady size (capacity is kept), the second must not allocate at all.
+  std::uint64_t before = 0;
+  for (int frame = 0; frame < 16; ++frame) {
+    if (frame == 8) before = thread_allocations();
+    int step = frame % 8;
+    Camera c = look_at({2.2f - 0.05f * step, 1.7f, 2.6f}, {0.2f, 0.1f, 0.2f});
+    ASSERT_TRUE(scene.world.set_transform(scene.instances[1], {glm::translate(glm::mat4(1.0f), {0.7f, 0.2f + 0.01f * step, -0.4f})}));
+    ASSERT_TRUE(renderer->render(scene.world, c, s, k_w, k_h));
+    ASSERT_TRUE(renderer->present(0, 0, k_w, k_h));
+    (void)renderer->stats();
+    ASSERT_TRUE(renderer->render(c, s, k_w, k_h));
+    ASSERT_TRUE(renderer->present(0, 0, k_w, k_h));
+    (void)renderer->stats();
+  }
+  std::uint64_t allocations = thread_allocations() - before;
+  std::printf("[ WORLD ] 8 steady frames (world + single volume each): %llu allocations\n", static_cast<unsigned long long>(allocations));
+  EXPECT_EQ(allocations, 0u);
 }
 
 }  // namespace

@@ -54,6 +54,9 @@
 #define OCTARAY_BINDING_REPROJECT 7
 #define OCTARAY_BINDING_REPROJECT_PARAMS 8
 #define OCTARAY_BINDING_INSTANCES 9
+#define OCTARAY_BINDING_TILES 10
+/* Edge in pixels of the screen tiles a world render bins its instances into. */
+#define OCTARAY_WORLD_TILE 16
 /* Counter words of the Stats buffer: 64-bit sums as (low, high) pairs. */
 #define OCTARAY_STAT_RAYS 0u
 #define OCTARAY_STAT_ITERATIONS 2u

@@ -88,6 +88,16 @@ class Svo {
   std::vector<std::uint32_t> words_;
 };
 
+// A box of finest voxels [lo, hi) (empty when lo >= hi on any axis).
+struct CellBox {
+  glm::ivec3 lo{0}, hi{0};
+  bool empty() const { return lo.x >= hi.x || lo.y >= hi.y || lo.z >= hi.z; }
+};
+// A box holding every solid voxel of the tree: exact down to the levels the
+// walk reaches within `node_budget` visited nodes, conservative below (an
+// unvisited inner node counts whole). Cheap for culling.
+CellBox occupied_cells(const Svo& svo, std::uint32_t node_budget = 4096);
+
 // Words of the child block starting at `offset` (header + nodes).
 std::uint32_t block_word_count(std::span<const std::uint32_t> words, std::uint32_t offset, int bits);
 // Rank of `slot` among the set bits of the block's mask (its packed index).

@@ -76,6 +76,7 @@ class World {
     std::uint32_t generation = 0;
     std::uint64_t revision = 0;  // unique in this world per tree stored (add or replace)
     std::uint32_t instances = 0;  // live instances using it
+    CellBox occupied;             // occupied_cells(svo): renderers cull with it
     bool alive = false;
   };
   struct InstanceSlot {

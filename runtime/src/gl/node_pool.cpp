@@ -74,13 +74,19 @@ bool NodePool::grow(std::uint64_t at_least) {
   return true;
 }
 
-PoolFigures NodePool::prepare(std::uint32_t world_id, WorldDraw& draw, std::uint64_t budget) {
+PoolFigures NodePool::prepare(const World& world, WorldDraw& draw, std::uint64_t budget) {
   PoolFigures fig;
   frame_ += 1;
-  if (world_id != world_) {  // another world: nothing of the old one is reused
+  if (world.id() != world_) {  // another world: nothing of the old one is reused
     slots_.clear();
     free_.assign(capacity_ ? 1 : 0, Span{0, capacity_});
-    world_ = world_id;
+    world_ = world.id();
+  }
+  std::span<const World::VolumeSlot> volumes = world.volume_slots();
+  for (std::size_t v = 0; v < slots_.size(); ++v) {
+    if (slots_[v].revision && (v >= volumes.size() || !volumes[v].alive || volumes[v].revision != slots_[v].revision)) {
+      release(slots_[v]);
+    }
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < draw.entries.size(); ++i) {
@@ -118,12 +124,16 @@ PoolFigures NodePool::prepare(std::uint32_t world_id, WorldDraw& draw, std::uint
     draw.entries[kept] = draw.entries[i];
     kept += 1;
   }
-  draw.params.resize(kept);
-  draw.entries.resize(kept);
+  if (kept != draw.params.size()) {
+    draw.params.resize(kept);
+    draw.entries.resize(kept);
+    bin_world_draw(draw, draw.world.params.image.x, draw.world.params.image.y);
+  }
   // Volumes not drawn for 120 frames (removed, hidden) give their words back.
   for (Slot& s : slots_) {
     if (s.revision && s.used + 120 < frame_) release(s);
     fig.resident += s.revision ? 1 : 0;
+    fig.live_bytes += s.revision ? s.words * 4 : 0;
   }
   return fig;
 }

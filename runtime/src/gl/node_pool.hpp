@@ -20,6 +20,7 @@ struct PoolFigures {
   std::uint32_t waiting = 0;    // draw-list entries whose volume waits for the upload budget
   std::uint32_t too_large = 0;  // draw-list entries whose volume can never fit the buffer
   std::uint64_t upload_bytes = 0;  // uploaded by the latest prepare()
+  std::uint64_t live_bytes = 0;    // words of resident volumes
 };
 
 class NodePool {
@@ -27,7 +28,10 @@ class NodePool {
   // Uploads what `draw` lacks (at most `budget` bytes, but at least one
   // volume; 0 = no limit), sets each entry's nodes.x to its first word, and
   // removes the entries whose volume is not resident yet from `draw`.
-  PoolFigures prepare(std::uint32_t world_id, WorldDraw& draw, std::uint64_t budget);
+  // Words of volumes the World no longer holds (removed, or replaced by a
+  // newer revision) are freed at once, so the pool holds no more than the
+  // World does (plus volumes not drawn lately, freed after 120 frames).
+  PoolFigures prepare(const World& world, WorldDraw& draw, std::uint64_t budget);
   GLuint buffer() const { return buffer_.id(); }
   std::uint64_t bytes() const { return capacity_ * 4; }
 

@@ -139,7 +139,7 @@ struct Renderer::Impl {
   void reserve_hits(std::uint64_t pixels);
   void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
                const VolumeTransform& transform);
-  void raycast_world(const Target& target, std::uint32_t world_id);
+  void raycast_world(const Target& target, const World& world);
   ReprojectParams reproject_params(const FrameSetup& frame, const RenderSettings& settings, bool use_history) const;
   std::uint64_t frame_bytes() const;
 
@@ -163,7 +163,7 @@ struct Renderer::Impl {
   // frame to frame without allocating) and its instance buffer.
   NodePool pool;
   WorldDraw draw;
-  GrowingBuffer instances;
+  GrowingBuffer instances, tiles;
   PoolFigures pool_figures;
   bool latest_is_world = false;
 };
@@ -307,12 +307,13 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   }
 }
 
-void Renderer::Impl::raycast_world(const Target& target, std::uint32_t world_id) {
-  pool_figures = pool.prepare(world_id, draw, desc.upload_budget_bytes);
+void Renderer::Impl::raycast_world(const Target& target, const World& world) {
+  pool_figures = pool.prepare(world, draw, desc.upload_budget_bytes);
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
   std::size_t n = draw.params.size();
   instances.reserve(std::max<std::size_t>(n, 1) * sizeof(shader::InstanceParams), "octaray instances");
+  tiles.reserve(draw.tiles.size() * 4, "octaray instance tiles");
   shader::FrameParams f = draw.world.params;
   f.svo_root.x = static_cast<int>(n);
 
@@ -324,10 +325,12 @@ void Renderer::Impl::raycast_world(const Target& target, std::uint32_t world_id)
     glNamedBufferSubData(instances.buffer.id(), 0, static_cast<GLsizeiptr>(n * sizeof(shader::InstanceParams)),
                          draw.params.data());
   }
+  glNamedBufferSubData(tiles.buffer.id(), 0, static_cast<GLsizeiptr>(draw.tiles.size() * 4), draw.tiles.data());
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
   // No volume resident yet: any buffer will do, nothing reads it.
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, pool.buffer() ? pool.buffer() : instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_INSTANCES, instances.buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_TILES, tiles.buffer.id());
   if (desc.write_hits) {
     glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
                       static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
@@ -350,7 +353,7 @@ void Renderer::Impl::raycast_world(const Target& target, std::uint32_t world_id)
 std::uint64_t Renderer::Impl::frame_bytes() const {
   return pixel_count(own.width, own.height) * texel_bytes(own.format) + hit_capacity * sizeof(HitRecord) +
          sizeof(shader::FrameParams) + sizeof(ReprojectParams) + beam.bytes + splat.bytes + history[0].bytes +
-         history[1].bytes + instances.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
+         history[1].bytes + instances.bytes + tiles.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
 }
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -446,7 +449,7 @@ Status Renderer::render(const World& world, const Camera& camera, const RenderSe
   if (Status s = make_world_draw(world, camera, settings, width, height, impl_->draw); !s) {
     return Error{"render: " + s.error().message};
   }
-  impl_->raycast_world(impl_->own_target(width, height), world.id());
+  impl_->raycast_world(impl_->own_target(width, height), world);
   return {};
 }
 
@@ -457,7 +460,7 @@ Status Renderer::render_to_texture(std::uint32_t texture, const World& world, co
   if (Status s = make_world_draw(world, camera, settings, target->width, target->height, impl_->draw); !s) {
     return Error{"render_to_texture: " + s.error().message};
   }
-  impl_->raycast_world(*target, world.id());
+  impl_->raycast_world(*target, world);
   return {};
 }
 
@@ -542,6 +545,7 @@ RendererStats Renderer::stats() {
   s.instances_waiting = impl_->pool_figures.waiting;
   s.instances_too_large = impl_->pool_figures.too_large;
   s.upload_bytes = impl_->pool_figures.upload_bytes;
+  s.world_node_bytes = impl_->pool_figures.live_bytes;
   s.frame_buffer_bytes = impl_->frame_bytes();
   std::optional<GpuFrameFigures> f = impl_->timeline.poll();
   if (!f) return s;

@@ -17,7 +17,7 @@
 // is touched:
 //   render():  current program; the SSBO bindings at OCTARAY_BINDING_NODES,
 //              _HITS, _STATS, _BEAM, _HISTORY_IN, _HISTORY_OUT, _REPROJECT,
-//              _INSTANCES and
+//              _INSTANCES, _TILES and
 //              the UBO bindings at OCTARAY_BINDING_FRAME and _REPROJECT_PARAMS
 //              (indexed and generic); image unit OCTARAY_IMAGE_COLOR.
 //   present(): current program, vertex array, viewport, the GL_TEXTURE_2D
@@ -91,6 +91,8 @@ struct RendererStats {
   std::uint32_t instances_waiting = 0;    // not drawn: their volume waits for the upload budget
   std::uint32_t instances_too_large = 0;  // not drawn: their volume exceeds the GPU buffer limit (logged)
   std::uint64_t upload_bytes = 0;      // node bytes that frame uploaded
+  std::uint64_t world_node_bytes = 0;  // node bytes of the volumes in the pool (its buffer may be larger:
+                                       // node_buffer_bytes)
   std::uint64_t frame_buffer_bytes = 0;  // GPU memory of the owned colour texture, hit records, counters
 };
 
