@@ -1,6 +1,6 @@
 // 00_headless_png: build a procedural scene, render one frame on the GPU in a
 // headless OpenGL 4.5 context, and save it as a PNG. Public API only.
-//   build/release/samples/00_headless_png/00_headless_png [out.png]
+//   build/release/samples/00_headless_png [out.png]
 #include <cstdio>
 
 #include <octaray/builder.hpp>

@@ -140,6 +140,8 @@ struct Renderer::Impl {
   void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
                const VolumeTransform& transform);
   void raycast_world(const Target& target, const World& world);
+  void bind_outputs(std::uint64_t pixels);
+  void dispatch_pixels(const ShaderProgram& program, const Target& target);
   ReprojectParams reproject_params(const FrameSetup& frame, const RenderSettings& settings, bool use_history) const;
   std::uint64_t frame_bytes() const;
 
@@ -260,11 +262,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_REPROJECT, splat.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HISTORY_IN, history[history_in].buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HISTORY_OUT, history[history_out].buffer.id());
-  if (desc.write_hits) {
-    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
-                      static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
-  }
-  if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
+  bind_outputs(pixels);
 
   if (tile > 0) {
     timeline.stamp(GpuPass::beam, false);
@@ -289,14 +287,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
     timeline.stamp(GpuPass::reproject, true);
   }
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  glUseProgram(raycast_program.id());
-  glBindImageTexture(OCTARAY_IMAGE_COLOR, target.texture, 0, GL_FALSE, 0, GL_WRITE_ONLY, target.format);
-  timeline.stamp(GpuPass::raycast, false);
-  glDispatchCompute(group_count(target.width, OCTARAY_WORKGROUP_X), group_count(target.height, OCTARAY_WORKGROUP_Y), 1);
-  timeline.stamp(GpuPass::raycast, true);
-  glMemoryBarrier(k_after_raycast);
-  timeline.close_frame();
-  latest = target;
+  dispatch_pixels(raycast_program, target);
   latest_is_world = false;
   setup = frame;
   if (settings.reprojection) {
@@ -305,6 +296,27 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   } else {
     previous.reset();
   }
+}
+
+// The hit records and counters a pixel pass writes.
+void Renderer::Impl::bind_outputs(std::uint64_t pixels) {
+  if (desc.write_hits) {
+    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
+                      static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
+  }
+  if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
+}
+
+// One invocation per pixel of `target`, timed as the raycast pass; closes the frame.
+void Renderer::Impl::dispatch_pixels(const ShaderProgram& program, const Target& target) {
+  glUseProgram(program.id());
+  glBindImageTexture(OCTARAY_IMAGE_COLOR, target.texture, 0, GL_FALSE, 0, GL_WRITE_ONLY, target.format);
+  timeline.stamp(GpuPass::raycast, false);
+  glDispatchCompute(group_count(target.width, OCTARAY_WORKGROUP_X), group_count(target.height, OCTARAY_WORKGROUP_Y), 1);
+  timeline.stamp(GpuPass::raycast, true);
+  glMemoryBarrier(k_after_raycast);
+  timeline.close_frame();
+  latest = target;
 }
 
 void Renderer::Impl::raycast_world(const Target& target, const World& world) {
@@ -331,20 +343,9 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world) {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, pool.buffer() ? pool.buffer() : instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_INSTANCES, instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_TILES, tiles.buffer.id());
-  if (desc.write_hits) {
-    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
-                      static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
-  }
-  if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
+  bind_outputs(pixels);
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  glUseProgram(world_program.id());
-  glBindImageTexture(OCTARAY_IMAGE_COLOR, target.texture, 0, GL_FALSE, 0, GL_WRITE_ONLY, target.format);
-  timeline.stamp(GpuPass::raycast, false);
-  glDispatchCompute(group_count(target.width, OCTARAY_WORKGROUP_X), group_count(target.height, OCTARAY_WORKGROUP_Y), 1);
-  timeline.stamp(GpuPass::raycast, true);
-  glMemoryBarrier(k_after_raycast);
-  timeline.close_frame();
-  latest = target;
+  dispatch_pixels(world_program, target);
   latest_is_world = true;
   setup = draw.world;
   previous.reset();  // the single-volume history no longer matches the colour target
