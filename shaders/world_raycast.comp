@@ -19,8 +19,22 @@ layout(local_size_x = OCTARAY_WORKGROUP_X, local_size_y = OCTARAY_WORKGROUP_Y) i
 #include "instance.glsl"
 #include "counters.glsl"
 
-// The frame in world space; svo_root.x: the draw-list size.
+// The frame in world space; svo_root.x: the draw-list size; svo_root.y: 1
+// when the previous frame (same camera, settings and target) may be kept
+// outside the changed rectangles, svo_root.z of them.
 layout(std140, binding = OCTARAY_BINDING_FRAME) uniform Frame { FrameParams frame; };
+// Screen rectangles [x, z) x [y, w) of instances that changed since the
+// previous frame (old and new places): only their pixels are cast again.
+layout(std430, binding = OCTARAY_BINDING_CHANGED) readonly buffer Changed { ivec4 changed[]; };
+
+bool must_cast(ivec2 px) {
+  if (frame.svo_root.y == 0) return true;
+  for (int i = 0; i < frame.svo_root.z; ++i) {
+    ivec4 r = changed[i];
+    if (px.x >= r.x && px.x < r.z && px.y >= r.y && px.y < r.w) return true;
+  }
+  return false;
+}
 layout(std430, binding = OCTARAY_BINDING_INSTANCES) readonly buffer Instances { InstanceParams instances[]; };
 layout(std430, binding = OCTARAY_BINDING_TILES) readonly buffer Tiles { uint tiles[]; };
 
@@ -44,7 +58,7 @@ struct HitRecord {
   float t;
   uint payload;
   int iterations;
-  int face;  // entry face axis + 1, + 4 x draw-list index
+  int face;  // entry face axis + 1, + 4 x the instance handle index
 };
 layout(std430, binding = OCTARAY_BINDING_HITS) writeonly buffer Hits { HitRecord hits[]; };
 #endif
@@ -66,13 +80,14 @@ void main() {
   barrier();
 #endif
   ivec2 px = ivec2(gl_GlobalInvocationID.xy);
-  if (px.x < frame.image.x && px.y < frame.image.y) {
+  // A kept pixel writes nothing: the target and hit records hold it already.
+  if (px.x < frame.image.x && px.y < frame.image.y && must_cast(px)) {
     WorldPixel o = world_render_pixel(0, frame.svo_root.x, frame, px);
     imageStore(color_image, ivec2(px.x, frame.image.y - 1 - px.y), vec4(o.color, 1.0f));
 #if OCTARAY_WRITE_HITS
-    int draw = max(o.draw, 0);
+    int instance = o.draw >= 0 ? int(instances[o.draw].nodes.z) : 0;
     hits[px.y * frame.image.x + px.x] = HitRecord(o.hit.cell, o.draw >= 0 ? o.hit.level : -1, o.hit.t, o.hit.payload,
-                                                  o.hit.iterations, o.hit.face + 1 + 4 * draw);
+                                                  o.hit.iterations, o.hit.face + 1 + 4 * instance);
 #endif
 #if OCTARAY_GPU_STATS
     atomicAdd(group_rays, uint(o.rays));

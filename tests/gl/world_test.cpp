@@ -61,8 +61,9 @@ RenderSettings settings() {
 const Camera k_camera = look_at({2.2f, 1.7f, 2.6f}, {0.2f, 0.1f, 0.2f});
 
 // Returns the CPU frame it compared with.
+// `counts`: also compare rays and iterations (not for frames that kept pixels).
 CpuFrame expect_same_as_cpu(gl::Renderer& renderer, const World& world, const Camera& camera, const RenderSettings& s,
-                            const char* what, std::size_t min_hits = k_w * k_h / 4) {
+                            const char* what, std::size_t min_hits = k_w * k_h / 4, bool counts = true) {
   auto cpu = render_cpu(world, camera, s, frame_size());
   EXPECT_TRUE(cpu) << cpu.error().message;
   auto hits = renderer.read_hits();
@@ -82,8 +83,10 @@ CpuFrame expect_same_as_cpu(gl::Renderer& renderer, const World& world, const Ca
   renderer.finish();
   gl::RendererStats st = renderer.stats();
   EXPECT_TRUE(st.valid);
-  EXPECT_EQ(st.frame.rays_cast, cpu->stats.rays_cast) << what;
-  EXPECT_EQ(st.frame.total_iterations, cpu->stats.total_iterations) << what;
+  if (counts) {
+    EXPECT_EQ(st.frame.rays_cast, cpu->stats.rays_cast) << what;
+    EXPECT_EQ(st.frame.total_iterations, cpu->stats.total_iterations) << what;
+  }
   return std::move(*cpu);
 }
 
@@ -171,14 +174,67 @@ TEST_F(WorldGpu, TwoWorldsOnTwoRenderersStayIndependent) {
   for (int round = 0; round < 2; ++round) {
     ASSERT_TRUE(ra->render(a.world, k_camera, settings(), k_w, k_h));
     ASSERT_TRUE(rb->render(b, k_camera, settings(), k_w, k_h));
+    // Round 2: ra drew a single volume in between, so it casts world a
+    // again; rb kept world b's view, so it keeps every pixel.
     expect_same_as_cpu(*ra, a.world, k_camera, settings(), "world a");
-    expect_same_as_cpu(*rb, b, k_camera, settings(), "world b", 500);
+    expect_same_as_cpu(*rb, b, k_camera, settings(), "world b", 500, round == 0);
+    if (round == 1) {
+      EXPECT_EQ(rb->stats().frame.rays_cast, 0u);
+    }
     ASSERT_TRUE(ra->render(k_camera, settings(), k_w, k_h));
   }
   // A handle of world b means nothing to world a.
   auto hb = b.add_instance(*v);
   ASSERT_TRUE(hb);
   EXPECT_FALSE(a.world.set_visible(*hb, false));
+}
+
+// With reprojection on, a still view keeps its pixels; a change casts again
+// only the pixels its instance covers (old and new place), and the frame
+// still equals a full CPU render hit for hit.
+TEST_F(WorldGpu, StillViewCastsOnlyWhatChanged) {
+  Scene scene;
+  auto renderer = make_renderer();
+  ASSERT_TRUE(renderer);
+  RenderSettings s = settings();
+  s.shadows = false;
+  auto frame = [&](const Camera& c, const char* what, bool counts) {
+    EXPECT_TRUE(renderer->render(scene.world, c, s, k_w, k_h));
+    expect_same_as_cpu(*renderer, scene.world, c, s, what, k_w * k_h / 4, counts);
+    return renderer->stats().frame;
+  };
+  FrameStats full = frame(k_camera, "first frame", true);
+  FrameStats still = frame(k_camera, "still", false);
+  EXPECT_EQ(still.rays_cast, 0u);
+  ASSERT_TRUE(scene.world.set_transform(scene.instances[1], {glm::translate(glm::mat4(1.0f), {0.75f, 0.2f, -0.4f})}));
+  FrameStats moved = frame(k_camera, "one instance moved", false);
+  ASSERT_TRUE(scene.world.replace_volume(scene.csg, build_scene("csg", 5, Branching::b64)));
+  FrameStats edited = frame(k_camera, "a volume replaced", false);
+  ASSERT_TRUE(scene.world.remove_instance(scene.instances[0]));
+  FrameStats removed = frame(k_camera, "an instance removed", false);
+  std::printf("[ WORLD ] cast in full: first %.3f, still %.3f, moved %.3f, edited %.3f, removed %.3f\n",
+              full.recast_fraction, still.recast_fraction, moved.recast_fraction, edited.recast_fraction,
+              removed.recast_fraction);
+  for (const FrameStats& f : {moved, edited, removed}) {
+    EXPECT_GT(f.primary_rays, 0u);
+    EXPECT_LT(f.primary_rays, full.primary_rays);
+  }
+  // A camera move, or a change with shadows on, casts everything again.
+  Camera other = look_at({2.1f, 1.7f, 2.6f}, {0.2f, 0.1f, 0.2f});
+  EXPECT_TRUE(renderer->render(scene.world, other, s, k_w, k_h));
+  expect_same_as_cpu(*renderer, scene.world, other, s, "camera moved");
+  s.shadows = true;
+  frame(other, "shadows on", true);
+  ASSERT_TRUE(scene.world.set_transform(scene.instances[1], {glm::translate(glm::mat4(1.0f), {0.7f, 0.2f, -0.4f})}));
+  frame(other, "moved with shadows on", true);
+  // invalidate_history() and reprojection off cast everything too.
+  s.shadows = false;
+  frame(other, "shadows off", true);
+  renderer->invalidate_history();
+  frame(other, "after invalidate_history", true);
+  s.reprojection = false;
+  frame(other, "reprojection off", true);
+  frame(other, "reprojection off, again", true);
 }
 
 // The instance seen by a camera equals the volume seen by the camera moved
@@ -272,7 +328,7 @@ TEST_F(WorldGpu, StreamedChunksStayWithinTheBudgetOnTheGpu) {
     ASSERT_TRUE(renderer->render(world, camera, s, k_w, k_h));
   }
   EXPECT_EQ(renderer->stats().instances_waiting, 0u);
-  expect_same_as_cpu(*renderer, world, camera, s, "streamed terrain", 1000);
+  expect_same_as_cpu(*renderer, world, camera, s, "streamed terrain", 1000, false);
 }
 
 // After warm-up frames, a frame (an ECS transform sync, a world and a

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <string>
 
@@ -74,8 +75,8 @@ Result<Target> host_target(GLuint texture) {
   return Target{texture, static_cast<GLenum>(format), width, height};
 }
 
-// The draw-list index a hit record names (0 for a single volume).
-int record_draw(const HitRecord& r) { return r.face >> 2; }
+// The instance handle index a world frame's hit record names.
+std::uint32_t record_instance(const HitRecord& r) { return static_cast<std::uint32_t>(r.face) >> 2; }
 
 // The public record of a pixel, through the same function the CPU uses.
 PixelHit to_pixel_hit(const FrameSetup& setup, const HitRecord& r, int x, int y) {
@@ -131,6 +132,27 @@ struct PreviousFrame {
   std::uint64_t generation = 0;
 };
 
+// What one world frame drew of an instance (by handle index), so the next
+// frame of the same view can keep every pixel no change can reach.
+struct InstanceShown {
+  std::uint64_t revision = 0;  // 0: not drawn
+  glm::mat4 world_from_grid{1.0f};
+  glm::ivec4 rect{0};
+};
+
+struct PreviousWorld {
+  bool valid = false;
+  std::uint32_t world = 0;
+  GLuint texture = 0;
+  int width = 0, height = 0;
+  shader::FrameParams frame{};
+  RenderSettings settings;
+  std::vector<InstanceShown> shown;
+};
+
+// More changed rectangles than this: the frame is cast whole.
+constexpr std::size_t k_max_changed = 256;
+
 struct Renderer::Impl {
   Impl(const RendererDesc& d, ShaderProgram raycast_program, ShaderProgram present_program, ShaderProgram beam_program,
        ShaderProgram splat_depth_program, ShaderProgram splat_pick_program, ShaderProgram world_program);
@@ -139,7 +161,8 @@ struct Renderer::Impl {
   void reserve_hits(std::uint64_t pixels);
   void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
                const VolumeTransform& transform);
-  void raycast_world(const Target& target, const World& world);
+  void raycast_world(const Target& target, const World& world, const RenderSettings& settings);
+  bool find_changes(const Target& target, const World& world, const RenderSettings& settings);
   void bind_outputs(std::uint64_t pixels);
   void dispatch_pixels(const ShaderProgram& program, const Target& target);
   ReprojectParams reproject_params(const FrameSetup& frame, const RenderSettings& settings, bool use_history) const;
@@ -165,8 +188,11 @@ struct Renderer::Impl {
   // frame to frame without allocating) and its instance buffer.
   NodePool pool;
   WorldDraw draw;
-  GrowingBuffer instances, tiles;
+  GrowingBuffer instances, tiles, changed_buffer;
   PoolFigures pool_figures;
+  PreviousWorld previous_world;
+  std::vector<InstanceShown> shown;     // this frame's, swapped into previous_world
+  std::vector<glm::ivec4> changed;      // rectangles to cast again
   bool latest_is_world = false;
 };
 
@@ -289,6 +315,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   dispatch_pixels(raycast_program, target);
   latest_is_world = false;
+  previous_world.valid = false;  // the target no longer holds a world frame
   setup = frame;
   if (settings.reprojection) {
     history_in = history_out;
@@ -319,15 +346,48 @@ void Renderer::Impl::dispatch_pixels(const ShaderProgram& program, const Target&
   latest = target;
 }
 
-void Renderer::Impl::raycast_world(const Target& target, const World& world) {
+// Whether the previous world frame may be kept outside `changed`: the same
+// world, target, camera and shading, and no shadow ray that a change could
+// reach. Fills `shown` and `changed` (old and new rectangles of every
+// instance added, removed, moved or given a new tree).
+bool Renderer::Impl::find_changes(const Target& target, const World& world, const RenderSettings& settings) {
+  shown.assign(world.instance_slots().size(), InstanceShown{});
+  for (const shader::InstanceParams& p : draw.params) {
+    shown[p.nodes.z] = {draw.entries[static_cast<std::size_t>(&p - draw.params.data())].volume->revision, p.world_from_grid,
+                        p.rect};
+  }
+  changed.clear();
+  const PreviousWorld& pw = previous_world;
+  bool same_view = settings.reprojection && pw.valid && pw.world == world.id() && pw.texture == target.texture &&
+                   pw.width == target.width && pw.height == target.height &&
+                   std::memcmp(&pw.frame, &draw.world.params, sizeof(shader::FrameParams)) == 0 &&
+                   same_shading(pw.settings, settings);
+  if (!same_view) return false;
+  std::size_t n = std::max(shown.size(), pw.shown.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    InstanceShown a = k < pw.shown.size() ? pw.shown[k] : InstanceShown{};
+    InstanceShown b = k < shown.size() ? shown[k] : InstanceShown{};
+    if (a.revision == b.revision && (a.revision == 0 || (a.world_from_grid == b.world_from_grid && a.rect == b.rect))) continue;
+    if (a.revision) changed.push_back(a.rect);
+    if (b.revision) changed.push_back(b.rect);
+  }
+  if (changed.size() > k_max_changed) return false;
+  return !(settings.shadows && !changed.empty());  // shadow rays test every instance
+}
+
+void Renderer::Impl::raycast_world(const Target& target, const World& world, const RenderSettings& settings) {
   pool_figures = pool.prepare(world, draw, desc.upload_budget_bytes);
+  bool keep = find_changes(target, world, settings);
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
   std::size_t n = draw.params.size();
   instances.reserve(std::max<std::size_t>(n, 1) * sizeof(shader::InstanceParams), "octaray instances");
   tiles.reserve(draw.tiles.size() * 4, "octaray instance tiles");
+  changed_buffer.reserve(std::max<std::size_t>(changed.size(), 1) * sizeof(glm::ivec4), "octaray changed rectangles");
   shader::FrameParams f = draw.world.params;
   f.svo_root.x = static_cast<int>(n);
+  f.svo_root.y = keep ? 1 : 0;
+  f.svo_root.z = keep ? static_cast<int>(changed.size()) : 0;
 
   ScopedGlState saved(k_compute_state);
   DebugGroup group("octaray world raycast");
@@ -338,23 +398,35 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world) {
                          draw.params.data());
   }
   glNamedBufferSubData(tiles.buffer.id(), 0, static_cast<GLsizeiptr>(draw.tiles.size() * 4), draw.tiles.data());
+  if (keep && !changed.empty()) {
+    glNamedBufferSubData(changed_buffer.buffer.id(), 0, static_cast<GLsizeiptr>(changed.size() * sizeof(glm::ivec4)),
+                         changed.data());
+  }
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
   // No volume resident yet: any buffer will do, nothing reads it.
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, pool.buffer() ? pool.buffer() : instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_INSTANCES, instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_TILES, tiles.buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_CHANGED, changed_buffer.buffer.id());
   bind_outputs(pixels);
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   dispatch_pixels(world_program, target);
   latest_is_world = true;
   setup = draw.world;
   previous.reset();  // the single-volume history no longer matches the colour target
+  PreviousWorld& pw = previous_world;
+  pw.valid = settings.reprojection;
+  pw.world = world.id();
+  pw.texture = target.texture, pw.width = target.width, pw.height = target.height;
+  pw.frame = draw.world.params;
+  pw.settings = settings;
+  pw.shown.swap(shown);
 }
 
 std::uint64_t Renderer::Impl::frame_bytes() const {
   return pixel_count(own.width, own.height) * texel_bytes(own.format) + hit_capacity * sizeof(HitRecord) +
          sizeof(shader::FrameParams) + sizeof(ReprojectParams) + beam.bytes + splat.bytes + history[0].bytes +
-         history[1].bytes + instances.bytes + tiles.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
+         history[1].bytes + instances.bytes + tiles.bytes + changed_buffer.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
 }
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -424,7 +496,10 @@ Status Renderer::update_range(const Svo& svo, std::uint32_t first_word, std::uin
   return {};
 }
 
-void Renderer::invalidate_history() { impl_->generation += 1; }
+void Renderer::invalidate_history() {
+  impl_->generation += 1;
+  impl_->previous_world.valid = false;
+}
 
 Status Renderer::render(const Camera& camera, const RenderSettings& settings, int width, int height,
                         const VolumeTransform& transform) {
@@ -450,7 +525,7 @@ Status Renderer::render(const World& world, const Camera& camera, const RenderSe
   if (Status s = make_world_draw(world, camera, settings, width, height, impl_->draw); !s) {
     return Error{"render: " + s.error().message};
   }
-  impl_->raycast_world(impl_->own_target(width, height), world);
+  impl_->raycast_world(impl_->own_target(width, height), world, settings);
   return {};
 }
 
@@ -461,7 +536,7 @@ Status Renderer::render_to_texture(std::uint32_t texture, const World& world, co
   if (Status s = make_world_draw(world, camera, settings, target->width, target->height, impl_->draw); !s) {
     return Error{"render_to_texture: " + s.error().message};
   }
-  impl_->raycast_world(*target, world);
+  impl_->raycast_world(*target, world, settings);
   return {};
 }
 
@@ -519,6 +594,16 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
   std::vector<HitRecord> records(pixel_count(w, h));
   glGetNamedBufferSubData(impl_->hits.id(), 0, static_cast<GLsizeiptr>(records.size() * sizeof(HitRecord)), records.data());
   std::vector<PixelHit> out(records.size());
+  // A world frame's records name instances; their frames decode them.
+  const WorldDraw& d = impl_->draw;
+  std::vector<std::int32_t> entry_of;
+  if (impl_->latest_is_world) {
+    for (std::size_t k = 0; k < d.params.size(); ++k) {
+      std::uint32_t idx = d.params[k].nodes.z;
+      if (idx >= entry_of.size()) entry_of.resize(idx + 1, -1);
+      entry_of[idx] = static_cast<std::int32_t>(k);
+    }
+  }
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
@@ -526,12 +611,10 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
         out[i] = to_pixel_hit(*impl_->setup, records[i], x, y);
         continue;
       }
-      // A world frame: the hit instance's own frame decodes the record.
-      const WorldDraw& d = impl_->draw;
-      std::size_t draw = static_cast<std::size_t>(record_draw(records[i]));
-      bool hit = records[i].level >= 0 && draw < d.entries.size();
-      out[i] = to_pixel_hit(hit ? d.entries[draw].setup : d.world, records[i], x, y);
-      if (hit) out[i].instance = d.params[draw].nodes.z;
+      std::uint32_t instance = record_instance(records[i]);
+      std::int32_t k = records[i].level >= 0 && instance < entry_of.size() ? entry_of[instance] : -1;
+      out[i] = to_pixel_hit(k >= 0 ? d.entries[static_cast<std::size_t>(k)].setup : d.world, records[i], x, y);
+      if (k >= 0) out[i].instance = instance;
     }
   }
   return out;

@@ -17,7 +17,7 @@
 // is touched:
 //   render():  current program; the SSBO bindings at OCTARAY_BINDING_NODES,
 //              _HITS, _STATS, _BEAM, _HISTORY_IN, _HISTORY_OUT, _REPROJECT,
-//              _INSTANCES, _TILES and
+//              _INSTANCES, _TILES, _CHANGED and
 //              the UBO bindings at OCTARAY_BINDING_FRAME and _REPROJECT_PARAMS
 //              (indexed and generic); image unit OCTARAY_IMAGE_COLOR.
 //   present(): current program, vertex array, viewport, the GL_TEXTURE_2D
@@ -135,8 +135,14 @@ class Renderer {
   // uploads the volumes it lacks (or holds an older revision of) into one
   // node pool, nearest first, within desc().upload_budget_bytes; instances
   // of volumes still waiting are not drawn that frame (stats() counts
-  // them). Every pixel is cast (no beam pre-pass or reprojection for
-  // worlds yet). Errors: bad camera/settings/size.
+  // them). With settings.reprojection, a frame of the same view (camera,
+  // shading, size and target as the previous world frame) keeps every pixel
+  // outside the screen rectangles of the instances added, removed, moved or
+  // given a new tree since then, which are cast again (all of them when
+  // shadows are on and anything changed); a moving camera casts every pixel
+  // (no beam pre-pass for worlds). The hits equal render_cpu(world) either
+  // way. A host texture must still hold the previous frame (else call
+  // invalidate_history()). Errors: bad camera/settings/size.
   Status render(const World& world, const Camera& camera, const RenderSettings& settings, int width, int height);
   Status render_to_texture(std::uint32_t texture, const World& world, const Camera& camera,
                            const RenderSettings& settings);
