@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <stop_token>
+#include <string>
 #include <thread>
 #include <unordered_map>
 #include <unordered_set>
@@ -115,6 +116,7 @@ struct Done {
   Job job;
   Svo svo;
   bool ok = false;
+  std::string error;  // when not ok
   double ms = 0.0;
 };
 
@@ -222,7 +224,11 @@ void ChunkStreamer::Impl::work(std::stop_token stop) {
     Done d;
     d.job = job;
     d.ok = svo.ok();
-    if (d.ok) d.svo = std::move(*svo);
+    if (d.ok) {
+      d.svo = std::move(*svo);
+    } else {
+      d.error = svo.error().message;
+    }
     d.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::lock_guard lock(m);
     auto mine = std::find_if(in_flight.begin(), in_flight.end(), [&](const Job& j) {
@@ -247,8 +253,18 @@ void ChunkStreamer::Impl::evict(glm::ivec3 key) {
 // made to fit the budget by evicting farther chunks, or refused.
 void ChunkStreamer::Impl::take(Done& d) {
   st.build_ms += d.ms;
-  if (!d.ok) return;
   const Job& job = d.job;
+  if (!d.ok) {
+    // Not retried until the camera enters another chunk (a failing build
+    // must not spin the workers).
+    if (!cancel) {
+      log(LogLevel::error, "streaming: chunk " + std::to_string(job.key.x) + "," + std::to_string(job.key.y) + "," +
+                               std::to_string(job.key.z) + ": " + d.error);
+      refused.insert(job.key);
+      st.refused += 1;
+    }
+    return;
+  }
   int depth = 0;
   if (!wanted(job.key, depth) || depth != job.depth || job.edit_version < required_version(job.key)) return;
   float dist = distance(job.key);

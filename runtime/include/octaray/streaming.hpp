@@ -78,7 +78,7 @@ struct StreamingStats {
   std::uint64_t built = 0;          // builds taken into the World, ever
   std::uint64_t rebuilt_for_edits = 0;  // of them, rebuilds an edit asked for
   std::uint64_t evicted = 0;        // chunks dropped (out of range or over budget)
-  std::uint64_t refused = 0;        // builds dropped: they did not fit the budget
+  std::uint64_t refused = 0;        // builds dropped: over the budget, or the build failed (logged)
   double build_ms = 0.0;            // worker time spent building, total
 };
 
