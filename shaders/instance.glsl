@@ -11,6 +11,8 @@ struct InstanceParams {
   ivec4 rect;             // pixels [x, z) x [y, w) its box may cover (y = 0 the top row)
   vec4 bound;             // x: a lower bound of the view depth over its box
   uvec4 nodes;            // x: first word in the node buffer, y: words, z: instance handle index
+  vec4 box_lo;            // xyz: the volume's occupied cells [box_lo, box_hi), grid space
+  vec4 box_hi;
 };
 
 #endif  // OCTARAY_INSTANCE_GLSL

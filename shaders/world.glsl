@@ -9,6 +9,7 @@
 //   FrameParams world_frame(WorldBuf w, int i)          its frame
 //   ivec4 world_rect(WorldBuf w, int i)                 its screen rectangle
 //   float world_bound(WorldBuf w, int i)                its view-depth bound
+//   vec4 world_box_lo(WorldBuf w, int i), world_box_hi  its occupied cells
 //   NodeBuf world_nodes(WorldBuf w, int i)             its volume's words
 //   uint world_tiles(WorldBuf w, uint k)               the tile lists (below)
 // The tile lists: per OCTARAY_WORLD_TILE-pixel square (row major), the
@@ -39,6 +40,31 @@ OCTARAY_FN TraceRay world_shadow_ray(InstanceParams winner, InstanceParams p, Tr
   return r;
 }
 
+// Narrows a primary ray to the occupied cells [lo, hi) of its volume
+// (t_min > t_max when it misses them). It starts 1/1024 of the entry depth before
+// them (outside every solid node, so the traversal finds the same first
+// hit, as after the beam pre-pass) and ends as far past their exit.
+OCTARAY_FN TraceRay world_clip_occupied(TraceRay r, vec4 lo, vec4 hi) {
+  vec3 inv = svo_inverse_dir(r.dir);
+  float t_in = -3.0e38f;
+  float t_out = 3.0e38f;
+  for (int a = 0; a < 3; ++a) {
+    float t0 = (lo[a] - r.origin[a]) * inv[a];
+    float t1 = (hi[a] - r.origin[a]) * inv[a];
+    t_in = max(t_in, min(t0, t1));
+    t_out = min(t_out, max(t0, t1));
+  }
+  t_out = t_out + abs(t_out) * (1.0f / 1024.0f);
+  if (!(t_in <= t_out)) {
+    r.t_min = 1.0f;
+    r.t_max = 0.0f;
+    return r;
+  }
+  r.t_min = max(r.t_min, t_in - abs(t_in) * (1.0f / 1024.0f));
+  r.t_max = min(r.t_max, t_out);
+  return r;
+}
+
 // `world_f`: the frame in world space (for the sky); `count`: draw-list size.
 OCTARAY_FN WorldPixel world_render_pixel(WorldBuf w, int count, FrameParams world_f, ivec2 px) {
   WorldPixel o;
@@ -59,6 +85,8 @@ OCTARAY_FN WorldPixel world_render_pixel(WorldBuf w, int count, FrameParams worl
     FrameParams f = world_frame(w, i);
     TraceRay r = frame_camera_ray(f, px);
     r.t_max = min(r.t_max, best);
+    r = world_clip_occupied(r, world_box_lo(w, i), world_box_hi(w, i));
+    if (!(r.t_min <= r.t_max)) continue;
     TraceHit h = svo_trace(world_nodes(w, i), frame_svo(f), r);
     o.rays = 1;
     o.iterations += h.iterations;

@@ -43,6 +43,8 @@ InstanceParams world_instance(WorldBuf w, int i) { return instances[i]; }
 FrameParams world_frame(WorldBuf w, int i) { return instances[i].f; }
 ivec4 world_rect(WorldBuf w, int i) { return instances[i].rect; }
 float world_bound(WorldBuf w, int i) { return instances[i].bound.x; }
+vec4 world_box_lo(WorldBuf w, int i) { return instances[i].box_lo; }
+vec4 world_box_hi(WorldBuf w, int i) { return instances[i].box_hi; }
 NodeBuf world_nodes(WorldBuf w, int i) { return NodeBuf(instances[i].nodes.x, instances[i].nodes.y); }
 uint world_tiles(WorldBuf w, uint k) { return tiles[k]; }
 

@@ -50,6 +50,8 @@ inline const InstanceParams& world_instance(WorldBuf w, int i) { return w.instan
 inline const FrameParams& world_frame(WorldBuf w, int i) { return w.instances[i].f; }
 inline ivec4 world_rect(WorldBuf w, int i) { return w.instances[i].rect; }
 inline float world_bound(WorldBuf w, int i) { return w.instances[i].bound.x; }
+inline vec4 world_box_lo(WorldBuf w, int i) { return w.instances[i].box_lo; }
+inline vec4 world_box_hi(WorldBuf w, int i) { return w.instances[i].box_hi; }
 inline NodeBuf world_nodes(WorldBuf w, int i) { return w.nodes[i]; }
 inline uint world_tiles(WorldBuf w, uint k) { return w.tiles[k]; }
 #include "world.glsl"

@@ -84,6 +84,8 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     p.world_from_grid = world_from_grid(v.svo.header(), slot.instance.transform);
     p.nodes = {0u, static_cast<std::uint32_t>(v.svo.words().size()), i, 0u};
     bound_instance(p, v.occupied, camera, out.world, width, height);
+    p.box_lo = glm::vec4(glm::vec3(v.occupied.lo), 0.0f);
+    p.box_hi = glm::vec4(glm::vec3(v.occupied.hi), 0.0f);
     out.unsorted_params.push_back(p);
     out.unsorted_entries.push_back({*setup, &v, slot.instance.volume.index});
   }

@@ -159,8 +159,8 @@ TEST(WorldHandles, BadInputIsRejected) {
 }
 
 // A world of one transformed instance draws what the single-volume renderer
-// draws for that transform, hit for hit and colour for colour (shadows on);
-// misses may take fewer iterations (culled by the occupied box).
+// draws for that transform, hit for hit and colour for colour (shadows on),
+// in no more iterations per pixel (rays are narrowed to the occupied cells).
 TEST(WorldRender, OneInstanceEqualsTheSingleVolumeRender) {
   Svo svo = build_scene("csg", 6);
   World world;
@@ -178,14 +178,15 @@ TEST(WorldRender, OneInstanceEqualsTheSingleVolumeRender) {
   auto got = render_cpu(world, camera, s, small());
   ASSERT_TRUE(ref && got);
   std::size_t hits = 0;
+  std::uint64_t ref_iterations = 0;
   for (std::size_t i = 0; i < ref->hits.size(); ++i) {
     PixelHit expected = ref->hits[i];
     expected.instance = a->index;
-    if (!expected.hit) {
-      // A miss outside the occupied cells' screen rectangle is not traced.
-      EXPECT_LE(got->hits[i].iterations, expected.iterations);
-      expected.iterations = got->hits[i].iterations;
-    }
+    // The world narrows each ray to the occupied cells (and skips pixels
+    // outside their screen rectangle): the same hit in fewer iterations.
+    EXPECT_LE(got->hits[i].iterations, expected.iterations);
+    ref_iterations += static_cast<std::uint64_t>(expected.iterations);
+    expected.iterations = got->hits[i].iterations;
     ASSERT_TRUE(test::same_hit(expected, got->hits[i])) << "pixel " << i << ": " << test::describe(expected) << " | "
                                                         << test::describe(got->hits[i]);
     if (expected.hit) {
@@ -195,6 +196,8 @@ TEST(WorldRender, OneInstanceEqualsTheSingleVolumeRender) {
   }
   EXPECT_GT(hits, ref->hits.size() / 8);
   EXPECT_EQ(got->stats.rays_cast, ref->stats.rays_cast - (ref->stats.primary_rays - got->stats.primary_rays));
+  std::printf("[ WORLD ] one instance: %llu iterations, the single-volume render %llu\n",
+              static_cast<unsigned long long>(got->stats.total_iterations), static_cast<unsigned long long>(ref_iterations));
 }
 
 // The instance seen by a camera equals the volume seen by the camera moved
