@@ -43,6 +43,12 @@ const Member k_history_members[] = {
     OCTARAY_MEMBER(gl::HistoryRecord, color),
     OCTARAY_MEMBER(gl::HistoryRecord, cell),
 };
+const Member k_instance_members[] = {
+    OCTARAY_MEMBER(shader::InstanceParams, world_from_grid), OCTARAY_MEMBER(shader::InstanceParams, grid_from_world),
+    OCTARAY_MEMBER(shader::InstanceParams, rect),            OCTARAY_MEMBER(shader::InstanceParams, bound),
+    OCTARAY_MEMBER(shader::InstanceParams, nodes),           OCTARAY_MEMBER(shader::InstanceParams, box_lo),
+    OCTARAY_MEMBER(shader::InstanceParams, box_hi),
+};
 #undef OCTARAY_MEMBER
 
 GLint resource_int(GLuint program, GLenum interface, GLuint index, GLenum property) {
@@ -129,6 +135,38 @@ TEST_F(LayoutTest, BindingsAndWorkgroupAreThoseOfLayoutH) {
   EXPECT_EQ(size[0], OCTARAY_WORKGROUP_X);
   EXPECT_EQ(size[1], OCTARAY_WORKGROUP_Y);
   EXPECT_EQ(size[2], 1);
+}
+
+// The world raycaster's draw list (InstanceParams, FrameParams nested) and
+// its bindings.
+TEST_F(LayoutTest, WorldBlocksEqualTheCppStructs) {
+  auto p = gl::ShaderProgram::compute(gl::ShaderFiles(), "world_raycast.comp",
+                                      "#define OCTARAY_GPU_STATS 1\n#define OCTARAY_WRITE_HITS 1\n");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  GLuint w = p->id();
+  int active = 0;
+  for (const Member& m : k_instance_members) {
+    EXPECT_EQ(named_int(w, GL_BUFFER_VARIABLE, std::string("instances[0].") + m.name, GL_OFFSET), static_cast<GLint>(m.offset))
+        << "InstanceParams::" << m.name;
+  }
+  for (const Member& m : k_frame_members) {
+    // Members the shader never reads may be inactive (-1); every other one must match.
+    GLint at = named_int(w, GL_BUFFER_VARIABLE, std::string("instances[0].f.") + m.name, GL_OFFSET);
+    active += at >= 0 ? 1 : 0;
+    if (at >= 0) {
+      EXPECT_EQ(at, static_cast<GLint>(offsetof(shader::InstanceParams, f) + m.offset)) << "f." << m.name;
+    }
+  }
+  EXPECT_GE(active, 8);
+  EXPECT_EQ(named_int(w, GL_BUFFER_VARIABLE, "instances[0].f.cam_origin", GL_TOP_LEVEL_ARRAY_STRIDE),
+            static_cast<GLint>(sizeof(shader::InstanceParams)));
+  EXPECT_EQ(named_int(w, GL_BUFFER_VARIABLE, "hits[0].face", GL_OFFSET), static_cast<GLint>(offsetof(gl::HitRecord, face)));
+  EXPECT_EQ(named_int(w, GL_BUFFER_VARIABLE, "hits[0].cell", GL_TOP_LEVEL_ARRAY_STRIDE), static_cast<GLint>(sizeof(gl::HitRecord)));
+  EXPECT_EQ(named_int(w, GL_SHADER_STORAGE_BLOCK, "Instances", GL_BUFFER_BINDING), OCTARAY_BINDING_INSTANCES);
+  EXPECT_EQ(named_int(w, GL_SHADER_STORAGE_BLOCK, "Tiles", GL_BUFFER_BINDING), OCTARAY_BINDING_TILES);
+  EXPECT_EQ(named_int(w, GL_SHADER_STORAGE_BLOCK, "Changed", GL_BUFFER_BINDING), OCTARAY_BINDING_CHANGED);
+  EXPECT_EQ(named_int(w, GL_SHADER_STORAGE_BLOCK, "Nodes", GL_BUFFER_BINDING), OCTARAY_BINDING_NODES);
+  EXPECT_EQ(named_int(w, GL_UNIFORM_BLOCK, "Frame", GL_BUFFER_BINDING), OCTARAY_BINDING_FRAME);
 }
 
 }  // namespace
