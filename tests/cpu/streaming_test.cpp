@@ -104,7 +104,7 @@ TEST(Streaming, BadDescriptionsAreErrors) {
 // same trees; the streamed world spans 2^20 voxels per axis, and a camera far
 // from the origin works the same.
 TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
-  glm::vec3 camera{1000.3f, 0.4f, -2000.6f};  // 32000 voxels from the origin
+  glm::vec3 camera{15000.3f, 0.4f, -14000.6f};  // 480000 voxels out: near the edge of the 2^20 world
   std::map<Key, std::pair<int, std::vector<std::uint32_t>>> results[2];
   for (int t = 1; t <= 2; ++t) {
     World world;
@@ -142,6 +142,22 @@ TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
     EXPECT_GT(st.drawn, 10u);
   }
   EXPECT_TRUE(results[0] == results[1]) << "1 and 2 workers built different trees";
+}
+
+// At the world's edge (2^19 voxels out) nothing beyond it is streamed.
+TEST(Streaming, StopsAtTheEdgeOfTheWorld) {
+  World world;
+  auto s = ChunkStreamer::create(world, small_desc());
+  ASSERT_TRUE(s);
+  const int edge = 1 << (20 - 1 - 5);  // chunk keys span [-edge, edge)
+  (*s)->drain({static_cast<float>(edge) - 0.5f, 0.3f, -static_cast<float>(edge) + 0.5f});
+  std::size_t n = 0;
+  for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) {
+    EXPECT_LT(c.key.x, edge);
+    EXPECT_GE(c.key.z, -edge);
+    n += 1;
+  }
+  EXPECT_GT(n, 20u);
 }
 
 // A scripted flight: resident memory never exceeds the budget, even when the
