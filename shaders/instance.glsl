@@ -15,4 +15,13 @@ struct InstanceParams {
   vec4 box_hi;
 };
 
+// What a pixel tests before it touches an instance's frame and tree: the
+// screen rectangle, and the world-space box of the occupied cells (a
+// little larger) with the view-depth bound in lo.w.
+struct InstanceCull {
+  ivec4 rect;
+  vec4 lo;
+  vec4 hi;
+};
+
 #endif  // OCTARAY_INSTANCE_GLSL

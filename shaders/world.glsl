@@ -7,8 +7,7 @@
 // The including side includes instance.glsl, then defines WorldBuf and
 //   InstanceParams world_instance(WorldBuf w, int i)   draw-list entry i
 //   FrameParams world_frame(WorldBuf w, int i)          its frame
-//   ivec4 world_rect(WorldBuf w, int i)                 its screen rectangle
-//   float world_bound(WorldBuf w, int i)                its view-depth bound
+//   InstanceCull world_cull(WorldBuf w, int i)          its screen and world bounds
 //   vec4 world_box_lo(WorldBuf w, int i), world_box_hi  its occupied cells
 //   NodeBuf world_nodes(WorldBuf w, int i)             its volume's words
 //   uint world_tiles(WorldBuf w, uint k)               the tile lists (below)
@@ -74,14 +73,26 @@ OCTARAY_FN WorldPixel world_render_pixel(WorldBuf w, int count, FrameParams worl
   o.rays = 0;
   o.iterations = 0;
   float best = o.ray.t_max;
+  TraceRay camera_ray = o.ray;  // world space (o.ray becomes the winner's grid ray)
+  vec3 inv = svo_inverse_dir(camera_ray.dir);
   int tiles_x = (world_f.image.x + OCTARAY_WORLD_TILE - 1) / OCTARAY_WORLD_TILE;
   uint tile = uint((px.y / OCTARAY_WORLD_TILE) * tiles_x + px.x / OCTARAY_WORLD_TILE);
   uint end = world_tiles(w, tile + 1u);
   for (uint k = world_tiles(w, tile); k < end; ++k) {
     int i = int(world_tiles(w, k));
-    if (!(world_bound(w, i) < best)) break;
-    ivec4 rect = world_rect(w, i);
-    if (px.x < rect.x || px.x >= rect.z || px.y < rect.y || px.y >= rect.w) continue;
+    InstanceCull c = world_cull(w, i);
+    if (!(c.lo.w < best)) break;
+    if (px.x < c.rect.x || px.x >= c.rect.z || px.y < c.rect.y || px.y >= c.rect.w) continue;
+    // The camera ray (t is view depth in world space too) against the box.
+    float t_in = camera_ray.t_min;
+    float t_out = best;
+    for (int a = 0; a < 3; ++a) {
+      float t0 = (c.lo[a] - camera_ray.origin[a]) * inv[a];
+      float t1 = (c.hi[a] - camera_ray.origin[a]) * inv[a];
+      t_in = max(t_in, min(t0, t1));
+      t_out = min(t_out, max(t0, t1));
+    }
+    if (!(t_in <= t_out)) continue;
     FrameParams f = world_frame(w, i);
     TraceRay r = frame_camera_ray(f, px);
     r.t_max = min(r.t_max, best);

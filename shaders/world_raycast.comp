@@ -37,12 +37,12 @@ bool must_cast(ivec2 px) {
 }
 layout(std430, binding = OCTARAY_BINDING_INSTANCES) readonly buffer Instances { InstanceParams instances[]; };
 layout(std430, binding = OCTARAY_BINDING_TILES) readonly buffer Tiles { uint tiles[]; };
+layout(std430, binding = OCTARAY_BINDING_CULL) readonly buffer Culls { InstanceCull culls[]; };
 
 #define WorldBuf int
 InstanceParams world_instance(WorldBuf w, int i) { return instances[i]; }
 FrameParams world_frame(WorldBuf w, int i) { return instances[i].f; }
-ivec4 world_rect(WorldBuf w, int i) { return instances[i].rect; }
-float world_bound(WorldBuf w, int i) { return instances[i].bound.x; }
+InstanceCull world_cull(WorldBuf w, int i) { return culls[i]; }
 vec4 world_box_lo(WorldBuf w, int i) { return instances[i].box_lo; }
 vec4 world_box_hi(WorldBuf w, int i) { return instances[i].box_hi; }
 NodeBuf world_nodes(WorldBuf w, int i) { return NodeBuf(instances[i].nodes.x, instances[i].nodes.y); }

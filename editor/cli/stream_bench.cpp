@@ -69,6 +69,7 @@ int run_stream_bench(const StreamBenchOptions& opt) {
   std::vector<double> frame_ms;
   frame_ms.reserve(static_cast<std::size_t>(opt.frames));
   std::uint64_t max_upload = 0, peak_gpu = 0;
+  double iterations = 0.0;  // per pixel, summed over frames
   auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < opt.frames; ++i) {
     float t = static_cast<float>(i) / 60.0f;
@@ -85,9 +86,11 @@ int run_stream_bench(const StreamBenchOptions& opt) {
       gl::RendererStats st = renderer->stats();
       max_upload = std::max(max_upload, st.upload_bytes);
       peak_gpu = std::max(peak_gpu, st.world_node_bytes);
+      iterations += static_cast<double>(st.frame.total_iterations) / (static_cast<double>(opt.width) * opt.height);
     } else {
       auto frame = render_cpu(world, camera, settings, {.width = opt.width, .height = opt.height});
       if (!frame) return fail(k_cmd, frame.error().message, k_exit_error);
+      iterations += static_cast<double>(frame->stats.total_iterations) / (static_cast<double>(opt.width) * opt.height);
     }
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count());
   }
@@ -101,7 +104,8 @@ int run_stream_bench(const StreamBenchOptions& opt) {
               static_cast<unsigned long long>(st.built), flight_s, static_cast<double>(st.built) / flight_s, st.build_ms,
               st.resident, st.drawn, st.building, st.queued, static_cast<unsigned long long>(st.evicted),
               static_cast<unsigned long long>(st.refused));
-  std::printf("frame ms: mean %.2f, 99th percentile %.2f, worst %.2f\n", mean, p99, worst);
+  std::printf("frame ms: mean %.2f, 99th percentile %.2f, worst %.2f; %.1f iterations per pixel (all instances traced)\n",
+              mean, p99, worst, iterations / static_cast<double>(opt.frames));
   std::printf("memory: peak resident %s of a %s budget", human_bytes(st.peak_resident_bytes).c_str(),
               human_bytes(desc.memory_budget_bytes).c_str());
   if (renderer) {
@@ -115,6 +119,7 @@ int run_stream_bench(const StreamBenchOptions& opt) {
              {"chunks_built", st.built}, {"chunks_per_s", static_cast<double>(st.built) / flight_s},
              {"build_ms", st.build_ms}, {"resident", st.resident}, {"drawn", st.drawn}, {"evicted", st.evicted},
              {"refused", st.refused}, {"frame_ms_mean", mean}, {"frame_ms_p99", p99}, {"frame_ms_worst", worst},
+             {"iterations_per_pixel", iterations / static_cast<double>(opt.frames)},
              {"peak_resident_bytes", st.peak_resident_bytes}, {"gpu_pool_peak_bytes", peak_gpu},
              {"max_upload_bytes", max_upload}}}};
   if (Status s = write_file_atomic(opt.json, out.dump(2) + "\n"); !s) return fail(k_cmd, s.error().message, k_exit_error);

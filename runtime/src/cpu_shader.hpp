@@ -45,11 +45,11 @@ struct WorldBuf {
   const InstanceParams* instances = nullptr;
   const NodeBuf* nodes = nullptr;  // per draw-list entry
   const std::uint32_t* tiles = nullptr;
+  const InstanceCull* culls = nullptr;
 };
 inline const InstanceParams& world_instance(WorldBuf w, int i) { return w.instances[i]; }
 inline const FrameParams& world_frame(WorldBuf w, int i) { return w.instances[i].f; }
-inline ivec4 world_rect(WorldBuf w, int i) { return w.instances[i].rect; }
-inline float world_bound(WorldBuf w, int i) { return w.instances[i].bound.x; }
+inline const InstanceCull& world_cull(WorldBuf w, int i) { return w.culls[i]; }
 inline vec4 world_box_lo(WorldBuf w, int i) { return w.instances[i].box_lo; }
 inline vec4 world_box_hi(WorldBuf w, int i) { return w.instances[i].box_hi; }
 inline NodeBuf world_nodes(WorldBuf w, int i) { return w.nodes[i]; }

@@ -57,6 +57,35 @@ void bound_instance(shader::InstanceParams& p, const CellBox& cells, const Camer
   }
 }
 
+// The occupied cells grown to whole nodes of the coarsest size the LOD
+// cutoff may stop at in this frame (nodes smaller than lod_cone * t, t at
+// most the view depth of the grid's far corner): a cut node contains solid
+// voxels, so it lies inside, and narrowing rays to the box (world.glsl)
+// changes no hit.
+CellBox lod_box(const CellBox& occupied, const SvoHeader& svo, const shader::InstanceParams& p, const Camera& camera) {
+  float cone = p.f.cam_right.w;
+  if (!(cone > 0.0f)) return occupied;
+  float cells = std::ldexp(1.0f, static_cast<int>(svo.depth));
+  float z_max = 0.0f;
+  for (int c = 0; c < 8; ++c) {
+    glm::vec4 g((c & 1) ? cells : 0.0f, (c & 2) ? cells : 0.0f, (c & 4) ? cells : 0.0f, 1.0f);
+    z_max = std::max(z_max, glm::dot(glm::vec3(p.world_from_grid * g) - camera.position, camera_forward(camera)));
+  }
+  float reach = cone * std::min(z_max, camera.far_plane) * 1.001f;
+  int bits = bits_per_axis(svo.branching), edge_log2 = -1;
+  for (int l = static_cast<int>(svo.levels); l >= 0; --l) {
+    int log2 = (static_cast<int>(svo.levels) - l) * bits;
+    if (log2 > 30 || !(std::ldexp(1.0f, log2) < reach)) break;
+    edge_log2 = log2;
+  }
+  if (edge_log2 <= 0) return occupied;
+  int grid = 1 << svo.depth, mask = ~((1 << std::min(edge_log2, 30)) - 1);
+  CellBox b;
+  b.lo = occupied.lo & glm::ivec3(mask);
+  b.hi = glm::min((occupied.hi + ((1 << std::min(edge_log2, 30)) - 1)) & glm::ivec3(mask), glm::ivec3(grid));
+  return b;
+}
+
 }  // namespace
 
 Status make_world_draw(const World& world, const Camera& camera, const RenderSettings& settings, int width,
@@ -83,9 +112,10 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     p.grid_from_world = setup->grid_from_world;
     p.world_from_grid = world_from_grid(v.svo.header(), slot.instance.transform);
     p.nodes = {0u, static_cast<std::uint32_t>(v.svo.words().size()), i, 0u};
-    bound_instance(p, v.occupied, camera, out.world, width, height);
-    p.box_lo = glm::vec4(glm::vec3(v.occupied.lo), 0.0f);
-    p.box_hi = glm::vec4(glm::vec3(v.occupied.hi), 0.0f);
+    CellBox box = lod_box(v.occupied, v.svo.header(), p, camera);
+    bound_instance(p, box, camera, out.world, width, height);
+    p.box_lo = glm::vec4(glm::vec3(box.lo), 0.0f);
+    p.box_hi = glm::vec4(glm::vec3(box.hi), 0.0f);
     out.unsorted_params.push_back(p);
     out.unsorted_entries.push_back({*setup, &v, slot.instance.volume.index});
   }
@@ -106,6 +136,19 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
 }
 
 void bin_world_draw(WorldDraw& draw, int width, int height) {
+  // World boxes of the occupied cells, grown by a relative 1e-5 (rounding
+  // of the transform) so that no ray that meets the cells misses the box.
+  draw.culls.clear();
+  for (const shader::InstanceParams& p : draw.params) {
+    glm::vec3 lo(3.0e38f), hi(-3.0e38f);
+    for (int c = 0; c < 8; ++c) {
+      glm::vec4 g((c & 1) ? p.box_hi.x : p.box_lo.x, (c & 2) ? p.box_hi.y : p.box_lo.y, (c & 4) ? p.box_hi.z : p.box_lo.z, 1.0f);
+      glm::vec3 v(p.world_from_grid * g);
+      lo = glm::min(lo, v), hi = glm::max(hi, v);
+    }
+    glm::vec3 pad = (glm::abs(lo) + glm::abs(hi) + (hi - lo)) * 1.0e-5f + 1.0e-6f;
+    draw.culls.push_back({p.rect, glm::vec4(lo - pad, p.bound.x), glm::vec4(hi + pad, 0.0f)});
+  }
   constexpr int t = OCTARAY_WORLD_TILE;
   int tiles_x = (width + t - 1) / t, tiles_y = (height + t - 1) / t;
   std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);

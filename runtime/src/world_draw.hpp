@@ -22,13 +22,15 @@ struct WorldDraw {
   std::vector<shader::InstanceParams> params;  // the draw list, front to back
   std::vector<Entry> entries;                  // params[i]'s frame and volume
   std::vector<std::uint32_t> tiles;            // the tile lists world.glsl reads (offsets, then entries)
+  std::vector<shader::InstanceCull> culls;     // params[i]'s screen and world bounds
   // Scratch for the sort.
   std::vector<shader::InstanceParams> unsorted_params;
   std::vector<Entry> unsorted_entries;
   std::vector<std::uint32_t> order, cursor;
 };
 
-// Bins the draw list into the tile lists (after a NodePool dropped entries).
+// Bins the draw list into the tile lists and fills the cull records (again
+// after a NodePool dropped entries).
 void bin_world_draw(WorldDraw& draw, int width, int height);
 
 // Errors name the bad size, camera field or setting.

@@ -17,7 +17,7 @@ Result<CpuFrame> render_cpu(const World& world, const Camera& camera, const Rend
     std::span<const std::uint32_t> w = e.volume->svo.words();
     nodes.push_back({w.data(), static_cast<std::uint32_t>(w.size())});
   }
-  shader::WorldBuf buf{draw.params.data(), nodes.data(), draw.tiles.data()};
+  shader::WorldBuf buf{draw.params.data(), nodes.data(), draw.tiles.data(), draw.culls.data()};
   int count = static_cast<int>(draw.params.size());
 
   CpuFrame frame;

@@ -239,8 +239,9 @@ TEST(WorldRender, TransformedInstanceEqualsTheInverseTransformedCamera) {
       << same << " of " << world_frame->hits.size() << " pixels agree";
 }
 
-// Two instances of one volume and one of another: every pixel shows the
-// nearest of the single-volume renders of each instance.
+// Three instances of one volume (one a flattened floor under the others)
+// and a rotated one of another: every pixel shows the nearest of the
+// single-volume renders of each instance.
 TEST(WorldRender, NearestHitOverInstances) {
   Svo sphere = build_scene("sphere", 6), csg = build_scene("csg", 6, Branching::b64);
   World world;
@@ -249,11 +250,12 @@ TEST(WorldRender, NearestHitOverInstances) {
   std::vector<VolumeTransform> poses{
       {glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, 0.0f})},
       {glm::translate(glm::mat4(1.0f), {0.7f, 0.2f, -0.4f})},
-      {glm::rotate(glm::translate(glm::mat4(1.0f), {-0.6f, -0.1f, 0.3f}), 0.6f, glm::vec3(0.3f, 1.0f, 0.2f))}};
-  std::vector<const Svo*> svos{&sphere, &sphere, &csg};
+      {glm::rotate(glm::translate(glm::mat4(1.0f), {-0.6f, -0.1f, 0.3f}), 0.6f, glm::vec3(0.3f, 1.0f, 0.2f))},
+      {glm::scale(glm::translate(glm::mat4(1.0f), {-1.5f, -0.6f, -1.5f}), {4.0f, 0.125f, 4.0f})}};  // a floor
+  std::vector<const Svo*> svos{&sphere, &sphere, &csg, &sphere};
   std::vector<InstanceHandle> handles;
   for (std::size_t k = 0; k < poses.size(); ++k) {
-    auto h = world.add_instance(k < 2 ? *vs : *vc, poses[k]);
+    auto h = world.add_instance(svos[k] == &csg ? *vc : *vs, poses[k]);
     ASSERT_TRUE(h);
     handles.push_back(*h);
   }
@@ -270,10 +272,10 @@ TEST(WorldRender, NearestHitOverInstances) {
     ASSERT_TRUE(f);
     alone.push_back(std::move(*f));
   }
-  std::size_t counts[3] = {0, 0, 0};
+  std::size_t counts[4] = {0, 0, 0, 0};
   for (std::size_t i = 0; i < got->hits.size(); ++i) {
     int best = -1;
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 4; ++k) {
       const PixelHit& h = alone[static_cast<std::size_t>(k)].hits[i];
       if (h.hit && (best < 0 || h.depth < alone[static_cast<std::size_t>(best)].hits[i].depth)) best = k;
     }
@@ -295,8 +297,9 @@ TEST(WorldRender, NearestHitOverInstances) {
     EXPECT_EQ(g.level, e.level);
     EXPECT_EQ(got->color[i], alone[static_cast<std::size_t>(best)].color[i]) << "pixel " << i;
   }
-  std::printf("[ WORLD ] nearest of 3 instances: %zu / %zu / %zu pixels each\n", counts[0], counts[1], counts[2]);
-  for (std::size_t k = 0; k < 3; ++k) EXPECT_GT(counts[k], 50u) << "instance " << k << " barely visible";
+  std::printf("[ WORLD ] nearest of 4 instances: %zu / %zu / %zu / %zu pixels each\n", counts[0], counts[1], counts[2],
+              counts[3]);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_GT(counts[k], 50u) << "instance " << k << " barely visible";
   // Hiding an instance removes it.
   ASSERT_TRUE(world.set_visible(handles[0], false));
   auto hidden = render_cpu(world, camera, s, small(128, 96));

@@ -56,6 +56,7 @@
 #define OCTARAY_BINDING_INSTANCES 9
 #define OCTARAY_BINDING_TILES 10
 #define OCTARAY_BINDING_CHANGED 11
+#define OCTARAY_BINDING_CULL 12
 /* Edge in pixels of the screen tiles a world render bins its instances into. */
 #define OCTARAY_WORLD_TILE 16
 /* Counter words of the Stats buffer: 64-bit sums as (low, high) pairs. */

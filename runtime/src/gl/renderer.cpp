@@ -188,7 +188,7 @@ struct Renderer::Impl {
   // frame to frame without allocating) and its instance buffer.
   NodePool pool;
   WorldDraw draw;
-  GrowingBuffer instances, tiles, changed_buffer;
+  GrowingBuffer instances, tiles, culls, changed_buffer;
   PoolFigures pool_figures;
   PreviousWorld previous_world;
   std::vector<InstanceShown> shown;     // this frame's, swapped into previous_world
@@ -383,6 +383,7 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world, con
   std::size_t n = draw.params.size();
   instances.reserve(std::max<std::size_t>(n, 1) * sizeof(shader::InstanceParams), "octaray instances");
   tiles.reserve(draw.tiles.size() * 4, "octaray instance tiles");
+  culls.reserve(std::max<std::size_t>(n, 1) * sizeof(shader::InstanceCull), "octaray instance bounds");
   changed_buffer.reserve(std::max<std::size_t>(changed.size(), 1) * sizeof(glm::ivec4), "octaray changed rectangles");
   shader::FrameParams f = draw.world.params;
   f.svo_root.x = static_cast<int>(n);
@@ -396,6 +397,7 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world, con
   if (n > 0) {
     glNamedBufferSubData(instances.buffer.id(), 0, static_cast<GLsizeiptr>(n * sizeof(shader::InstanceParams)),
                          draw.params.data());
+    glNamedBufferSubData(culls.buffer.id(), 0, static_cast<GLsizeiptr>(n * sizeof(shader::InstanceCull)), draw.culls.data());
   }
   glNamedBufferSubData(tiles.buffer.id(), 0, static_cast<GLsizeiptr>(draw.tiles.size() * 4), draw.tiles.data());
   if (keep && !changed.empty()) {
@@ -407,6 +409,7 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world, con
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, pool.buffer() ? pool.buffer() : instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_INSTANCES, instances.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_TILES, tiles.buffer.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_CULL, culls.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_CHANGED, changed_buffer.buffer.id());
   bind_outputs(pixels);
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -426,7 +429,7 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world, con
 std::uint64_t Renderer::Impl::frame_bytes() const {
   return pixel_count(own.width, own.height) * texel_bytes(own.format) + hit_capacity * sizeof(HitRecord) +
          sizeof(shader::FrameParams) + sizeof(ReprojectParams) + beam.bytes + splat.bytes + history[0].bytes +
-         history[1].bytes + instances.bytes + tiles.bytes + changed_buffer.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
+         history[1].bytes + instances.bytes + tiles.bytes + culls.bytes + changed_buffer.bytes + (desc.gpu_stats ? GpuTimeline::k_slots * GpuTimeline::k_counter_bytes : 0);
 }
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -17,7 +17,7 @@
 // is touched:
 //   render():  current program; the SSBO bindings at OCTARAY_BINDING_NODES,
 //              _HITS, _STATS, _BEAM, _HISTORY_IN, _HISTORY_OUT, _REPROJECT,
-//              _INSTANCES, _TILES, _CHANGED and
+//              _INSTANCES, _TILES, _CHANGED, _CULL and
 //              the UBO bindings at OCTARAY_BINDING_FRAME and _REPROJECT_PARAMS
 //              (indexed and generic); image unit OCTARAY_IMAGE_COLOR.
 //   present(): current program, vertex array, viewport, the GL_TEXTURE_2D
