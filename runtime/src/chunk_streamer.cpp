@@ -162,6 +162,11 @@ struct ChunkStreamer::Impl {
   KeyMap<ChunkState> resident;
   KeyMap<std::uint64_t> touched;  // latest edit version that touched a chunk
   std::unordered_set<glm::ivec3, KeyHash> refused;  // over budget since the camera entered its chunk
+  // Chunks at this distance or farther are not queued: one there did not
+  // fit the budget. It grows by a chunk each time the camera enters another
+  // chunk, so a budget that binds does not keep the workers building trees
+  // only to refuse them.
+  float budget_radius = 3.0e38f;
   StreamingStats st;
   // Scratch kept between updates (update() allocates only for new chunks).
   std::vector<Job> jobs;
@@ -281,6 +286,7 @@ void ChunkStreamer::Impl::take(Done& d) {
     if (farthest == resident.end()) {
       st.refused += 1;
       refused.insert(job.key);
+      budget_radius = std::min(budget_radius, dist);
       return;
     }
     evict(farthest->first);
@@ -331,7 +337,7 @@ void ChunkStreamer::Impl::requeue() {
       for (int x = camera_key.x - r; x <= camera_key.x + r; ++x) {
         glm::ivec3 key{x, y, z};
         int depth = 0;
-        if (!wanted(key, depth) || refused.count(key)) continue;
+        if (!wanted(key, depth) || refused.count(key) || !(distance(key) < budget_radius)) continue;
         std::uint64_t need = required_version(key);
         auto it = resident.find(key);
         if (it != resident.end() && it->second.depth == depth && it->second.edit_version >= need) continue;
@@ -416,7 +422,10 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
   if (!finite(camera_position)) return;
   s.camera_chunk = camera_position / std::ldexp(s.desc.voxel_size, s.desc.chunk_log2);
   glm::ivec3 key = glm::ivec3(glm::floor(s.camera_chunk));
-  if (key != s.camera_key) s.refused.clear();
+  if (key != s.camera_key) {
+    s.refused.clear();
+    if (s.budget_radius < 1.0e30f) s.budget_radius += 1.0f;
+  }
   s.camera_key = key;
   for (auto& [k, c] : s.resident) c.distance = s.distance(k);
   s.finished.clear();
