@@ -131,6 +131,11 @@ struct ChunkState {
 
 bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+// Chunk edges of slack before a chunk that moved out of its ring (or out of
+// the far radius) is rebuilt coarser (or evicted): a camera weaving across
+// a boundary does not rebuild the chunks along it each time.
+constexpr float k_hysteresis = 0.5f;
+
 // LOD rings: one level fewer per ring_width beyond near_radius.
 int depth_for(const StreamingDesc& d, float distance) {
   int c = distance <= d.near_radius ? 0
@@ -145,6 +150,12 @@ struct ChunkStreamer::Impl {
 
   float distance(glm::ivec3 key) const;
   bool wanted(glm::ivec3 key, int& depth) const;
+  bool in_world(glm::ivec3 key) const;
+  // A resident tree still good for a chunk that wants `depth`: that depth,
+  // or a finer one within k_hysteresis of its ring.
+  bool current(const ChunkState& c, int depth, float distance) const {
+    return c.depth == depth || (c.depth > depth && depth_for(desc, std::max(0.0f, distance - k_hysteresis)) >= c.depth);
+  }
   std::uint64_t required_version(glm::ivec3 key) const {
     auto it = touched.find(key);
     return it == touched.end() ? 0 : it->second;
@@ -190,10 +201,14 @@ float ChunkStreamer::Impl::distance(glm::ivec3 key) const {
   return glm::length(d);
 }
 
-bool ChunkStreamer::Impl::wanted(glm::ivec3 key, int& depth) const {
+bool ChunkStreamer::Impl::in_world(glm::ivec3 key) const {
   int half = 1 << (desc.world_log2 - 1 - desc.chunk_log2);
   if (key.y < desc.chunk_y_min || key.y >= desc.chunk_y_max) return false;
-  if (key.x < -half || key.x >= half || key.z < -half || key.z >= half) return false;
+  return key.x >= -half && key.x < half && key.z >= -half && key.z < half;
+}
+
+bool ChunkStreamer::Impl::wanted(glm::ivec3 key, int& depth) const {
+  if (!in_world(key)) return false;
   float d = distance(key);
   if (d > desc.far_radius) return false;
   depth = depth_for(desc, d);
@@ -340,10 +355,11 @@ void ChunkStreamer::Impl::requeue() {
         if (!wanted(key, depth) || refused.count(key) || !(distance(key) < budget_radius)) continue;
         std::uint64_t need = required_version(key);
         auto it = resident.find(key);
-        if (it != resident.end() && it->second.depth == depth && it->second.edit_version >= need) continue;
+        bool current_tree = it != resident.end() && current(it->second, depth, distance(key));
+        if (current_tree && it->second.edit_version >= need) continue;
         Job j;
         j.key = key, j.depth = depth, j.distance = distance(key);
-        j.for_edit = it != resident.end() && it->second.depth == depth;
+        j.for_edit = current_tree;
         jobs.push_back(j);
       }
     }
@@ -438,8 +454,7 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
   s.finished.clear();
   s.gone.clear();
   for (const auto& [k, c] : s.resident) {
-    int depth = 0;
-    if (!s.wanted(k, depth)) s.gone.push_back(k);
+    if (!s.in_world(k) || c.distance > s.desc.far_radius + k_hysteresis) s.gone.push_back(k);
   }
   for (glm::ivec3 k : s.gone) s.evict(k);
   s.requeue();

@@ -144,6 +144,35 @@ TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
   EXPECT_TRUE(results[0] == results[1]) << "1 and 2 workers built different trees";
 }
 
+// A camera weaving across ring boundaries (and the far radius) does not
+// rebuild the chunks along them each time: after one round trip nothing
+// more is built.
+TEST(Streaming, WeavingAcrossRingsDoesNotRebuild) {
+  World world;
+  auto s = ChunkStreamer::create(world, small_desc());
+  ASSERT_TRUE(s);
+  glm::vec3 a{0.45f, 0.3f, 0.5f}, b{0.75f, 0.3f, 0.5f};
+  (*s)->drain(a);
+  std::uint64_t first = (*s)->stats().built;
+  (*s)->drain(b);
+  (*s)->drain(a);
+  std::uint64_t settled = (*s)->stats().built;
+  for (int k = 0; k < 4; ++k) (*s)->drain(k % 2 ? a : b);
+  StreamingStats st = (*s)->stats();
+  std::printf("[ STREAM ] weaving: %llu built at first, %llu after one round trip, %llu after four more crossings\n",
+              static_cast<unsigned long long>(first), static_cast<unsigned long long>(settled),
+              static_cast<unsigned long long>(st.built));
+  EXPECT_GT(settled, first);  // the first trip refines what came nearer
+  EXPECT_EQ(st.built, settled);
+  // Every chunk is at its ring's depth or at most half a chunk's slack finer.
+  for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) {
+    glm::vec3 d = glm::max(glm::abs(a - (glm::vec3(c.key) + 0.5f)) - 0.5f, glm::vec3(0.0f));
+    float dist = glm::length(d);
+    EXPECT_GE(c.depth, (*s)->depth_at(dist));
+    EXPECT_LE(c.depth, (*s)->depth_at(std::max(0.0f, dist - 0.5f)));
+  }
+}
+
 // At the world's edge (2^19 voxels out) nothing beyond it is streamed.
 TEST(Streaming, StopsAtTheEdgeOfTheWorld) {
   World world;
