@@ -31,6 +31,10 @@ bool NodePool::allocate(std::uint64_t words, std::uint64_t& first) {
 
 void NodePool::release(Slot& s) {
   if (s.revision == 0) return;
+  if (s.words == 0) {  // a root-only tree holds no words
+    s.revision = 0, s.first = 0;
+    return;
+  }
   Span span{s.first, s.words};
   auto at = std::lower_bound(free_.begin(), free_.end(), span.first, [](const Span& a, std::uint64_t f) { return a.first < f; });
   at = free_.insert(at, span);
@@ -95,21 +99,21 @@ PoolFigures NodePool::prepare(const World& world, WorldDraw& draw, std::uint64_t
     Slot& s = slots_[e.volume_index];
     s.used = frame_;
     std::span<const std::uint32_t> words = e.volume->svo.words();
-    std::uint64_t n = std::max<std::uint64_t>(words.size(), 1);
+    std::uint64_t n = words.size();  // 0 for a root-only tree: nothing to store, nothing read
     if (s.revision != e.volume->revision && s.refused != e.volume->revision) {
       bool within = budget == 0 || fig.upload_bytes == 0 || fig.upload_bytes + n * 4 <= budget;
       if (within) {
         release(s);
         std::uint64_t first = 0;
-        if (!allocate(n, first) && !(grow(n) && allocate(n, first))) {
+        if (n > 0 && !allocate(n, first) && !(grow(n) && allocate(n, first))) {
           s.refused = e.volume->revision;
           log(LogLevel::error, "world render: volume " + std::to_string(e.volume_index) + " (" +
                                    std::to_string(n * 4) + " bytes) does not fit the GPU node buffer (limit " +
                                    std::to_string(max_words() * 4) + " bytes); it is not drawn");
         } else {
-          static const std::uint32_t k_zero = 0;
-          glNamedBufferSubData(buffer_.id(), static_cast<GLintptr>(first * 4), static_cast<GLsizeiptr>(n * 4),
-                               words.empty() ? &k_zero : words.data());
+          if (n > 0) {
+            glNamedBufferSubData(buffer_.id(), static_cast<GLintptr>(first * 4), static_cast<GLsizeiptr>(n * 4), words.data());
+          }
           s.revision = e.volume->revision, s.first = first, s.words = n;
           fig.upload_bytes += n * 4;
         }
