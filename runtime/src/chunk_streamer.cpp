@@ -366,10 +366,14 @@ void ChunkStreamer::Impl::requeue() {
   }
   std::lock_guard lock(m);
   queue.clear();
+  // A build in flight, or finished since update() took the finished ones,
+  // is not queued again (a worker would build the same tree twice).
+  auto same = [&](const Job& j, const Job& f) {
+    return f.key == j.key && f.depth == j.depth && f.edit_version >= required_version(j.key);
+  };
   for (const Job& j : jobs) {
-    bool building = std::any_of(in_flight.begin(), in_flight.end(), [&](const Job& f) {
-      return f.key == j.key && f.depth == j.depth && f.edit_version >= required_version(j.key);
-    });
+    bool building = std::any_of(in_flight.begin(), in_flight.end(), [&](const Job& f) { return same(j, f); }) ||
+                    std::any_of(done.begin(), done.end(), [&](const Done& f) { return same(j, f.job); });
     if (building) continue;
     queue.push_back(j);
   }

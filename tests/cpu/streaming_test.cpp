@@ -118,6 +118,9 @@ TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
     EXPECT_EQ(st.queued, 0u);
     EXPECT_EQ(st.building, 0u);
     EXPECT_EQ(world.instance_count(), st.drawn);
+    // From a standing start each chunk is built once: a build that finished
+    // but was not yet taken is not queued again.
+    EXPECT_EQ(st.built, st.resident);
     results[t - 1] = snapshot(**s, world);
     // Every wanted chunk, checked independently of the streamer's loop.
     std::size_t wanted = 0;
