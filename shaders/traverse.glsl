@@ -68,6 +68,33 @@ OCTARAY_FN uint svo_child_at(NodeBuf buf, uint block, int bits, uint slot) {
   return block + OCTARAY_BLOCK_HEADER_WORDS(bits) + rank * OCTARAY_NODE_WORDS;
 }
 
+// Log2 of the largest aligned cube inside a node of `block` that holds `cell`
+// and none of its children, given that the child slot holding `cell` (edge
+// 2^child_log2) is empty: a 64- or 512-wide node's mask is read as octree
+// levels, so a ray leaves empty space inside a wide node in octree-sized
+// steps rather than one child at a time.
+OCTARAY_FN int svo_empty_log2(NodeBuf buf, uint block, int bits, ivec3 cell, int child_log2) {
+  if (bits == 1) return child_log2;
+  uint sx = uint(cell.x >> child_log2) & uint((1 << bits) - 1);
+  uint sy = uint(cell.y >> child_log2) & uint((1 << bits) - 1);
+  uint sz = uint(cell.z >> child_log2) & uint((1 << bits) - 1);
+  if (bits == 2) {
+    // slot = x | y << 2 | z << 4; word z >> 1 holds x, y and z & 1.
+    uint group = 0x00330033u << ((sx & 2u) + 4u * (sy & 2u));
+    if ((svo_word(buf, block + (sz >> 1u)) & group) != 0u) return child_log2;
+    return child_log2 + 1;
+  }
+  // bits 3: slot = x | y << 3 | z << 6; word (y >> 2) | z << 1 holds x and y & 3.
+  uint w = (sy >> 2u) | ((sz & 6u) << 1u);
+  uint pair = 0x303u << ((sx & 6u) + 8u * (sy & 2u));
+  if (((svo_word(buf, block + w) | svo_word(buf, block + w + 2u)) & pair) != 0u) return child_log2;
+  uint quad = 0x0F0F0F0Fu << (sx & 4u);
+  uint w4 = (sy >> 2u) | ((sz & 4u) << 1u);
+  uint any = svo_word(buf, block + w4) | svo_word(buf, block + w4 + 2u) | svo_word(buf, block + w4 + 4u) |
+             svo_word(buf, block + w4 + 6u);
+  return (any & quad) != 0u ? child_log2 + 1 : child_log2 + 2;
+}
+
 // 1/d per axis without infinities: a zero component becomes 1e-20 (the ray
 // then moves by less than a rounding step per voxel along that axis).
 OCTARAY_FN vec3 svo_inverse_dir(vec3 d) {
@@ -196,7 +223,8 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
         stack_child[level] = svo_word(buf, at + 1u);
         continue;
       }
-      exit_log2 = child_log2;  // an empty child: skip its whole cube
+      // An empty child: skip its cube, or the larger empty cube around it.
+      exit_log2 = svo_empty_log2(buf, child, svo.bits, cell, child_log2);
     }
 
     // Leave the empty cube [lo, hi) that holds `cell` (axes written out:

@@ -260,6 +260,40 @@ TEST(Raycaster, BranchingsGiveIdenticalHits) {
   EXPECT_GT(hits, 1000);
 }
 
+// A 64- or 512-wide node leaves empty space in octree-sized steps (its
+// child mask read as octree levels) and descends several octree levels per
+// step, so at a depth all three branchings divide (6), with LOD off, no ray
+// takes more steps than it does through the octree: a deterministic count,
+// per pixel, against the b8 traversal.
+TEST(Raycaster, WideNodesNeverStepMoreThanTheOctree) {
+  for (const char* name : {"csg", "terrain", "menger", "mandelbulb"}) {
+    auto scene = procgen::make_scene(name);
+    ASSERT_TRUE(scene.ok()) << name;
+    std::vector<CpuFrame> frames;
+    for (Branching br : k_branchings) {
+      auto svo = build(**scene, {.depth = 6, .branching = br});
+      ASSERT_TRUE(svo.ok());
+      auto frame = render_cpu(*svo, look_at({1.5f, 1.2f, -0.4f}, {0.5f, 0.35f, 0.5f}),
+                              {.lod_bias = 0.0f, .shadows = false, .beam = false}, {.width = 96, .height = 96});
+      ASSERT_TRUE(frame.ok());
+      frames.push_back(std::move(*frame));
+    }
+    std::uint64_t total[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < frames[0].hits.size(); ++i) {
+      for (std::size_t f = 0; f < 3; ++f) total[f] += static_cast<std::uint64_t>(frames[f].hits[i].iterations);
+      for (std::size_t f = 1; f < 3; ++f) {
+        ASSERT_LE(frames[f].hits[i].iterations, frames[0].hits[i].iterations)
+            << name << " b" << (f == 1 ? 64 : 512) << ", pixel " << i;
+      }
+    }
+    std::printf("[ WIDE     ] %-8s iterations b8 %llu, b64 %llu, b512 %llu\n", name,
+                static_cast<unsigned long long>(total[0]), static_cast<unsigned long long>(total[1]),
+                static_cast<unsigned long long>(total[2]));
+    EXPECT_LT(total[1], total[0]) << name;
+    EXPECT_LT(total[2], total[1]) << name;
+  }
+}
+
 TEST(Raycaster, ThreadCountDoesNotChangeAPixel) {
   auto scene = procgen::make_scene("terrain");
   ASSERT_TRUE(scene.ok());
