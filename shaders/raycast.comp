@@ -129,10 +129,31 @@ bool misses_volume(TraceRay ray, SvoInfo svo) {
   return t_in > t_out;
 }
 
+// Does `ray` enter the sample's node through the face the sample's own ray
+// entered (axis and side)? That face was open where the sample was seen.
+bool enters_same_face(TraceRay ray, TraceHit e, HistoryRecord h, vec3 p) {
+  int axis = history_face(h);
+  if (axis < 0 || axis != e.face) return false;
+  int lo = h.cell[axis] & ~((1 << e.node_log2) - 1);
+  bool sample_low = p[axis] - float(lo) < 0.5f * float(1 << e.node_log2);
+  return sample_low == (ray.dir[axis] > 0.0f);
+}
+
 // How a pixel's reprojected sample is used.
 const int k_cast = 0;     // nothing holds: cast the pixel's ray
 const int k_reuse = 1;    // the sample is on this very ray, or a miss that stays a miss: as it is
 const int k_verify = 2;   // surfaces seen around this ray: find its hit by a short traversal
+const int k_trust = 3;    // the nearest sample node this ray enters, in a neighbourhood with no
+                          // hole or miss: taken as the hit without a ray
+
+// Would the traversal stop at `e`'s node at its entry depth? A leaf or
+// LOD-cut node whose parent is still too large for the LOD cutoff there,
+// and, if it was cut, that is still small enough to be cut.
+bool lod_holds(TraceHit e, TraceRay ray, SvoInfo svo) {
+  float reach = ray.lod_cone * e.t;
+  bool parent_kept = e.level == 0 || !(float(1 << svo_node_log2(svo, e.level - 1)) < reach);
+  return parent_kept && (!e.lod_cut || float(1 << e.node_log2) < reach);
+}
 
 // Finds what the previous frame offers this pixel (see reproject.glsl), from
 // the winning samples of this pixel and its eight neighbours younger than
@@ -151,17 +172,31 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
   bool seen_any = false;
   float start = 3.0e38f;
   float best = 3.0e38f;
+  // Reuse without a short ray (rp.prev_depth.w == 0): the nearest of the
+  // 3x3 neighbourhood's sample nodes that this ray enters, if it enters it
+  // through the face its sample's own ray entered, and no sample of the
+  // neighbourhood is missing or a miss.
+  bool trusted = rp.prev_depth.w == 0.0f;
+  TraceHit nearest = svo_miss(ray.t_max);  // the nearest sample node this ray enters
+  bool nearest_open = false;                // entered through the face its sample's ray entered
   for (int k = 0; k < 9; ++k) {
     int j = k == 0 ? 4 : (k <= 4 ? k - 1 : k);  // 3x3 index, the centre (4) first: it keeps ties
     ivec2 at = px + ivec2(j % 3 - 1, j / 3 - 1);
     if (at.x < 0 || at.y < 0 || at.x >= rp.image.x || at.y >= rp.image.y) continue;
     uint s = splat[n + uint(at.y * rp.image.x + at.x)];
-    if (s == 0u) continue;
+    if (s == 0u) {
+      trusted = false;
+      continue;
+    }
     HistoryRecord h = history_in[s - 1u];
     int age = history_age(h);
-    if (rp.flags.w > 0 && age >= rp.flags.w) continue;
+    if (rp.flags.w > 0 && age >= rp.flags.w) {
+      trusted = false;
+      continue;
+    }
     vec3 p = uintBitsToFloat(h.position.xyz);
     if (history_level(h) < 0) {
+      trusted = false;
       // A miss: kept on its own ray (a still camera) or where this ray
       // misses the whole volume.
       if (k != 0 || (p != ray.dir && !misses_volume(ray, svo))) continue;
@@ -193,10 +228,16 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     TraceHit e = enter_node(ray, svo, h, enters);
     if (!enters || !(e.t < best)) continue;
     best = e.t;
+    nearest = e;
+    nearest_open = e.face >= 0 && enters_same_face(ray, e, h, p);
     o.hit.level = e.level;
     o.hit.cell = e.cell;
     o.point = p;
     o.sun_visible = (h.color.w & 1u) != 0u ? 1.0f : 0.0f;
+  }
+  if (trusted && nearest_open && lod_holds(nearest, ray, svo)) {
+    o.hit = nearest;
+    return k_trust;
   }
   o.hit.t = start;
   return seen_any ? k_verify : k_cast;
@@ -219,6 +260,15 @@ PixelCounts raycast_pixel(ivec2 px) {
   PixelOut o;
   PixelCounts counts = PixelCounts(0u, 0u, 0u, 0u);
   int use = find_sample(px, ray, svo, o);
+  if (use == k_trust) {
+    // The sample's sun visibility holds within a quarter voxel of its point.
+    TraceHit v = o.hit;
+    vec3 entry = ray.origin + ray.dir * v.t;
+    float sun = distance(entry, o.point) < 0.25f ? o.sun_visible : sun_visibility(svo, v, ray, counts.rays);
+    o.sun_visible = sun;
+    o.point = entry;
+    o.color = shade_pixel(frame, v, ray, sun);
+  }
   if (use == k_verify) {
     // From a little before the surfaces seen around this pixel, the
     // traversal is the full one's (the beam argument), unless it starts

@@ -11,13 +11,16 @@
 //      keeping the nearest (atomicMin on the depth bits);
 //   2. pass 2 records, per pixel, which sample won (the highest index among
 //      equal depths, so the result does not depend on thread order);
-//   3. raycast.comp reuses the winner where it still holds: its age is below
-//      the refresh period, and it lies on the pixel's own ray (within
-//      1/1000 pixel) or its surface plane (position and shading normal)
-//      meets the pixel's ray within the depth tolerance of its depth. A miss
-//      is reused only while the camera has not moved (a translation can
-//      uncover geometry anywhere behind the sky). Everything else (holes,
-//      disocclusions, mismatches, expired samples) is cast again.
+//   3. raycast.comp (find_sample) looks at the winners of the pixel and its
+//      eight neighbours younger than the refresh period: its own sample is
+//      reused as it is when it lies on the pixel's ray (within 1/1000 pixel:
+//      a still camera); a miss only where the ray misses the whole volume.
+//      Otherwise the pixel's ray is traced from a margin (two node edges, or
+//      the depth tolerance) before the nearest surface those samples saw,
+//      or, with reprojection_verify off, the nearest sample node the ray
+//      enters through its sample's entry face is taken without a ray where
+//      no neighbour is a hole or a miss. Pixels with no usable sample (holes,
+//      disocclusions, expired samples) are cast in full.
 #ifndef OCTARAY_REPROJECT_GLSL
 #define OCTARAY_REPROJECT_GLSL
 
@@ -27,7 +30,8 @@ struct ReprojectParams {
   vec4 view_b;
   vec4 origin;        // xyz: the camera, grid space; w: previous / current pixel angle
   vec4 prev_origin;   // xyz: the previous frame's camera; w: depth tolerance
-  vec4 prev_depth;    // xyz: the previous frame's depth axis (view depth = dot(p - prev_origin, this))
+  vec4 prev_depth;    // xyz: the previous frame's depth axis (view depth = dot(p - prev_origin, this));
+                      // w: 1 = confirm reused surfaces by a short ray, 0 = trust them (see raycast.comp)
   ivec4 image;        // xy: this frame's size; zw: the previous frame's
   ivec4 flags;        // x: the history is valid; y: the camera moved; z: write history; w: refresh period (0 = none)
 };

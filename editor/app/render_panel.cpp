@@ -98,6 +98,9 @@ void draw_render_panel(EditorState& state, UiState& ui) {
     changed |= ImGui::SliderFloat("depth tolerance", &s.depth_tolerance, 0.001f, 0.2f, "%.3f",
                                   ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
     item_help("How far (relative to depth) in front of the surfaces seen last frame a confirming ray starts");
+    changed |= ImGui::Checkbox("confirm reused pixels", &s.reprojection_verify);
+    item_help("On: a short ray confirms each reused surface (near-exact). Off: a pixel whose reprojected node lies on "
+              "its ray, with no hole or nearer surface around it, is reused without a ray");
   }
   s.sun_color = glm::max(s.sun_color, glm::vec3(0.0f));
   s.ambient = glm::max(s.ambient, glm::vec3(0.0f));

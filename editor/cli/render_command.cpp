@@ -40,7 +40,7 @@ struct RenderOptions {
   std::string aov, stats_json;
   std::string backend = "auto";  // auto: gpu where a GL 4.5 context can be made, else cpu
   int threads = 0;
-  std::optional<std::string> beam, reprojection;  // on|off
+  std::optional<std::string> beam, reprojection, verify;  // on|off
   std::string path;                               // camera path (.json)
   int frames = 0;                                 // frames along the path
 };
@@ -99,6 +99,7 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
   if (opt.shadows >= 0) scene.render.shadows = opt.shadows == 1;
   if (opt.beam) scene.render.beam = *opt.beam == "on";
   if (opt.reprojection) scene.render.reprojection = *opt.reprojection == "on";
+  if (opt.verify) scene.render.reprojection_verify = *opt.verify == "on";
   if (opt.mode) {
     auto m = render_mode_from_string(*opt.mode);
     if (!m) return Error{"--mode: " + m.error().message};
@@ -367,6 +368,9 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--stats-json", opt->stats_json, "Write rays, iterations, ms and Mrays/s as JSON");
   sub->add_option("--beam", opt->beam, "Beam pre-pass: on (default) or off")->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--reprojection", opt->reprojection, "Reuse the previous frame along a --path (GPU): on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--reprojection-verify", opt->verify,
+                  "Confirm each reused surface with a short ray: on (default) or off (reuse without a ray)")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--path", opt->path, "Render a camera path (.json): -o takes a frame pattern, e.g. frames/%04d.png");
   sub->add_option("--frames", opt->frames, "Frames along --path (default 60)")->check(CLI::Range(1, 100000));

@@ -186,7 +186,7 @@ Status read_render(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.check_object());
   OCTARAY_TRY(r.unknown_keys({"width", "height", "mode", "lod_bias", "max_iterations", "shadows", "sun_direction",
                               "sun_color", "ambient", "roughness", "exposure", "beam", "beam_tile", "reprojection",
-                              "refresh_period", "depth_tolerance"}));
+                              "refresh_period", "depth_tolerance", "reprojection_verify"}));
   RenderSettings& s = scene.render;
   OCTARAY_TRY(r.integer("width", scene.width, 1, 16384));
   OCTARAY_TRY(r.integer("height", scene.height, 1, 16384));
@@ -209,6 +209,7 @@ Status read_render(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.boolean("reprojection", s.reprojection));
   OCTARAY_TRY(r.integer("refresh_period", s.refresh_period, 0, 1000000));
   OCTARAY_TRY(r.number("depth_tolerance", s.depth_tolerance, 1e-4, 1.0));
+  OCTARAY_TRY(r.boolean("reprojection_verify", s.reprojection_verify));
   if (Status st = check_settings(s); !st) return Error{r.where("") + st.error().message};
   return {};
 }
@@ -299,7 +300,8 @@ std::string scene_to_json(const SceneFile& scene) {
                     {"sun_direction", vec_json(s.sun_direction)}, {"sun_color", vec_json(s.sun_color)},
                     {"ambient", vec_json(s.ambient)}, {"roughness", s.roughness}, {"exposure", s.exposure},
                     {"beam", s.beam}, {"beam_tile", s.beam_tile}, {"reprojection", s.reprojection},
-                    {"refresh_period", s.refresh_period}, {"depth_tolerance", s.depth_tolerance}};
+                    {"refresh_period", s.refresh_period}, {"depth_tolerance", s.depth_tolerance},
+                    {"reprojection_verify", s.reprojection_verify}};
   return root.dump(2) + "\n";
 }
 

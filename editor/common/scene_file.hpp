@@ -13,7 +13,8 @@
 //                "max_iterations": 4096, "shadows": true, "sun_direction": [0.45, 0.8, 0.35],
 //                "sun_color": [2.6, 2.45, 2.2], "ambient": [0.32, 0.36, 0.42],
 //                "roughness": 0.75, "exposure": 1, "beam": true, "beam_tile": 8,
-//                "reprojection": true, "refresh_period": 60, "depth_tolerance": 0.01}
+//                "reprojection": true, "refresh_period": 60, "depth_tolerance": 0.01,
+//                "reprojection_verify": true}
 //   }
 //
 // Every section and key is optional (defaults as in the structs below);

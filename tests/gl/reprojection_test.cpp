@@ -100,19 +100,24 @@ TEST_F(GlTest, StaticViewCastsNothingAfterTheFirstFrame) {
 }
 
 // A smooth flight over the terrain (a slow orbit and descent, the view
-// tilted down), 24 frames. Stated bounds, on these 128x128 frames: every
-// frame at 40 dB PSNR or better against the full render of the same camera,
-// and on average under 15% of the pixels cast in full after the first frame. Reprojected pixels are confirmed by a short ray (counted
-// apart: verified_rays) and shaded again, so the error comes only from a
-// surface never seen that lies more than two nodes in front, and from sun
-// visibility carried over within a quarter voxel.
+// tilted down), 24 frames, reprojected both ways. Stated bounds, on these
+// 128x128 frames: every frame at 40 dB PSNR or better against the full render
+// of the same camera, and on average under 15% of the pixels cast in full
+// after the first frame.
+//  - Confirmed (reprojection_verify on): reprojected pixels are confirmed by
+//    a short ray (counted apart: verified_rays) and shaded again, so the
+//    error comes only from a surface never seen that lies more than two
+//    nodes in front, and from sun visibility carried over within a quarter
+//    voxel.
+//  - Trusted (off): a pixel whose ray enters the nearest of its 3x3
+//    neighbourhood's sample nodes through the face that sample's ray
+//    entered, with no hole or miss around it, takes that node without a ray;
+//    fewer rays are traced than when confirming (pixels whose ray enters no
+//    sampled node, about a quarter here where nodes are under a pixel wide,
+//    are still confirmed by a short ray).
 TEST_F(GlTest, SmoothFlightReusesMostPixelsCloseToFullRenders) {
   const int size = 128;
   Svo svo = build_scene("terrain", 9);
-  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-  auto full = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-  ASSERT_TRUE(renderer && full);
-  ASSERT_TRUE(renderer->upload(svo).ok() && full->upload(svo).ok());
   CameraPath path;
   path.duration = 1.0;
   for (int k = 0; k < 4; ++k) {
@@ -122,35 +127,49 @@ TEST_F(GlTest, SmoothFlightReusesMostPixelsCloseToFullRenders) {
                          {0.5f, 0.2f, 0.5f}, 50.0f, static_cast<double>(k) / 3.0});
   }
   ASSERT_TRUE(check_camera_path(path).ok());
-  RenderSettings cast_all = reprojecting();
-  cast_all.reprojection = false;
-  double recast = 0.0, verified = 0.0, worst = INFINITY, mean_psnr = 0.0;
   std::vector<Camera> cameras = sample_camera_path(path, 24);
-  for (std::size_t i = 0; i < cameras.size(); ++i) {
-    ASSERT_TRUE(renderer->render(cameras[i], reprojecting(), size, size).ok());
-    gl::RendererStats s = finished_stats(*renderer);
-    ASSERT_TRUE(full->render(cameras[i], cast_all, size, size).ok());
-    gl::RendererStats f = finished_stats(*full);
-    auto reused = renderer->read_color();
-    auto truth = full->read_color();
-    ASSERT_TRUE(reused.ok() && truth.ok());
-    double db = psnr(*reused, *truth);
-    if (i == 0) {
-      EXPECT_EQ(s.frame.primary_rays, f.frame.primary_rays);
-      EXPECT_EQ(db, INFINITY);
-      continue;
+  std::uint64_t rays[2] = {0, 0};
+  for (bool verify : {true, false}) {
+    SCOPED_TRACE(verify ? "confirmed" : "trusted");
+    auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+    auto full = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+    ASSERT_TRUE(renderer && full);
+    ASSERT_TRUE(renderer->upload(svo).ok() && full->upload(svo).ok());
+    RenderSettings settings = reprojecting();
+    settings.reprojection_verify = verify;
+    RenderSettings cast_all = settings;
+    cast_all.reprojection = false;
+    double recast = 0.0, verified = 0.0, worst = INFINITY, mean_psnr = 0.0;
+    for (std::size_t i = 0; i < cameras.size(); ++i) {
+      ASSERT_TRUE(renderer->render(cameras[i], settings, size, size).ok());
+      gl::RendererStats s = finished_stats(*renderer);
+      ASSERT_TRUE(full->render(cameras[i], cast_all, size, size).ok());
+      gl::RendererStats f = finished_stats(*full);
+      auto reused = renderer->read_color();
+      auto truth = full->read_color();
+      ASSERT_TRUE(reused.ok() && truth.ok());
+      double db = psnr(*reused, *truth);
+      if (i == 0) {
+        EXPECT_EQ(s.frame.primary_rays, f.frame.primary_rays);
+        EXPECT_EQ(db, INFINITY);
+        continue;
+      }
+      rays[verify ? 0 : 1] += s.frame.rays_cast;
+      recast += s.frame.recast_fraction;
+      verified += static_cast<double>(s.frame.verified_rays) / static_cast<double>(size * size);
+      worst = std::min(worst, db);
+      mean_psnr += std::min(db, 99.0);
+      EXPECT_GE(db, 40.0) << "frame " << i;
     }
-    recast += s.frame.recast_fraction;
-    verified += static_cast<double>(s.frame.verified_rays) / static_cast<double>(size * size);
-    worst = std::min(worst, db);
-    mean_psnr += std::min(db, 99.0);
-    EXPECT_GE(db, 40.0) << "frame " << i;
+    double n = static_cast<double>(cameras.size() - 1);
+    std::printf("[ REPROJ   ] %s, %zu frames %dx%d: mean %.1f%% cast in full, %.1f%% verified, %llu rays; PSNR mean %.1f dB, "
+                "worst %.1f dB\n",
+                verify ? "confirmed" : "trusted", cameras.size(), size, size, 100.0 * recast / n, 100.0 * verified / n,
+                static_cast<unsigned long long>(rays[verify ? 0 : 1]), mean_psnr / n, worst);
+    EXPECT_LT(recast / n, 0.15);
+    EXPECT_GT(verified / n, 0.0);  // the flight moved: reused surfaces were confirmed
   }
-  double n = static_cast<double>(cameras.size() - 1);
-  std::printf("[ REPROJ   ] %zu frames %dx%d: mean %.1f%% cast in full, %.1f%% verified; PSNR mean %.1f dB, worst %.1f dB\n",
-              cameras.size(), size, size, 100.0 * recast / n, 100.0 * verified / n, mean_psnr / n, worst);
-  EXPECT_LT(recast / n, 0.15);
-  EXPECT_GT(recast / n + verified / n, 0.0);  // the flight moved: rays were traced
+  EXPECT_LT(rays[1], rays[0]);
 }
 
 // Each kind of change, then the frame must be the CPU reference's, hit for hit.

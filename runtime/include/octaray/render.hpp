@@ -48,6 +48,12 @@ struct RenderSettings {
   bool reprojection = true;
   int refresh_period = 60;      // frames a pixel may be reused before it is cast again; 0 = no limit
   float depth_tolerance = 0.01f;  // relative view-depth difference that rejects a reused pixel, (0, 1]
+  // On: a pixel that may show a reprojected surface confirms it with a short
+  // ray from just before it (near-exact frames). Off: a pixel whose own
+  // reprojected node lies on its ray, in a neighbourhood without holes,
+  // misses or nearer surfaces, takes it without a ray (fewer rays, small
+  // errors where something never seen moves in front).
+  bool reprojection_verify = true;
 };
 // Errors for NaN or out-of-range settings, naming the field.
 Status check_settings(const RenderSettings& settings);

@@ -250,7 +250,7 @@ ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const 
     float prev_angle = 2.0f * previous->setup.tan_half_y / static_cast<float>(p.image.y);
     rp.origin.w = prev_angle / angle;
     rp.prev_origin = glm::vec4(xyz(p.cam_origin), settings.depth_tolerance);
-    rp.prev_depth = glm::vec4(depth_axis(p), 0.0f);
+    rp.prev_depth = glm::vec4(depth_axis(p), settings.reprojection_verify ? 1.0f : 0.0f);
     rp.image.z = p.image.x;
     rp.image.w = p.image.y;
     rp.flags.x = 1;

@@ -13,7 +13,7 @@ struct ReprojectParams {
   glm::vec4 view_b;
   glm::vec4 origin;       // xyz: camera, grid space; w: previous / current pixel angle
   glm::vec4 prev_origin;  // xyz: previous camera; w: depth tolerance
-  glm::vec4 prev_depth;   // xyz: previous depth axis
+  glm::vec4 prev_depth;   // xyz: previous depth axis; w: 1 = confirm reused surfaces by a short ray
   glm::ivec4 image;       // xy: this frame's size; zw: the previous frame's
   glm::ivec4 flags;       // x: history valid; y: camera moved; z: write history; w: refresh period
 };
