@@ -229,7 +229,7 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     if (!enters || !(e.t < best)) continue;
     best = e.t;
     nearest = e;
-    nearest_open = e.face >= 0 && enters_same_face(ray, e, h, p);
+    nearest_open = enters_same_face(ray, e, h, p);
     o.hit.level = e.level;
     o.hit.cell = e.cell;
     o.point = p;

@@ -15,18 +15,23 @@ constexpr float k_off_screen = 3.0e38f;
 
 // The screen rectangle and view-depth bound of the occupied cells of `p`'s
 // volume, from the box's eight corners: conservative by two pixels and a
-// relative 1e-5 in depth.
-void bound_instance(shader::InstanceParams& p, const CellBox& cells, const Camera& camera, const FrameSetup& world,
-                    int width, int height) {
+// relative 1e-5 in depth; and, from the same corners, the cull record: the
+// world box of the cells, grown by a relative 1e-5 (rounding of the
+// transform) so that no ray that meets the cells misses it.
+shader::InstanceCull bound_instance(shader::InstanceParams& p, const CellBox& cells, const Camera& camera,
+                                    const FrameSetup& world, int width, int height) {
   glm::vec3 forward = camera_forward(camera), right = camera_right(camera), up = camera_up(camera);
   float near = camera.near_plane, far = camera.far_plane;
   float z_min = 3.0e38f, z_max = -3.0e38f;
   glm::vec2 lo(3.0e38f), hi(-3.0e38f);
+  glm::vec3 world_lo(3.0e38f), world_hi(-3.0e38f);
   bool straddles = false;
   for (int c = 0; c < 8; ++c) {
     glm::vec4 g(static_cast<float>((c & 1) ? cells.hi.x : cells.lo.x), static_cast<float>((c & 2) ? cells.hi.y : cells.lo.y),
                 static_cast<float>((c & 4) ? cells.hi.z : cells.lo.z), 1.0f);
-    glm::vec3 d = glm::vec3(p.world_from_grid * g) - camera.position;
+    glm::vec3 corner(p.world_from_grid * g);
+    world_lo = glm::min(world_lo, corner), world_hi = glm::max(world_hi, corner);
+    glm::vec3 d = corner - camera.position;
     float z = glm::dot(d, forward);
     z_min = std::min(z_min, z), z_max = std::max(z_max, z);
     if (!(z > near * 0.5f)) {
@@ -38,14 +43,18 @@ void bound_instance(shader::InstanceParams& p, const CellBox& cells, const Camer
     lo = glm::min(lo, px), hi = glm::max(hi, px);
   }
   p.bound = {z_min - std::abs(z_min) * 1.0e-5f - 1.0e-6f, 0.0f, 0.0f, 0.0f};
+  auto cull = [&] {
+    glm::vec3 pad = (glm::abs(world_lo) + glm::abs(world_hi) + (world_hi - world_lo)) * 1.0e-5f + 1.0e-6f;
+    return shader::InstanceCull{p.rect, glm::vec4(world_lo - pad, p.bound.x), glm::vec4(world_hi + pad, 0.0f)};
+  };
   if (!(z_max >= near) || !(z_min <= far)) {
     p.rect = {0, 0, 0, 0};
     p.bound.x = k_off_screen;
-    return;
+    return cull();
   }
   if (straddles) {
     p.rect = {0, 0, width, height};
-    return;
+    return cull();
   }
   auto clamp_x = [&](float v) { return static_cast<int>(std::clamp(v, -1.0f, static_cast<float>(width) + 1.0f)); };
   auto clamp_y = [&](float v) { return static_cast<int>(std::clamp(v, -1.0f, static_cast<float>(height) + 1.0f)); };
@@ -55,6 +64,7 @@ void bound_instance(shader::InstanceParams& p, const CellBox& cells, const Camer
     p.rect = {0, 0, 0, 0};
     p.bound.x = k_off_screen;
   }
+  return cull();
 }
 
 // The occupied cells grown to whole nodes of the coarsest size the LOD
@@ -96,8 +106,10 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
   out.world = *ws;
   out.params.clear();
   out.entries.clear();
+  out.culls.clear();
   out.unsorted_params.clear();
   out.unsorted_entries.clear();
+  out.unsorted_culls.clear();
   std::span<const World::VolumeSlot> volumes = world.volume_slots();
   std::span<const World::InstanceSlot> instances = world.instance_slots();
   for (std::uint32_t i = 0; i < instances.size(); ++i) {
@@ -113,7 +125,7 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     p.world_from_grid = world_from_grid(v.svo.header(), slot.instance.transform);
     p.nodes = {0u, static_cast<std::uint32_t>(v.svo.words().size()), i, 0u};
     CellBox box = lod_box(v.occupied, v.svo.header(), p, camera);
-    bound_instance(p, box, camera, out.world, width, height);
+    out.unsorted_culls.push_back(bound_instance(p, box, camera, out.world, width, height));
     p.box_lo = glm::vec4(glm::vec3(box.lo), 0.0f);
     p.box_hi = glm::vec4(glm::vec3(box.hi), 0.0f);
     out.unsorted_params.push_back(p);
@@ -130,25 +142,13 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
   for (std::uint32_t k : out.order) {
     out.params.push_back(u[k]);
     out.entries.push_back(out.unsorted_entries[k]);
+    out.culls.push_back(out.unsorted_culls[k]);
   }
   bin_world_draw(out, width, height);
   return {};
 }
 
 void bin_world_draw(WorldDraw& draw, int width, int height) {
-  // World boxes of the occupied cells, grown by a relative 1e-5 (rounding
-  // of the transform) so that no ray that meets the cells misses the box.
-  draw.culls.clear();
-  for (const shader::InstanceParams& p : draw.params) {
-    glm::vec3 lo(3.0e38f), hi(-3.0e38f);
-    for (int c = 0; c < 8; ++c) {
-      glm::vec4 g((c & 1) ? p.box_hi.x : p.box_lo.x, (c & 2) ? p.box_hi.y : p.box_lo.y, (c & 4) ? p.box_hi.z : p.box_lo.z, 1.0f);
-      glm::vec3 v(p.world_from_grid * g);
-      lo = glm::min(lo, v), hi = glm::max(hi, v);
-    }
-    glm::vec3 pad = (glm::abs(lo) + glm::abs(hi) + (hi - lo)) * 1.0e-5f + 1.0e-6f;
-    draw.culls.push_back({p.rect, glm::vec4(lo - pad, p.bound.x), glm::vec4(hi + pad, 0.0f)});
-  }
   constexpr int t = OCTARAY_WORLD_TILE;
   int tiles_x = (width + t - 1) / t, tiles_y = (height + t - 1) / t;
   std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);

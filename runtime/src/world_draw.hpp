@@ -26,11 +26,12 @@ struct WorldDraw {
   // Scratch for the sort.
   std::vector<shader::InstanceParams> unsorted_params;
   std::vector<Entry> unsorted_entries;
+  std::vector<shader::InstanceCull> unsorted_culls;
   std::vector<std::uint32_t> order, cursor;
 };
 
-// Bins the draw list into the tile lists and fills the cull records (again
-// after a NodePool dropped entries).
+// Bins the draw list into the tile lists (again after a NodePool dropped
+// entries, and with them their cull records).
 void bin_world_draw(WorldDraw& draw, int width, int height);
 
 // Errors name the bad size, camera field or setting.

@@ -126,11 +126,13 @@ PoolFigures NodePool::prepare(const World& world, WorldDraw& draw, std::uint64_t
     draw.params[kept] = draw.params[i];
     draw.params[kept].nodes.x = static_cast<std::uint32_t>(s.first);
     draw.entries[kept] = draw.entries[i];
+    draw.culls[kept] = draw.culls[i];
     kept += 1;
   }
   if (kept != draw.params.size()) {
     draw.params.resize(kept);
     draw.entries.resize(kept);
+    draw.culls.resize(kept);
     bin_world_draw(draw, draw.world.params.image.x, draw.world.params.image.y);
   }
   // Volumes not drawn for 120 frames (removed, hidden) give their words back.
