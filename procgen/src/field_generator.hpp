@@ -24,10 +24,12 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 #include <glm/geometric.hpp>
@@ -64,9 +66,10 @@ struct Box3 {
 
 // What FieldGenerator needs of a field. All members are const and pure.
 // Optional speed-ups a field may add: eval_neighbour(q, axis, centre) to
-// reuse the centre sample's work for a face neighbour, and a static
+// reuse the centre sample's work for a face neighbour, a static
 // k_bound_before_neighbours to try bound() over a voxel's neighbourhood
-// before sampling its six neighbours (for costly fields).
+// before sampling its six neighbours (for costly fields), and a static
+// k_cheap_eval to evaluate afresh instead of through SampleMemo.
 template <class F>
 concept VolumeField = requires(const F& f, glm::dvec3 p, const Box3& box, const FieldSample& s,
                                glm::vec3 normal, int material, double h) {
@@ -87,10 +90,58 @@ inline double voxel_edge(int depth) {
   return std::bit_cast<double>(static_cast<std::uint64_t>(1023 - depth) << 52);
 }
 
+// A per-thread memo of field samples at voxel centres. sample() evaluates a
+// voxel and its six face neighbours, and the builder samples neighbouring
+// voxels one after another (Morton order), so without it most centres near
+// a surface are evaluated several times. Direct-mapped and exact: an entry
+// answers only for the same generator, depth and voxel, and eval() is pure,
+// so a build gives the same bytes with or without it.
+class SampleMemo {
+ public:
+  // The generator's tag (from next_tag) with the depth in its low byte.
+  static std::uint64_t tag(std::uint64_t generator, int depth) {
+    return generator << 8 | static_cast<std::uint64_t>(depth);
+  }
+  static std::uint64_t next_tag() {
+    static std::atomic<std::uint64_t> counter{0};
+    return counter.fetch_add(1, std::memory_order_relaxed) + 1;  // 0 marks a free entry
+  }
+
+  // This thread's memo, made on its first sample.
+  static SampleMemo& local() {
+    thread_local std::unique_ptr<SampleMemo> memo = std::make_unique<SampleMemo>();
+    return *memo;
+  }
+
+  // The sample of voxel v (any integers: a border voxel's neighbour lies
+  // outside the grid), computed by eval() when this thread has not kept it.
+  template <bool k_skip = false, class Eval>
+  FieldSample get(std::uint64_t tag, glm::ivec3 v, Eval&& eval) {
+    if constexpr (k_skip) {
+      return eval();
+    } else {
+      // The low coordinate bits: voxels of one 32x16x16 block never collide.
+      const auto slot = static_cast<std::uint32_t>(v.x & 31) | static_cast<std::uint32_t>(v.y & 15) << 5 |
+                        static_cast<std::uint32_t>(v.z & 15) << 9;
+      Entry& e = entries_[slot];
+      if (e.tag != tag || e.voxel != v) e = {tag, v, eval()};
+      return e.sample;
+    }
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t tag = 0;
+    glm::ivec3 voxel{0};
+    FieldSample sample;
+  };
+  std::array<Entry, 32 * 16 * 16> entries_{};  // one per voxel of a block, below
+};
+
 template <VolumeField F>
 class FieldGenerator final : public Generator {
  public:
-  explicit FieldGenerator(F field) : field_(std::move(field)) {
+  explicit FieldGenerator(F field) : field_(std::move(field)), tag_(SampleMemo::next_tag()) {
     for (int m = 0; m < field_.material_count(); ++m) {
       interior_.push_back(make_interior_payload(field_.interior_color(m)));
     }
@@ -101,7 +152,9 @@ class FieldGenerator final : public Generator {
   Payload sample(glm::ivec3 v, int depth) const override {
     const double h = voxel_edge(depth);
     const glm::dvec3 p = (glm::dvec3(v) + 0.5) * h;
-    const FieldSample s = field_.eval(p);
+    SampleMemo& memo = SampleMemo::local();
+    const std::uint64_t tag = SampleMemo::tag(tag_, depth);
+    const FieldSample s = memo.get<k_cheap>(tag, v, [&] { return field_.eval(p); });
     if (!(s.value <= 0.0)) return k_empty;  // NaN reads as empty
     const int last = (1 << depth) - 1;
     const bool on_border =
@@ -109,7 +162,7 @@ class FieldGenerator final : public Generator {
     if (!on_border && (s.value < field_.hidden_below(h) || proves_hidden(p, h))) {
       return interior_[s.material];
     }
-    return sample_surface(v, last, p, h, s);
+    return sample_surface(memo, tag, v, last, p, h, s);
   }
 
   Classification classify(VoxelBox box, int depth) const override {
@@ -140,8 +193,8 @@ class FieldGenerator final : public Generator {
 
  private:
   // A solid voxel near the surface: hidden unless a face neighbour is open.
-  Payload sample_surface(glm::ivec3 v, int last, glm::dvec3 p, double h,
-                         const FieldSample& s) const {
+  Payload sample_surface(SampleMemo& memo, std::uint64_t tag, glm::ivec3 v, int last,
+                         glm::dvec3 p, double h, const FieldSample& s) const {
     glm::dvec3 gradient(0.0);    // central differences of the field
     glm::dvec3 open_dir(0.0);    // sum of directions towards open neighbours
     glm::dvec3 border_dir(0.0);  // the same, for neighbours outside the grid
@@ -152,8 +205,10 @@ class FieldGenerator final : public Generator {
       for (int k = 0; k < 2; ++k) {
         const int sign = 2 * k - 1;
         glm::dvec3 q = p;
-        q[a] += sign * h;
-        side[k] = neighbour(q, a, s).value;
+        q[a] += sign * h;  // exact: the centre of voxel v +- 1 along a
+        glm::ivec3 w = v;
+        w[a] += sign;
+        side[k] = memo.get<k_cheap>(tag, w, [&] { return neighbour(q, a, s); }).value;
         const bool outside = v[a] + sign < 0 || v[a] + sign > last;
         const bool open = outside || !(side[k] <= 0.0);
         if (outside) border_dir[a] += sign;
@@ -197,7 +252,10 @@ class FieldGenerator final : public Generator {
     return {0.0f, 1.0f, 0.0f};
   }
 
+  static constexpr bool k_cheap = requires { F::k_cheap_eval; };
+
   F field_;
+  std::uint64_t tag_;              // this generator's entries in SampleMemo
   std::vector<Payload> interior_;  // per material
 };
 

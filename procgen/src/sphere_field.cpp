@@ -18,6 +18,9 @@ namespace {
 
 class SphereField {
  public:
+  // A few multiplies: recomputing beats looking up a memo.
+  static constexpr bool k_cheap_eval = true;
+
   SphereField(glm::dvec3 center, double radius, glm::vec3 color)
       : center_(center), radius_(radius), color_(color) {}
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <set>
@@ -265,6 +266,60 @@ TEST(ProcgenDeterminism, ConcurrentSamplingMatchesSerial) {
   for (int t = 0; t < k_threads; ++t) threads.emplace_back([&, t] { slice(t * 9, parallel[t]); });
   for (std::thread& t : threads) t.join();
   EXPECT_EQ(serial, parallel);
+}
+
+// Generators keep recent field samples per thread. A voxel's payload must
+// not depend on what was sampled before it on the same thread: other
+// generators (another scene, or the same scene with other parameters),
+// other depths, voxels whose low coordinate bits are the same. The
+// reference samples each voxel on a thread of its own, which has kept
+// nothing.
+TEST(ProcgenDeterminism, PayloadsDoNotDependOnWhatWasSampledBefore) {
+  std::vector<SceneCase> cases = scene_cases();
+  std::vector<std::unique_ptr<Generator>> gens;
+  for (const SceneCase& sc : cases) gens.push_back(make(sc.scene, sc.params));
+  ASSERT_TRUE(std::all_of(gens.begin(), gens.end(), [](const auto& g) { return g != nullptr; }));
+  struct Probe {
+    std::size_t gen;
+    glm::ivec3 voxel;
+    int depth;
+  };
+  std::mt19937 rng(11);
+  std::vector<Probe> probes;
+  for (int i = 0; i < 1500; ++i) {
+    Probe p{rng() % gens.size(), {}, cases[0].depth};
+    p.depth = std::max(cases[p.gen].depth - static_cast<int>(rng() % 2), 3);
+    const int n = 1 << p.depth;
+    // Near a voxel kept earlier, 32 voxels away, or anywhere.
+    const glm::ivec3 step[] = {{32, 0, 0}, {0, 16, 0}, {0, 0, 16}, {1, 0, 0}, {0, 1, 0}};
+    if (!probes.empty() && rng() % 2 == 0) {
+      const Probe& before = probes[rng() % probes.size()];
+      p.voxel = glm::clamp(before.voxel + step[rng() % 5], glm::ivec3(0), glm::ivec3(n - 1));
+    } else {
+      for (int a = 0; a < 3; ++a) p.voxel[a] = static_cast<int>(rng() % static_cast<unsigned>(n));
+    }
+    probes.push_back(p);
+  }
+  std::vector<Payload> fresh(probes.size());
+  for (std::size_t i = 0; i < probes.size(); i += 64) {  // a thread per voxel, 64 at a time
+    std::vector<std::thread> threads;
+    for (std::size_t j = i; j < std::min(i + 64, probes.size()); ++j) {
+      threads.emplace_back([&, j] { fresh[j] = gens[probes[j].gen]->sample(probes[j].voxel, probes[j].depth); });
+    }
+    for (std::thread& t : threads) t.join();
+  }
+  int solid = 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass finds everything kept
+    for (std::size_t i = 0; i < probes.size(); ++i) {
+      const Probe& p = probes[i];
+      ASSERT_EQ(gens[p.gen]->sample(p.voxel, p.depth), fresh[i])
+          << cases[p.gen].scene << " voxel " << p.voxel.x << "," << p.voxel.y << "," << p.voxel.z
+          << " depth " << p.depth << " pass " << pass;
+      solid += pass == 0 && fresh[i] != k_empty;
+    }
+  }
+  std::printf("%zu probes over %zu generators, %d solid\n", probes.size(), gens.size(), solid);
+  EXPECT_GT(solid, 100);
 }
 
 TEST(ProcgenScenes, ListsTheBuiltInScenes) {
