@@ -1,6 +1,8 @@
 // Bad node buffers end every ray within the iteration bound (the frame
 // finishes and reads back), exactly as on the CPU; partial updates land.
 #include <algorithm>
+#include <bit>
+#include <cstdio>
 #include <random>
 
 #include "gl_test.hpp"
@@ -69,6 +71,79 @@ TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Branchings, RobustnessTest, ::testing::Values(8, 64, 512),
+                         [](const ::testing::TestParamInfo<int>& i) { return std::string("b").append(std::to_string(i.param)); });
+
+// A tree split over several node buffers (pages, here a few KiB each)
+// renders exactly as on the CPU, with the beam pre-pass (which reads the
+// nodes too) and without; so does a corrupt one, whose offsets run past the
+// last page; and updates that cross a page boundary land.
+class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> {};  // branching
+
+TEST_P(PagedNodesTest, TreeSplitOverPagesRendersAsOnTheCpu) {
+  BoxesGenerator generator(5u, 7, 12, 5);
+  auto valid = build(generator, build_desc(7, static_cast<Branching>(GetParam())));
+  ASSERT_TRUE(valid.ok());
+  std::uint64_t bytes = valid->words().size() * 4;
+  gl::RendererDesc desc;
+  desc.max_node_page_bytes = std::bit_floor(bytes / 3);  // 3 to 6 pages
+  auto renderer = make_renderer(desc);
+  ASSERT_NE(renderer, nullptr);
+  std::uint64_t pages = (bytes + desc.max_node_page_bytes - 1) / desc.max_node_page_bytes;
+  ASSERT_TRUE(renderer->upload(*valid).ok());
+  EXPECT_EQ(renderer->stats().node_buffer_bytes, bytes);
+
+  RenderSettings settings;
+  settings.reprojection = false;
+  HitDiff diff;
+  std::size_t hits_seen = 0;
+  for (bool beam : {false, true}) {
+    settings.beam = beam;
+    for (const Camera& camera : random_cameras(17u, 4)) {
+      ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
+      auto hits = renderer->read_hits();
+      ASSERT_TRUE(hits.ok());
+      for (const PixelHit& h : *hits) hits_seen += h.hit ? 1 : 0;
+      compare_hits(*render_cpu(*valid, camera, settings, {.width = 40, .height = 40}), *hits, diff);
+    }
+  }
+  // Garbage, then the tree again in two updates, split inside a page.
+  std::uint32_t size = static_cast<std::uint32_t>(valid->words().size());
+  Svo corrupt = with_words(*valid, random_words(size, 3u, 0.3));
+  ASSERT_TRUE(renderer->upload(corrupt).ok());
+  for (const Camera& camera : random_cameras(18u, 2)) {
+    ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
+    compare_hits(*render_cpu(corrupt, camera, settings, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
+  }
+  std::uint32_t split = static_cast<std::uint32_t>(desc.max_node_page_bytes / 4 + 5);
+  ASSERT_TRUE(renderer->update_range(*valid, 0, split).ok());
+  ASSERT_TRUE(renderer->update_range(*valid, split, size - split).ok());
+  for (const Camera& camera : random_cameras(19u, 2)) {
+    ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
+    compare_hits(*render_cpu(*valid, camera, settings, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
+  }
+  std::printf("[ PAGED    ] %llu bytes in %llu pages: %zu pixels compared (%zu hits), %zu differ from the CPU\n",
+              static_cast<unsigned long long>(bytes), static_cast<unsigned long long>(pages), diff.compared, hits_seen,
+              diff.differing);
+  EXPECT_GE(pages, 3u);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+  EXPECT_GT(hits_seen, 1000u);
+}
+
+TEST_F(PagedNodesTest, TreeLargerThanEveryPageIsAnErrorNamingTheLimit) {
+  BoxesGenerator generator(5u, 7, 12, 5);
+  auto svo = build(generator, build_desc(7));
+  ASSERT_TRUE(svo.ok());
+  gl::RendererDesc desc;
+  desc.max_node_page_bytes = 64;  // 8 pages of 64 bytes at most: far too small
+  auto renderer = make_renderer(desc);
+  ASSERT_NE(renderer, nullptr);
+  Status st = renderer->upload(*svo);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("pages of 64 bytes"), std::string::npos) << st.error().message;
+  EXPECT_FALSE(renderer->render(Camera{}, {}, 8, 8).ok());  // nothing was uploaded
+}
+
+INSTANTIATE_TEST_SUITE_P(Branchings, PagedNodesTest, ::testing::Values(8, 64, 512),
                          [](const ::testing::TestParamInfo<int>& i) { return std::string("b").append(std::to_string(i.param)); });
 
 class UpdateTest : public GlTest {};

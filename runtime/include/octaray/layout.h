@@ -57,6 +57,12 @@
 #define OCTARAY_BINDING_TILES 10
 #define OCTARAY_BINDING_CHANGED 11
 #define OCTARAY_BINDING_CULL 12
+/* A single volume's node words may span up to OCTARAY_MAX_NODE_PAGES
+ * buffers ("pages"), each at most GL_MAX_SHADER_STORAGE_BLOCK_SIZE: page 0
+ * binds at OCTARAY_BINDING_NODES, page k >= 1 at OCTARAY_BINDING_NODE_PAGES
+ * + k - 1. */
+#define OCTARAY_MAX_NODE_PAGES 8
+#define OCTARAY_BINDING_NODE_PAGES 13
 /* Edge in pixels of the screen tiles a world render bins its instances into. */
 #define OCTARAY_WORLD_TILE 16
 /* Counter words of the Stats buffer: 64-bit sums as (low, high) pairs. */

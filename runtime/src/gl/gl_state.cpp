@@ -5,10 +5,13 @@
 namespace octaray::gl {
 namespace {
 
-constexpr GLuint k_storage_slots[11] = {OCTARAY_BINDING_NODES,      OCTARAY_BINDING_HITS,        OCTARAY_BINDING_STATS,
-                                       OCTARAY_BINDING_BEAM,       OCTARAY_BINDING_HISTORY_IN,  OCTARAY_BINDING_HISTORY_OUT,
-                                       OCTARAY_BINDING_REPROJECT,  OCTARAY_BINDING_INSTANCES,   OCTARAY_BINDING_TILES,
-                                       OCTARAY_BINDING_CHANGED,    OCTARAY_BINDING_CULL};
+constexpr GLuint k_storage_slots[18] = {OCTARAY_BINDING_NODES,          OCTARAY_BINDING_HITS,           OCTARAY_BINDING_STATS,
+                                       OCTARAY_BINDING_BEAM,           OCTARAY_BINDING_HISTORY_IN,     OCTARAY_BINDING_HISTORY_OUT,
+                                       OCTARAY_BINDING_REPROJECT,      OCTARAY_BINDING_INSTANCES,      OCTARAY_BINDING_TILES,
+                                       OCTARAY_BINDING_CHANGED,        OCTARAY_BINDING_CULL,           OCTARAY_BINDING_NODE_PAGES,
+                                       OCTARAY_BINDING_NODE_PAGES + 1, OCTARAY_BINDING_NODE_PAGES + 2, OCTARAY_BINDING_NODE_PAGES + 3,
+                                       OCTARAY_BINDING_NODE_PAGES + 4, OCTARAY_BINDING_NODE_PAGES + 5, OCTARAY_BINDING_NODE_PAGES + 6};
+static_assert(OCTARAY_MAX_NODE_PAGES == 8, "k_storage_slots lists the node pages");
 constexpr GLuint k_uniform_slots[2] = {OCTARAY_BINDING_FRAME, OCTARAY_BINDING_REPROJECT_PARAMS};
 constexpr GLenum k_raster_enables[8] = {GL_BLEND,        GL_DEPTH_TEST,      GL_STENCIL_TEST, GL_CULL_FACE,
                                         GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB, GL_RASTERIZER_DISCARD,

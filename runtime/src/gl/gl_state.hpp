@@ -47,8 +47,8 @@ class ScopedGlState {
   unsigned parts_;
   GLint program_ = 0;
   // compute
-  std::array<BufferSlot, 11> storage_{};  // nodes, hits, stats, beam, history in/out, reprojection, instances,
-                                          // tiles, changed rectangles, cull records
+  std::array<BufferSlot, 18> storage_{};  // nodes, hits, stats, beam, history in/out, reprojection, instances,
+                                          // tiles, changed rectangles, cull records, node pages 1..7
   std::array<BufferSlot, 2> uniform_{};  // frame, reprojection parameters
   GLint generic_storage_ = 0, generic_uniform_ = 0;
   ImageUnit image_{};

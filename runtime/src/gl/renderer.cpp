@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -40,6 +41,34 @@ std::string raycast_defines(const RendererDesc& d) {
 }
 
 std::string stats_define(const RendererDesc& d) { return std::string("#define OCTARAY_GPU_STATS ") + (d.gpu_stats ? "1\n" : "0\n"); }
+
+// How a single volume's node words are split into buffers (nodes.glsl).
+struct NodePaging {
+  int pages = 1;      // bindings the raycast and beam shaders read
+  int page_log2 = 0;  // words per page (but the last): 2^page_log2
+
+  std::uint64_t page_words() const { return std::uint64_t{1} << page_log2; }
+  std::string defines() const {
+    return "#define OCTARAY_NODE_PAGES " + std::to_string(pages) + "\n#define OCTARAY_NODE_PAGE_LOG2 " +
+           std::to_string(page_log2) + "u\n";
+  }
+};
+
+// Pages as large as the context allows (or desc.max_node_page_bytes), as
+// many as OCTARAY_MAX_NODE_PAGES and the compute shader's storage blocks
+// allow beside the raycaster's own 8; the word count stays below 2^31.
+NodePaging node_paging(const RendererDesc& d) {
+  GLint64 max_block = 0;
+  GLint blocks = 0;
+  glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
+  glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &blocks);
+  std::uint64_t bytes = static_cast<std::uint64_t>(std::max<GLint64>(max_block, 4));
+  if (d.max_node_page_bytes > 0) bytes = std::min<std::uint64_t>(bytes, std::max<std::uint64_t>(d.max_node_page_bytes, 4));
+  NodePaging paging;
+  paging.pages = std::clamp(blocks - 8, 1, OCTARAY_MAX_NODE_PAGES);
+  paging.page_log2 = std::min(static_cast<int>(std::bit_width(bytes / 4)) - 1, 28);
+  return paging;
+}
 
 std::string present_defines() { return "#define OCTARAY_PRESENT_UNIT " + std::to_string(k_present_unit) + "\n"; }
 
@@ -173,13 +202,20 @@ struct Renderer::Impl {
   GpuTimeline timeline;
   GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
            sampler = make_sampler();
-  GlObject nodes, hits, own_color;
+  NodePaging paging;
+  std::vector<GlObject> node_pages;  // the uploaded tree's words, paging.page_words() per buffer
+  // Shaders that read paging.pages pages, made by the first upload that needs
+  // more than one (a page test per node word costs, so one page keeps the
+  // plain shaders).
+  std::optional<ShaderProgram> paged_raycast, paged_beam;
+  GlObject zero_page;                // one zero word, bound in place of pages the tree does not fill
+  GlObject hits, own_color;
   GrowingBuffer beam, splat, history[2];
   int history_in = 0;                 // history[history_in] holds the previous frame's samples
   std::optional<PreviousFrame> previous;  // set when the previous frame wrote its samples
   std::uint64_t generation = 1;       // bumped by upload, update_range and invalidate_history
   std::optional<SvoHeader> svo;   // of the uploaded tree
-  std::uint64_t node_words = 0;   // size of the node buffer
+  std::uint64_t node_words = 0;   // words in node_pages
   std::uint64_t hit_capacity = 0;  // records the hit buffer holds
   Target own{};                   // the owned colour texture
   Target latest{};                // the latest frame's target
@@ -283,7 +319,11 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   glNamedBufferSubData(reproject_ubo.id(), 0, sizeof(ReprojectParams), &rp);
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_REPROJECT_PARAMS, reproject_ubo.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_NODES, nodes.id());
+  bool paged = node_pages.size() > 1;
+  for (int k = 0; k < (paged ? paging.pages : 1); ++k) {
+    GLuint page = static_cast<std::size_t>(k) < node_pages.size() ? node_pages[static_cast<std::size_t>(k)].id() : zero_page.id();
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k == 0 ? OCTARAY_BINDING_NODES : OCTARAY_BINDING_NODE_PAGES + k - 1, page);
+  }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_BEAM, beam.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_REPROJECT, splat.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HISTORY_IN, history[history_in].buffer.id());
@@ -292,7 +332,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
 
   if (tile > 0) {
     timeline.stamp(GpuPass::beam, false);
-    glUseProgram(beam_program.id());
+    glUseProgram(paged ? paged_beam->id() : beam_program.id());
     glDispatchCompute(group_count(static_cast<int>(tiles_x), 8), group_count(static_cast<int>(tiles_y), 8), 1);
     timeline.stamp(GpuPass::beam, true);
   }
@@ -313,7 +353,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
     timeline.stamp(GpuPass::reproject, true);
   }
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  dispatch_pixels(raycast_program, target);
+  dispatch_pixels(paged ? *paged_raycast : raycast_program, target);
   latest_is_world = false;
   previous_world.valid = false;  // the target no longer holds a world frame
   setup = frame;
@@ -455,27 +495,49 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   if (!splat_pick) return splat_pick.error();
   auto world = ShaderProgram::compute(files, "world_raycast.comp", raycast_defines(desc));
   if (!world) return world.error();
-  return std::unique_ptr<Renderer>(new Renderer(std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present),
-                                                                       std::move(*beam), std::move(*splat_depth),
-                                                                       std::move(*splat_pick), std::move(*world))));
+  auto impl = std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present), std::move(*beam),
+                                     std::move(*splat_depth), std::move(*splat_pick), std::move(*world));
+  impl->paging = node_paging(desc);
+  return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
 const RendererDesc& Renderer::desc() const { return impl_->desc; }
 
 Status Renderer::upload(const Svo& svo) {
   static const std::uint32_t k_zero = 0;  // an empty tree still binds a buffer
+  const NodePaging& paging = impl_->paging;
   std::uint64_t words = std::max<std::uint64_t>(svo.words().size(), 1);
-  GLint64 max_block = 0;
-  glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
-  if (words * 4 > static_cast<std::uint64_t>(max_block)) {
-    return Error{"upload: node buffer of " + std::to_string(words * 4) + " bytes exceeds GL_MAX_SHADER_STORAGE_BLOCK_SIZE (" +
-                 std::to_string(max_block) + ")"};
+  std::uint64_t pages = (words + paging.page_words() - 1) / paging.page_words();
+  if (pages > static_cast<std::uint64_t>(paging.pages)) {
+    return Error{"upload: node buffer of " + std::to_string(words * 4) + " bytes exceeds " + std::to_string(paging.pages) +
+                 " pages of " + std::to_string(paging.page_words() * 4) +
+                 " bytes (GL_MAX_SHADER_STORAGE_BLOCK_SIZE and GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS)"};
   }
-  GlObject buffer = make_buffer();
-  glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(words * 4), svo.words().empty() ? &k_zero : svo.words().data(),
-                       GL_DYNAMIC_STORAGE_BIT);
-  label(GL_BUFFER, buffer.id(), "octaray nodes");
-  impl_->nodes = std::move(buffer);
+  if (pages > 1 && !impl_->paged_raycast) {
+    ShaderFiles files(impl_->desc.shader_dir);
+    auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(impl_->desc) + paging.defines());
+    if (!raycast) return Error{"upload: " + raycast.error().message};
+    auto beam = ShaderProgram::compute(files, "beam.comp", stats_define(impl_->desc) + paging.defines());
+    if (!beam) return Error{"upload: " + beam.error().message};
+    impl_->paged_raycast = std::move(*raycast);
+    impl_->paged_beam = std::move(*beam);
+  }
+  std::vector<GlObject> made;
+  for (std::uint64_t k = 0; k < pages; ++k) {
+    std::uint64_t first = k * paging.page_words();
+    std::uint64_t count = std::min(paging.page_words(), words - first);
+    GlObject buffer = make_buffer();
+    glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(count * 4),
+                         svo.words().empty() ? &k_zero : svo.words().data() + first, GL_DYNAMIC_STORAGE_BIT);
+    label(GL_BUFFER, buffer.id(), "octaray nodes");
+    made.push_back(std::move(buffer));
+  }
+  if (!impl_->zero_page) {
+    impl_->zero_page = make_buffer();
+    glNamedBufferStorage(impl_->zero_page.id(), 4, &k_zero, 0);
+    label(GL_BUFFER, impl_->zero_page.id(), "octaray nodes (empty page)");
+  }
+  impl_->node_pages = std::move(made);
   impl_->node_words = words;
   impl_->svo = svo.header();
   impl_->generation += 1;
@@ -490,9 +552,13 @@ Status Renderer::update_range(const Svo& svo, std::uint32_t first_word, std::uin
                  std::to_string(impl_->node_words) + " (upload() it instead)"};
   }
   if (first_word > size || count > size - first_word) return Error{"update_range: words outside the tree"};
-  if (count > 0) {
-    glNamedBufferSubData(impl_->nodes.id(), static_cast<GLintptr>(first_word) * 4, static_cast<GLsizeiptr>(count) * 4,
-                         svo.words().data() + first_word);
+  std::uint64_t page_words = impl_->paging.page_words();
+  for (std::uint64_t at = first_word, end = std::uint64_t{first_word} + count; at < end;) {
+    std::uint64_t page = at / page_words, offset = at % page_words;
+    std::uint64_t n = std::min(end - at, page_words - offset);
+    glNamedBufferSubData(impl_->node_pages[page].id(), static_cast<GLintptr>(offset * 4), static_cast<GLsizeiptr>(n * 4),
+                         svo.words().data() + at);
+    at += n;
   }
   impl_->svo = svo.header();
   impl_->generation += 1;

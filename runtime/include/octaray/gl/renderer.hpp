@@ -71,6 +71,9 @@ struct RendererDesc {
                                                    // host's callback; HeadlessContext does this itself)
   std::uint64_t upload_budget_bytes = 32ull << 20;  // world renders: node bytes uploaded per frame at most
                                                    // (one volume always goes); 0 = no limit
+  std::uint64_t max_node_page_bytes = 0;           // upload(): a tree larger than one storage block is split
+                                                   // into pages of at most this (0 = the largest block the
+                                                   // context allows, GL_MAX_SHADER_STORAGE_BLOCK_SIZE)
 };
 
 // Figures of one finished GPU frame, from an earlier frame than the one just
@@ -108,8 +111,9 @@ class Renderer {
   // The settings it was created with.
   const RendererDesc& desc() const;
 
-  // Copies the tree's node buffer to the GPU (reallocating it). Errors: a
-  // buffer larger than GL_MAX_SHADER_STORAGE_BLOCK_SIZE.
+  // Copies the tree's node buffer to the GPU (reallocating it), in pages of
+  // GL_MAX_SHADER_STORAGE_BLOCK_SIZE (up to 8, as the context's compute
+  // storage blocks allow). Errors: a tree larger than those pages.
   Status upload(const Svo& svo);
   // Copies words [first_word, first_word + count) of `svo` into the node
   // buffer and takes its header (root, levels), for edits that changed only
