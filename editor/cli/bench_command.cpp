@@ -2,7 +2,7 @@
 // writes everything as JSON.
 //
 // Protocol (fixed; README "Benchmark"):
-//   scenes   sphere (depth 12), csg (11), terrain (10), menger (8),
+//   scenes   sphere (depth 12), csg (11), terrain (11), menger (8),
 //            mandelbulb (9), and the Stanford dragon mesh (10) when
 //            ../shared/models is there; --depth N builds every scene at N.
 //   build    per branching 8/64/512: wall time, builder peak heap, process
@@ -15,9 +15,11 @@
 //            queries of the beam and raycast passes); rays and iterations
 //            are exact counts.
 //   reproject  GPU, branching 8, LOD and beam on: --frames frames (default
-//            30) along a 20-degree orbit towards the scene; per frame the
-//            fraction of pixels cast in full and the PSNR of the image
-//            against a full render of the same camera; means and worst.
+//            30) along a 20-degree orbit towards the scene, reused surfaces
+//            confirmed by a short ray, then trusted without one
+//            (reprojection_verify off); per frame the fraction of pixels
+//            cast in full and the PSNR of the image against a full render of
+//            the same camera; means and worst.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -61,7 +63,7 @@ struct BenchScene {
 };
 
 std::vector<BenchScene> protocol_scenes(const BenchOptions& opt) {
-  std::vector<BenchScene> out{{"sphere", 12}, {"csg", 11}, {"terrain", 10}, {"menger", 8}, {"mandelbulb", 9}};
+  std::vector<BenchScene> out{{"sphere", 12}, {"csg", 11}, {"terrain", 11}, {"menger", 8}, {"mandelbulb", 9}};
   std::filesystem::path dragon = std::filesystem::path(opt.models) / "stanford-dragon" / "dragon_vrip_res2.glb";
   std::error_code ec;
   if (std::filesystem::exists(dragon, ec)) out.push_back({dragon.string(), 10});
@@ -200,9 +202,10 @@ struct ReprojectRow {
   double ms_ratio = 0.0;          // GPU time likewise
 };
 
-Result<ReprojectRow> measure_reprojection(const BenchOptions& opt, Gpu& gpu, bool mesh) {
+Result<ReprojectRow> measure_reprojection(const BenchOptions& opt, Gpu& gpu, bool mesh, bool verify) {
   ReprojectRow row;
   RenderSettings s{.lod_bias = 1.0f, .shadows = true};
+  s.reprojection_verify = verify;
   RenderSettings full = s;
   full.reprojection = false;
   std::vector<Camera> cameras = sample_camera_path(bench_path(mesh), opt.frames);
@@ -328,16 +331,20 @@ int run_bench(const BenchOptions& opt) {
     }
     if (gpu.renderer && b8) {
       if (Status up = gpu.renderer->upload(*b8); up && gpu.full->upload(*b8)) {
-        auto rp = measure_reprojection(opt, gpu, mesh);
-        if (!rp) return fail(k_cmd, rp.error().message, k_exit_error);
-        std::printf("reprojection (gpu, b8, %d frames): %.1f%% of the pixels cast in full, %.1f%% confirmed by a short ray; "
-                    "PSNR mean %.1f dB, worst %.1f dB; rays %.2fx, iterations %.2fx, GPU ms %.2fx of full renders\n",
-                    opt.frames, 100.0 * rp->mean_recast, 100.0 * rp->mean_verified, rp->mean_psnr, rp->worst_psnr,
-                    rp->rays_ratio, rp->iterations_ratio, rp->ms_ratio);
-        scene_json["reprojection"] = {{"frames", opt.frames}, {"mean_recast_fraction", rp->mean_recast},
-                                      {"mean_verified_fraction", rp->mean_verified}, {"mean_psnr_db", rp->mean_psnr},
-                                      {"worst_psnr_db", rp->worst_psnr}, {"rays_ratio", rp->rays_ratio},
-                                      {"iterations_ratio", rp->iterations_ratio}, {"gpu_ms_ratio", rp->ms_ratio}};
+        // Reused surfaces confirmed by a short ray (the default), then trusted without one.
+        for (bool verify : {true, false}) {
+          auto rp = measure_reprojection(opt, gpu, mesh, verify);
+          if (!rp) return fail(k_cmd, rp.error().message, k_exit_error);
+          std::printf("reprojection (gpu, b8, %d frames, %s): %.1f%% of the pixels cast in full, %.1f%% by a short ray; "
+                      "PSNR mean %.1f dB, worst %.1f dB; rays %.2fx, iterations %.2fx, GPU ms %.2fx of full renders\n",
+                      opt.frames, verify ? "confirmed" : "trusted", 100.0 * rp->mean_recast, 100.0 * rp->mean_verified,
+                      rp->mean_psnr, rp->worst_psnr, rp->rays_ratio, rp->iterations_ratio, rp->ms_ratio);
+          scene_json[verify ? "reprojection" : "reprojection_trusted"] = {
+              {"frames", opt.frames},          {"mean_recast_fraction", rp->mean_recast},
+              {"mean_verified_fraction", rp->mean_verified}, {"mean_psnr_db", rp->mean_psnr},
+              {"worst_psnr_db", rp->worst_psnr}, {"rays_ratio", rp->rays_ratio},
+              {"iterations_ratio", rp->iterations_ratio}, {"gpu_ms_ratio", rp->ms_ratio}};
+        }
       }
     }
     out["scenes"].push_back(scene_json);

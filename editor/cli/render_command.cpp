@@ -269,13 +269,16 @@ int run_path(const RenderOptions& opt, const editor::SceneFile& scene, const Svo
   double recast = 0.0;
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     CpuFrame frame{scene.width, scene.height, {}, {}, {}};
+    Json passes;  // GPU time per pass
     if (renderer) {
       if (Status s = renderer->render(cameras[i], scene.render, scene.width, scene.height); !s) return fail(k_cmd, s.error().message, k_exit_error);
       auto color = renderer->read_color();
       if (!color) return fail(k_cmd, color.error().message, k_exit_error);
       frame.color = std::move(*color);
       renderer->finish();
-      frame.stats = renderer->stats().frame;
+      gl::RendererStats g = renderer->stats();
+      frame.stats = g.frame;
+      passes = {{"beam", g.beam_ms}, {"reproject", g.reproject_ms}, {"raycast", g.raycast_ms}};
     } else {
       auto f = render_cpu(svo, cameras[i], scene.render, {.width = scene.width, .height = scene.height, .threads = opt.threads});
       if (!f) return fail(k_cmd, f.error().message, k_exit_error);
@@ -290,6 +293,7 @@ int run_path(const RenderOptions& opt, const editor::SceneFile& scene, const Svo
                 static_cast<unsigned long long>(st.verified_rays), static_cast<unsigned long long>(st.rays_cast),
                 st.mean_iterations, st.wall_ms);
     Json j = frame_json(st, scene);
+    if (!passes.is_null()) j["gpu_pass_ms"] = passes;
     j["file"] = name;
     frames.push_back(j);
   }
