@@ -2,10 +2,11 @@
 // out-of-range reads give 0, as on the CPU, so a corrupt buffer can only end
 // rays early.
 //
-// A single volume's words may span OCTARAY_NODE_PAGES buffers (the renderer
-// defines it, with OCTARAY_NODE_PAGE_LOG2, the words per page but the last):
-// word i lies in page i >> OCTARAY_NODE_PAGE_LOG2. Each page is bounds-checked
-// on its own; pages past the tree's last are bound to one zero word.
+// A single volume's words are one buffer, or with OCTARAY_NODE_PAGES 8 (the
+// renderer's paged shaders, for trees larger than one storage block) up to 8
+// buffers of 2^OCTARAY_NODE_PAGE_LOG2 words but the last: word i lies in page
+// i >> OCTARAY_NODE_PAGE_LOG2. Each page is bounds-checked on its own; pages
+// past the tree's last are bound to one zero word.
 #ifndef OCTARAY_NODES_GLSL
 #define OCTARAY_NODES_GLSL
 
@@ -14,88 +15,41 @@
 #endif
 
 layout(std430, binding = OCTARAY_BINDING_NODES) readonly buffer Nodes { uint nodes[]; };
-#if OCTARAY_NODE_PAGES > 1
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 0) readonly buffer NodePage1 { uint node_page1[]; };
-#endif
-#if OCTARAY_NODE_PAGES > 2
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 1) readonly buffer NodePage2 { uint node_page2[]; };
-#endif
-#if OCTARAY_NODE_PAGES > 3
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 2) readonly buffer NodePage3 { uint node_page3[]; };
-#endif
-#if OCTARAY_NODE_PAGES > 4
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 3) readonly buffer NodePage4 { uint node_page4[]; };
-#endif
-#if OCTARAY_NODE_PAGES > 5
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 4) readonly buffer NodePage5 { uint node_page5[]; };
-#endif
-#if OCTARAY_NODE_PAGES > 6
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 5) readonly buffer NodePage6 { uint node_page6[]; };
-#endif
-#if OCTARAY_NODE_PAGES > 7
-layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + 6) readonly buffer NodePage7 { uint node_page7[]; };
-#endif
+
+#if OCTARAY_NODE_PAGES == 1
+uint svo_stored_word(uint at) { return at < uint(nodes.length()) ? nodes[at] : 0u; }
+uint svo_stored_words() { return uint(nodes.length()); }
+#else
+// Pages 1..7 (GLSL has no token pasting: each names its block and array).
+#define OCTARAY_NODE_PAGE(k, Block, words) \
+  layout(std430, binding = OCTARAY_BINDING_NODE_PAGES + k - 1) readonly buffer Block { uint words[]; };
+OCTARAY_NODE_PAGE(1, NodePage1, page1) OCTARAY_NODE_PAGE(2, NodePage2, page2) OCTARAY_NODE_PAGE(3, NodePage3, page3)
+OCTARAY_NODE_PAGE(4, NodePage4, page4) OCTARAY_NODE_PAGE(5, NodePage5, page5) OCTARAY_NODE_PAGE(6, NodePage6, page6)
+OCTARAY_NODE_PAGE(7, NodePage7, page7)
+#define OCTARAY_PAGE_WORD(words) return k < uint(words.length()) ? words[k] : 0u
 
 uint svo_stored_word(uint at) {
-#if OCTARAY_NODE_PAGES == 1
-  return at < uint(nodes.length()) ? nodes[at] : 0u;
-#else
-  uint page = at >> OCTARAY_NODE_PAGE_LOG2;
   uint k = at & ((1u << OCTARAY_NODE_PAGE_LOG2) - 1u);
-  if (page == 0u) return k < uint(nodes.length()) ? nodes[k] : 0u;
-#if OCTARAY_NODE_PAGES > 1
-  if (page == 1u) return k < uint(node_page1.length()) ? node_page1[k] : 0u;
-#endif
-#if OCTARAY_NODE_PAGES > 2
-  if (page == 2u) return k < uint(node_page2.length()) ? node_page2[k] : 0u;
-#endif
-#if OCTARAY_NODE_PAGES > 3
-  if (page == 3u) return k < uint(node_page3.length()) ? node_page3[k] : 0u;
-#endif
-#if OCTARAY_NODE_PAGES > 4
-  if (page == 4u) return k < uint(node_page4.length()) ? node_page4[k] : 0u;
-#endif
-#if OCTARAY_NODE_PAGES > 5
-  if (page == 5u) return k < uint(node_page5.length()) ? node_page5[k] : 0u;
-#endif
-#if OCTARAY_NODE_PAGES > 6
-  if (page == 6u) return k < uint(node_page6.length()) ? node_page6[k] : 0u;
-#endif
-#if OCTARAY_NODE_PAGES > 7
-  if (page == 7u) return k < uint(node_page7.length()) ? node_page7[k] : 0u;
-#endif
+  switch (at >> OCTARAY_NODE_PAGE_LOG2) {
+    case 0u: OCTARAY_PAGE_WORD(nodes);
+    case 1u: OCTARAY_PAGE_WORD(page1);
+    case 2u: OCTARAY_PAGE_WORD(page2);
+    case 3u: OCTARAY_PAGE_WORD(page3);
+    case 4u: OCTARAY_PAGE_WORD(page4);
+    case 5u: OCTARAY_PAGE_WORD(page5);
+    case 6u: OCTARAY_PAGE_WORD(page6);
+    case 7u: OCTARAY_PAGE_WORD(page7);
+  }
   return 0u;
-#endif
 }
-
 uint svo_stored_words() {
-  uint words = uint(nodes.length());
-#if OCTARAY_NODE_PAGES > 1
-  words += uint(node_page1.length());
-#endif
-#if OCTARAY_NODE_PAGES > 2
-  words += uint(node_page2.length());
-#endif
-#if OCTARAY_NODE_PAGES > 3
-  words += uint(node_page3.length());
-#endif
-#if OCTARAY_NODE_PAGES > 4
-  words += uint(node_page4.length());
-#endif
-#if OCTARAY_NODE_PAGES > 5
-  words += uint(node_page5.length());
-#endif
-#if OCTARAY_NODE_PAGES > 6
-  words += uint(node_page6.length());
-#endif
-#if OCTARAY_NODE_PAGES > 7
-  words += uint(node_page7.length());
-#endif
-  return words;
+  return uint(nodes.length()) + uint(page1.length()) + uint(page2.length()) + uint(page3.length()) +
+         uint(page4.length()) + uint(page5.length()) + uint(page6.length()) + uint(page7.length());
 }
+#endif
 
 // One tree's words in the buffer: x: first word, y: word count (a world
-// pool holds many trees; a single volume is all the pages).
+// pool holds many trees; a single volume is all its pages).
 #define NodeBuf uvec2
 uint svo_word(NodeBuf buf, uint i) { return i < buf.y ? svo_stored_word(buf.x + i) : 0u; }
 NodeBuf all_nodes() { return uvec2(0u, svo_stored_words()); }

@@ -44,7 +44,7 @@ std::string stats_define(const RendererDesc& d) { return std::string("#define OC
 
 // How a single volume's node words are split into buffers (nodes.glsl).
 struct NodePaging {
-  int pages = 1;      // bindings the raycast and beam shaders read
+  int pages = 1;      // buffers a tree may span: 1 or OCTARAY_MAX_NODE_PAGES
   int page_log2 = 0;  // words per page (but the last): 2^page_log2
 
   std::uint64_t page_words() const { return std::uint64_t{1} << page_log2; }
@@ -54,9 +54,10 @@ struct NodePaging {
   }
 };
 
-// Pages as large as the context allows (or desc.max_node_page_bytes), as
-// many as OCTARAY_MAX_NODE_PAGES and the compute shader's storage blocks
-// allow beside the raycaster's own 8; the word count stays below 2^31.
+// Pages as large as the context allows (or desc.max_node_page_bytes), and
+// OCTARAY_MAX_NODE_PAGES of them where the compute shaders may have that
+// many storage blocks beside the raycaster's own 8 (else one page); the word
+// count stays below 2^31.
 NodePaging node_paging(const RendererDesc& d) {
   GLint64 max_block = 0;
   GLint blocks = 0;
@@ -65,7 +66,7 @@ NodePaging node_paging(const RendererDesc& d) {
   std::uint64_t bytes = static_cast<std::uint64_t>(std::max<GLint64>(max_block, 4));
   if (d.max_node_page_bytes > 0) bytes = std::min<std::uint64_t>(bytes, std::max<std::uint64_t>(d.max_node_page_bytes, 4));
   NodePaging paging;
-  paging.pages = std::clamp(blocks - 8, 1, OCTARAY_MAX_NODE_PAGES);
+  paging.pages = blocks - 8 >= OCTARAY_MAX_NODE_PAGES ? OCTARAY_MAX_NODE_PAGES : 1;
   paging.page_log2 = std::min(static_cast<int>(std::bit_width(bytes / 4)) - 1, 28);
   return paging;
 }

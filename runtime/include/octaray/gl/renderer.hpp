@@ -111,9 +111,10 @@ class Renderer {
   // The settings it was created with.
   const RendererDesc& desc() const;
 
-  // Copies the tree's node buffer to the GPU (reallocating it), in pages of
-  // GL_MAX_SHADER_STORAGE_BLOCK_SIZE (up to 8, as the context's compute
-  // storage blocks allow). Errors: a tree larger than those pages.
+  // Copies the tree's node buffer to the GPU (reallocating it), in up to 8
+  // pages of GL_MAX_SHADER_STORAGE_BLOCK_SIZE where the context allows 16
+  // compute storage blocks (else one). Errors: a tree larger than those
+  // pages; a paged shader that fails to compile.
   Status upload(const Svo& svo);
   // Copies words [first_word, first_word + count) of `svo` into the node
   // buffer and takes its header (root, levels), for edits that changed only
