@@ -6,7 +6,9 @@
 // complete they either merge into one leaf one level up (all childless and
 // equal) or are written out as a packed child block, so blocks are always
 // written before their parents. classify() lets a uniform cube become one
-// entry at its own level without sampling a voxel of it.
+// entry at its own level without sampling a voxel of it; inside a 64- or
+// 512-wide node it is asked about every octree cube between the node and
+// its children, so wide trees sample exactly the voxels an octree samples.
 //
 // Parallel builds split the walk at a level k: the cubes of level k are
 // independent subtrees, built by worker threads into their own buffers, then
@@ -94,13 +96,7 @@ class Walker {
   Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, std::vector<std::uint32_t>& out)
       : gen_(gen), depth_(desc.depth), bits_(bits_per_axis(desc.branching)),
         levels_(levels_for(desc.depth, desc.branching)), cancel_(desc.cancel), progress_(progress),
-        out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {
-    // Morton order of the W children, as (sub-cube offset, slot) pairs.
-    for (std::uint32_t m = 0; m < (1u << (3 * bits_)); ++m) {
-      glm::uvec3 sub = morton_decode(m);
-      order_.push_back({glm::ivec3(sub), sub.x | sub.y << bits_ | sub.z << 2 * bits_});
-    }
-  }
+        out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
 
   void set_split(Mode mode, int split_level, std::vector<Task>* tasks,
                  std::vector<Classification>* decisions) {
@@ -125,8 +121,7 @@ class Walker {
     // The children of this node, in Morton order of their sub-cubes; the
     // slot of a child is its linear index x | y<<b | z<<2b.
     Node* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
-    int child_log2 = log2_size - bits_;
-    for (const ChildStep& step : order_) kids[step.slot] = build(level + 1, origin + (step.offset << child_log2));
+    build_children(level, origin, origin, log2_size, kids);
     if (level == progress_.unit_level()) progress_.add_cube(level);
     return mode_ == Mode::discover ? Node{} : combine(kids);
   }
@@ -146,6 +141,60 @@ class Walker {
     if (c.coverage == Coverage::uniform && c.payload == k_empty) c.coverage = Coverage::empty;
     if (mode_ == Mode::discover) decisions_->push_back(c);
     return c;
+  }
+
+  // The children of a node (cube `node` at `level`) inside its sub-cube at
+  // `origin` of edge 2^log2, in Morton order. A 64- or 512-wide node's cube
+  // is split as an octree first: a sub-cube that classify() settles gives
+  // all its children that answer without a look at each (they would all
+  // come out as the same leaf), so an empty or solid part of a wide node is
+  // not sampled child by child. The output is the same either way.
+  void build_children(int level, glm::ivec3 node, glm::ivec3 origin, int log2, Node* kids) {
+    int child_log2 = (levels_ - level - 1) * bits_;
+    int grid = 1 << depth_;
+    if (log2 == child_log2) {
+      glm::ivec3 sub = (origin - node) >> child_log2;
+      kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = build(level + 1, origin);
+      return;
+    }
+    if (origin.x >= grid || origin.y >= grid || origin.z >= grid) {  // wholly outside a partial top level
+      fill_children(node, origin, log2, child_log2, Node{}, kids);
+      return;
+    }
+    if (log2 < (levels_ - level) * bits_) {  // the node's own cube was classified by build()
+      Classification c = classify(VoxelBox{origin, log2});
+      if (c.coverage != Coverage::mixed) {
+        Node leaf{c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
+        int counted = fill_children(node, origin, log2, child_log2, leaf, kids);
+        if (mode_ != Mode::assemble) {
+          for (int i = 0; i < counted; ++i) progress_.add_cube(level + 1);
+        }
+        return;
+      }
+    }
+    for (std::uint32_t octant = 0; octant < 8; ++octant) {
+      glm::ivec3 step(morton_decode(octant));
+      build_children(level, node, origin + (step << (log2 - 1)), log2 - 1, kids);
+    }
+  }
+
+  // Sets every child of the sub-cube to `leaf` (Node{} outside the grid, as
+  // build() gives there); returns how many were inside.
+  int fill_children(glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, Node leaf, Node* kids) {
+    int n = 1 << (log2 - child_log2), grid = 1 << depth_, inside = 0;
+    glm::ivec3 first = (origin - node) >> child_log2;
+    for (int z = 0; z < n; ++z) {
+      for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+          glm::ivec3 at = origin + (glm::ivec3(x, y, z) << child_log2);
+          bool in = at.x < grid && at.y < grid && at.z < grid;
+          glm::ivec3 sub = first + glm::ivec3(x, y, z);
+          kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = in ? leaf : Node{};
+          inside += in ? 1 : 0;
+        }
+      }
+    }
+    return inside;
   }
 
   Node split_point(glm::ivec3 origin) {
@@ -205,11 +254,6 @@ class Walker {
   Progress& progress_;
   std::vector<std::uint32_t>& out_;
   std::vector<Node> stacks_;  // (levels + 1) x W: one stack per level
-  struct ChildStep {
-    glm::ivec3 offset;
-    std::uint32_t slot;
-  };
-  std::vector<ChildStep> order_;
   Mode mode_ = Mode::full;
   int split_level_ = -1;
   std::vector<Task>* tasks_ = nullptr;

@@ -3,6 +3,7 @@
 // (branching, threads, DAG) describes the same grid.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <memory>
 
 #include "octaray/builder.hpp"
@@ -170,6 +171,38 @@ TEST(Builder, RegionSkippingSamplesOnlyNearTheSurface) {
   std::printf("sphere depth 10: %llu sample() calls, %llu classify() calls, surface %.0f voxels\n",
               static_cast<unsigned long long>(stats.sample_calls),
               static_cast<unsigned long long>(stats.classify_calls), area);
+}
+
+// A 64- or 512-wide node's cube is classified as an octree before its
+// children are built, so wide trees sample exactly the voxels the octree
+// samples (before, a mixed 4^3 or 8^3 group was sampled voxel by voxel),
+// and the trees still hold the same voxels.
+TEST(Builder, WideNodesSampleExactlyTheVoxelsTheOctreeSamples) {
+  struct Case {
+    const char* name;
+    int depth;
+  };
+  for (Case c : {Case{"sphere", 8}, Case{"terrain", 8}, Case{"csg", 8}, Case{"menger", 6}, Case{"mandelbulb", 6}}) {
+    const char* name = c.name;
+    auto gen = procgen::make_scene(name);
+    ASSERT_TRUE(gen.ok());
+    for (int threads : {1, 2}) {
+      BuildStats b8, wide;
+      Svo octree = build_ok(**gen, {.depth = c.depth, .branching = Branching::b8, .threads = threads}, &b8);
+      for (Branching br : {Branching::b64, Branching::b512}) {
+        Svo svo = build_ok(**gen, {.depth = c.depth, .branching = br, .threads = threads}, &wide);
+        EXPECT_EQ(wide.sample_calls, b8.sample_calls) << name << " branching " << static_cast<int>(br);
+        EXPECT_EQ(svo.solid_voxels(), octree.solid_voxels()) << name << " branching " << static_cast<int>(br);
+        if (threads == 1) {
+          std::printf("%s depth %d, b%d: %llu samples (b8 %llu), %llu classify calls (b8 %llu)\n", name,
+                      c.depth, static_cast<int>(br), static_cast<unsigned long long>(wide.sample_calls),
+                      static_cast<unsigned long long>(b8.sample_calls),
+                      static_cast<unsigned long long>(wide.classify_calls),
+                      static_cast<unsigned long long>(b8.classify_calls));
+        }
+      }
+    }
+  }
 }
 
 TEST(Builder, ProgressReachesOneAndCancelStops) {
