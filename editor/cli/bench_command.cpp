@@ -20,6 +20,8 @@
 //            (reprojection_verify off); per frame the fraction of pixels
 //            cast in full and the PSNR of the image against a full render of
 //            the same camera; means and worst.
+//   header   CPU threads and the GPU (GL_RENDERER, version, EGL platform);
+//            the protocol's total time at the end.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,6 +29,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_support.hpp"
@@ -259,9 +262,19 @@ int run_bench(const BenchOptions& opt) {
     }
   }
   bool cpu = opt.backend != "gpu";
-  std::printf("octaray bench: %dx%d, %d runs per figure (medians), %d path frames%s\n", opt.width, opt.height, opt.runs,
-              opt.frames, gpu.renderer ? "" : ", CPU only");
-  Json out{{"width", opt.width}, {"height", opt.height}, {"runs", opt.runs}, {"frames", opt.frames}, {"scenes", Json::array()}};
+  auto started = std::chrono::steady_clock::now();
+  int threads = static_cast<int>(std::thread::hardware_concurrency());
+  std::printf("octaray bench: %dx%d, %d runs per figure (medians), %d path frames, %d CPU threads%s\n", opt.width,
+              opt.height, opt.runs, opt.frames, threads, gpu.renderer ? "" : ", CPU only");
+  Json out{{"width", opt.width}, {"height", opt.height}, {"runs", opt.runs}, {"frames", opt.frames},
+           {"cpu_threads", threads}, {"scenes", Json::array()}};
+  if (gpu.renderer) {
+    // Timings compare only on the same GPU and driver.
+    std::printf("gpu: %s, %s (%s)\n", gpu.context->renderer_name().c_str(), gpu.context->version().c_str(),
+                gpu.context->platform().c_str());
+    out["gpu"] = {{"renderer", gpu.context->renderer_name()}, {"version", gpu.context->version()},
+                  {"platform", gpu.context->platform()}};
+  }
   for (const BenchScene& bs : scenes) {
     bool mesh = editor::is_mesh_path(bs.name);
     auto t0 = std::chrono::steady_clock::now();
@@ -349,8 +362,10 @@ int run_bench(const BenchOptions& opt) {
     }
     out["scenes"].push_back(scene_json);
   }
+  double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  out["total_s"] = total_s;
   if (Status s = write_file_atomic(opt.json, out.dump(2) + "\n"); !s) return fail(k_cmd, s.error().message, k_exit_error);
-  std::printf("\nwrote %s\n", opt.json.c_str());
+  std::printf("\nthe protocol took %.1f s; wrote %s\n", total_s, opt.json.c_str());
   return k_exit_ok;
 }
 
