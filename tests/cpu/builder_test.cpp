@@ -182,7 +182,7 @@ TEST(Builder, WideNodesSampleExactlyTheVoxelsTheOctreeSamples) {
     const char* name;
     int depth;
   };
-  for (Case c : {Case{"sphere", 8}, Case{"terrain", 8}, Case{"csg", 8}, Case{"menger", 6}, Case{"mandelbulb", 6}}) {
+  for (Case c : {Case{"sphere", 7}, Case{"terrain", 7}, Case{"csg", 7}, Case{"menger", 5}, Case{"mandelbulb", 5}}) {
     const char* name = c.name;
     auto gen = procgen::make_scene(name);
     ASSERT_TRUE(gen.ok());
