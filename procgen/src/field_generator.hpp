@@ -115,18 +115,14 @@ class SampleMemo {
 
   // The sample of voxel v (any integers: a border voxel's neighbour lies
   // outside the grid), computed by eval() when this thread has not kept it.
-  template <bool k_skip = false, class Eval>
+  template <class Eval>
   FieldSample get(std::uint64_t tag, glm::ivec3 v, Eval&& eval) {
-    if constexpr (k_skip) {
-      return eval();
-    } else {
-      // The low coordinate bits: voxels of one 32x16x16 block never collide.
-      const auto slot = static_cast<std::uint32_t>(v.x & 31) | static_cast<std::uint32_t>(v.y & 15) << 5 |
-                        static_cast<std::uint32_t>(v.z & 15) << 9;
-      Entry& e = entries_[slot];
-      if (e.tag != tag || e.voxel != v) e = {tag, v, eval()};
-      return e.sample;
-    }
+    // The low coordinate bits: voxels of one 32x16x16 block never collide.
+    const auto slot = static_cast<std::uint32_t>(v.x & 31) | static_cast<std::uint32_t>(v.y & 15) << 5 |
+                      static_cast<std::uint32_t>(v.z & 15) << 9;
+    Entry& e = entries_[slot];
+    if (e.tag != tag || e.voxel != v) e = {tag, v, eval()};
+    return e.sample;
   }
 
  private:
@@ -152,9 +148,9 @@ class FieldGenerator final : public Generator {
   Payload sample(glm::ivec3 v, int depth) const override {
     const double h = voxel_edge(depth);
     const glm::dvec3 p = (glm::dvec3(v) + 0.5) * h;
-    SampleMemo& memo = SampleMemo::local();
+    SampleMemo* memo = k_cheap ? nullptr : &SampleMemo::local();  // one thread-local lookup per sample
     const std::uint64_t tag = SampleMemo::tag(tag_, depth);
-    const FieldSample s = memo.get<k_cheap>(tag, v, [&] { return field_.eval(p); });
+    const FieldSample s = eval_at(memo, tag, v, [&] { return field_.eval(p); });
     if (!(s.value <= 0.0)) return k_empty;  // NaN reads as empty
     const int last = (1 << depth) - 1;
     const bool on_border =
@@ -192,8 +188,19 @@ class FieldGenerator final : public Generator {
   }
 
  private:
+  // The field at voxel w's centre: through this thread's memo, or afresh
+  // for a field that is cheaper to evaluate than to look up (memo null).
+  template <class Eval>
+  static FieldSample eval_at(SampleMemo* memo, std::uint64_t tag, glm::ivec3 w, Eval&& eval) {
+    if constexpr (k_cheap) {
+      return eval();
+    } else {
+      return memo->get(tag, w, eval);
+    }
+  }
+
   // A solid voxel near the surface: hidden unless a face neighbour is open.
-  Payload sample_surface(SampleMemo& memo, std::uint64_t tag, glm::ivec3 v, int last,
+  Payload sample_surface(SampleMemo* memo, std::uint64_t tag, glm::ivec3 v, int last,
                          glm::dvec3 p, double h, const FieldSample& s) const {
     glm::dvec3 gradient(0.0);    // central differences of the field
     glm::dvec3 open_dir(0.0);    // sum of directions towards open neighbours
@@ -208,7 +215,7 @@ class FieldGenerator final : public Generator {
         q[a] += sign * h;  // exact: the centre of voxel v +- 1 along a
         glm::ivec3 w = v;
         w[a] += sign;
-        side[k] = memo.get<k_cheap>(tag, w, [&] { return neighbour(q, a, s); }).value;
+        side[k] = eval_at(memo, tag, w, [&] { return neighbour(q, a, s); }).value;
         const bool outside = v[a] + sign < 0 || v[a] + sign > last;
         const bool open = outside || !(side[k] <= 0.0);
         if (outside) border_dir[a] += sign;

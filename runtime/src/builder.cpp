@@ -44,10 +44,10 @@ class Progress {
 
   int unit_level() const { return unit_level_; }
 
-  void add_cube(int level) {
-    if (level > unit_level_) return;
-    std::uint64_t done = done_.fetch_add(1ull << (3 * bits_ * (unit_level_ - level))) +
-                         (1ull << (3 * bits_ * (unit_level_ - level)));
+  void add_cube(int level, std::uint64_t count = 1) {
+    if (level > unit_level_ || count == 0) return;
+    std::uint64_t units = count << (3 * bits_ * (unit_level_ - level));
+    std::uint64_t done = done_.fetch_add(units) + units;
     if (!callback_) return;
     double fraction = static_cast<double>(done) / static_cast<double>(total_);
     std::lock_guard lock(mutex_);
@@ -166,9 +166,7 @@ class Walker {
       if (c.coverage != Coverage::mixed) {
         Node leaf{c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
         int counted = fill_children(node, origin, log2, child_log2, leaf, kids);
-        if (mode_ != Mode::assemble) {
-          for (int i = 0; i < counted; ++i) progress_.add_cube(level + 1);
-        }
+        if (mode_ != Mode::assemble) progress_.add_cube(level + 1, static_cast<std::uint64_t>(counted));
         return;
       }
     }
