@@ -62,6 +62,14 @@ Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, 
                 bits_per_axis(svo.branching)};
   f.svo_grid = {static_cast<int>(svo.depth), settings.shadows ? 1 : 0, settings.beam ? settings.beam_tile : 0,
                 k_beam_step_bound};
+  // Bounds far apart in scale (a finite box may still be 1e37 long on one
+  // axis and 1 on another) can round the grid camera to inf or NaN, which
+  // no traversal step handles.
+  for (glm::vec4 v : {f.cam_origin, f.cam_forward, f.cam_right, f.cam_up, f.sun_dir}) {
+    if (!finite(glm::vec3(v)) || !std::isfinite(v.w)) {
+      return Error{"the camera in the volume's grid is not finite (volume bounds or transform too extreme)"};
+    }
+  }
   return s;
 }
 

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "octaray/builder.hpp"
+#include "octaray/camera.hpp"
+#include "octaray/render.hpp"
 #include "octaray/svo_file.hpp"
 #include "test_generators.hpp"
 
@@ -147,6 +149,26 @@ TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
     hh.root.child = 3;
     rejected(with_valid_checksum(hh, w), "root");
   }
+}
+
+// Bounds a file may hold (finite, min < max) but so far apart in scale that
+// the grid camera rounds to inf or NaN (found by tests/fuzz/svo_fuzz.cpp):
+// rendering says so instead of tracing NaN rays. The same tree with sane
+// bounds renders.
+TEST(SvoFile, ExtremeBoundsAreARenderErrorNotNanRays) {
+  Svo good = small_tree(Branching::b64, 4);
+  SvoHeader h = good.header();
+  std::vector<std::uint32_t> w(good.words().begin(), good.words().end());
+  const Camera camera = look_at({1.6f, 1.3f, 1.9f}, {0.5f, 0.5f, 0.5f});
+  const RenderSettings settings{.shadows = true};
+  ASSERT_TRUE(render_cpu(good, camera, settings, {.width = 8, .height = 8, .threads = 1}).ok());
+  h.bounds_min = {-26752.0f, 0.0f, -2.1e37f};
+  h.bounds_max = {0.0f, 1.0f, 1.0f};
+  auto svo = deserialize_svo(with_valid_checksum(h, w));
+  ASSERT_TRUE(svo.ok()) << svo.error().message;
+  auto frame = render_cpu(*svo, camera, settings, {.width = 8, .height = 8, .threads = 1});
+  ASSERT_FALSE(frame.ok());
+  EXPECT_NE(frame.error().message.find("not finite"), std::string::npos) << frame.error().message;
 }
 
 TEST(SvoFile, Branching512PrefixCountsAreChecked) {
