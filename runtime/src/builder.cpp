@@ -10,6 +10,10 @@
 // 512-wide node it is asked about every octree cube between the node and
 // its children, so wide trees sample exactly the voxels an octree samples.
 //
+// DAG mode hash-conses while building: a block equal to one already written
+// is dropped again at once and its parent points at the first copy, so the
+// buffer only ever holds the distinct blocks.
+//
 // Parallel builds split the walk at a level k: the cubes of level k are
 // independent subtrees, built by worker threads into their own buffers, then
 // stitched by replaying the walk above level k in the same order as the
@@ -21,7 +25,6 @@
 #include <chrono>
 #include <mutex>
 #include <optional>
-#include <unordered_map>
 
 #include <sys/resource.h>
 #include <tbb/parallel_for.h>
@@ -78,6 +81,71 @@ void relocate(std::span<std::uint32_t> words, std::uint32_t delta, int bits) {
   }
 }
 
+// FNV-1a over a block's words, for DAG sharing.
+std::uint64_t hash_words(const std::uint32_t* w, std::uint32_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::uint32_t i = 0; i < n; ++i) h = (h ^ w[i]) * 0x100000001b3ull;
+  return h;
+}
+
+// The distinct blocks of a word buffer by content: open addressing over
+// (key, offset) slots, the key a 32-bit fold of the block's hash that both
+// picks the first slot and skips most word comparisons; linear probing, at
+// most half full. A block's header fixes its length, so blocks of equal
+// headers have equal lengths.
+class BlockTable {
+ public:
+  // The offset of a stored block equal to the n words at `block`, if any.
+  std::optional<std::uint32_t> find(const std::vector<std::uint32_t>& words, const std::uint32_t* block,
+                                    std::uint32_t n, std::uint64_t hash) const {
+    if (slots_.empty()) return std::nullopt;
+    const std::uint32_t k = key(hash);
+    for (std::size_t i = k & mask(); slots_[i].used(); i = (i + 1) & mask()) {
+      const std::uint32_t offset = slots_[i].offset_plus_one - 1;
+      if (slots_[i].key == k && offset + std::size_t{n} <= words.size() &&
+          std::equal(block, block + n, &words[offset])) {
+        return offset;
+      }
+    }
+    return std::nullopt;
+  }
+
+  void insert(std::uint64_t hash, std::uint32_t offset) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    place({key(hash), offset + 1});
+    ++size_;
+  }
+
+  std::uint64_t bytes() const { return slots_.capacity() * sizeof(Slot); }
+
+ private:
+  struct Slot {
+    std::uint32_t key = 0;
+    std::uint32_t offset_plus_one = 0;  // 0: a free slot
+    bool used() const { return offset_plus_one != 0; }
+  };
+
+  static std::uint32_t key(std::uint64_t hash) { return static_cast<std::uint32_t>(hash ^ hash >> 32); }
+  std::size_t mask() const { return slots_.size() - 1; }
+
+  void place(Slot slot) {
+    std::size_t i = slot.key & mask();
+    while (slots_[i].used()) i = (i + 1) & mask();
+    slots_[i] = slot;
+  }
+
+  void grow() {
+    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()));
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.used()) place(s);
+    }
+  }
+
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+};
+
 // One walk over a cube of the grid. Three modes share the same recursion:
 // `full` builds everything below; `discover` stops at the split level and
 // records the cubes there as tasks (and every classify() answer above it);
@@ -90,12 +158,12 @@ class Walker {
     glm::ivec3 origin{0};
     std::vector<std::uint32_t> words;
     Node root;
-    std::uint64_t samples = 0, classifies = 0;
+    std::uint64_t samples = 0, classifies = 0, shared = 0, table_bytes = 0;
   };
 
   Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, std::vector<std::uint32_t>& out)
       : gen_(gen), depth_(desc.depth), bits_(bits_per_axis(desc.branching)),
-        levels_(levels_for(desc.depth, desc.branching)), cancel_(desc.cancel), progress_(progress),
+        levels_(levels_for(desc.depth, desc.branching)), dag_(desc.dag), cancel_(desc.cancel), progress_(progress),
         out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
 
   void set_split(Mode mode, int split_level, std::vector<Task>* tasks,
@@ -132,6 +200,34 @@ class Walker {
   bool overflowed() const { return overflow_; }
   std::uint64_t samples() const { return samples_; }
   std::uint64_t classifies() const { return classifies_; }
+  std::uint64_t shared() const { return shared_; }
+  std::uint64_t table_bytes() const { return blocks_.bytes(); }
+
+  // DAG mode: appends a finished task's blocks to the output, each shared
+  // with an equal block there when there is one, frees the task's buffer and
+  // gives its root in the output.
+  Node absorb(Task& task) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> moved;  // (task offset, output offset), sorted
+    auto remap = [&](std::uint32_t old) {
+      return std::lower_bound(moved.begin(), moved.end(), std::pair{old, 0u})->second;
+    };
+    const std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits_);
+    for (std::uint32_t read = 0; read < task.words.size() && !overflow_;) {
+      std::uint32_t n = block_word_count(task.words, read, bits_);
+      auto offset = static_cast<std::uint32_t>(out_.size());
+      out_.insert(out_.end(), task.words.begin() + read, task.words.begin() + read + n);
+      for (std::uint32_t at = offset + header; at < offset + n; at += OCTARAY_NODE_WORDS) {
+        if (out_[at + 1] != OCTARAY_LEAF) out_[at + 1] = remap(out_[at + 1]);
+      }
+      moved.push_back({read, share(offset)});
+      if (out_.size() > k_max_words) overflow_ = true;
+      read += n;
+    }
+    std::vector<std::uint32_t>().swap(task.words);
+    Node root = task.root;
+    if (!root.is_leaf() && !overflow_) root.child = remap(root.child);
+    return root;
+  }
 
  private:
   Classification classify(VoxelBox box) {
@@ -197,10 +293,11 @@ class Walker {
 
   Node split_point(glm::ivec3 origin) {
     if (mode_ == Mode::discover) {
-      tasks_->push_back(Task{origin, {}, {}, 0, 0});
+      tasks_->push_back(Task{origin});
       return {};
     }
     Task& task = (*tasks_)[task_cursor_++];
+    if (dag_) return task.root;  // absorbed into the output already
     auto base = static_cast<std::uint32_t>(out_.size());
     if (out_.size() + task.words.size() > k_max_words) {
       overflow_ = true;
@@ -242,12 +339,30 @@ class Walker {
         running += std::popcount(out_[offset + w]);
       }
     }
+    Node node{average_payloads(solid, count), offset};
+    if (dag_) node.child = share(offset);
     if (out_.size() > k_max_words) overflow_ = true;
-    return {average_payloads(solid, count), offset};
+    return node;
+  }
+
+  // DAG mode: the offset of the first copy of the block just written at
+  // `offset` (dropping this one), or `offset` when it is new.
+  std::uint32_t share(std::uint32_t offset) {
+    auto n = static_cast<std::uint32_t>(out_.size()) - offset;
+    std::uint64_t hash = hash_words(&out_[offset], n);
+    if (std::optional<std::uint32_t> same = blocks_.find(out_, &out_[offset], n, hash);
+        same && *same < offset) {
+      out_.resize(offset);
+      ++shared_;
+      return *same;
+    }
+    blocks_.insert(hash, offset);
+    return offset;
   }
 
   const Generator& gen_;
   int depth_, bits_, levels_;
+  bool dag_;
   const std::atomic<bool>* cancel_;
   Progress& progress_;
   std::vector<std::uint32_t>& out_;
@@ -257,55 +372,10 @@ class Walker {
   std::vector<Task>* tasks_ = nullptr;
   std::vector<Classification>* decisions_ = nullptr;
   std::size_t task_cursor_ = 0, decision_cursor_ = 0;
-  std::uint64_t samples_ = 0, classifies_ = 0;
+  std::uint64_t samples_ = 0, classifies_ = 0, shared_ = 0;
+  BlockTable blocks_;  // DAG mode: the blocks written so far
   bool overflow_ = false;
 };
-
-// FNV-1a over a block's words, for DAG sharing.
-std::uint64_t hash_words(const std::uint32_t* w, std::uint32_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::uint32_t i = 0; i < n; ++i) h = (h ^ w[i]) * 0x100000001b3ull;
-  return h;
-}
-
-// Shares identical child blocks, in place. Blocks only move towards the
-// front and children precede parents, so one forward pass suffices; the
-// result depends only on the input bytes (serial == parallel).
-std::uint64_t share_blocks(std::vector<std::uint32_t>& words, Node& root, int bits) {
-  std::unordered_multimap<std::uint64_t, std::uint32_t> by_hash;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> moved;  // (old offset, new offset), sorted
-  auto remap = [&](std::uint32_t old) {
-    auto it = std::lower_bound(moved.begin(), moved.end(), std::pair{old, 0u});
-    return it->second;
-  };
-  std::uint64_t shared = 0;
-  std::uint32_t write = 0;
-  for (std::uint32_t read = 0; read < words.size();) {
-    std::uint32_t n = block_word_count(words, read, bits);
-    for (std::uint32_t at = read + OCTARAY_BLOCK_HEADER_WORDS(bits); at < read + n; at += OCTARAY_NODE_WORDS) {
-      if (words[at + 1] != OCTARAY_LEAF) words[at + 1] = remap(words[at + 1]);
-    }
-    std::uint64_t h = hash_words(&words[read], n);
-    std::optional<std::uint32_t> same;
-    for (auto [it, end] = by_hash.equal_range(h); it != end && !same; ++it) {
-      if (std::equal(&words[read], &words[read] + n, &words[it->second])) same = it->second;
-    }
-    if (same) {
-      moved.push_back({read, *same});
-      ++shared;
-    } else {
-      std::copy(&words[read], &words[read] + n, &words[write]);
-      by_hash.insert({h, write});
-      moved.push_back({read, write});
-      write += n;
-    }
-    read += n;
-  }
-  words.resize(write);
-  words.shrink_to_fit();
-  if (!root.is_leaf()) root.child = remap(root.child);
-  return shared;
-}
 
 std::uint64_t peak_rss_bytes() {
   rusage usage{};
@@ -333,58 +403,73 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
   int levels = levels_for(desc.depth, desc.branching);
   Progress progress(desc, std::min(levels, bits == 1 ? 4 : 2), bits);
   int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
-  int split = threads > 1 ? split_level_for(bits, levels) : -1;
+  // A DAG build always splits, whatever the thread count, so that its
+  // layout (the tasks' distinct blocks in Morton order, then the blocks
+  // above the split) is the same for every thread count.
+  int split = threads > 1 || desc.dag ? split_level_for(bits, levels) : -1;
 
   std::vector<std::uint32_t> words;
   Walker top(generator, desc, progress, words);
-  std::uint64_t samples = 0, classifies = 0, peak_bytes = 0;
+  std::uint64_t samples = 0, classifies = 0, shared = 0, peak_bytes = 0;
   std::atomic<bool> overflow = false;
   Node root;
   if (split < 0) {
     root = top.build(0, glm::ivec3(0));
     overflow = top.overflowed();
-    peak_bytes = words.capacity() * 4ull;
+    peak_bytes = words.capacity() * 4ull + top.table_bytes();
   } else {
     std::vector<Walker::Task> tasks;
     std::vector<Classification> decisions;
     top.set_split(Walker::Mode::discover, split, &tasks, &decisions);
     top.build(0, glm::ivec3(0));
+    // A DAG build absorbs its tasks batch by batch, so only one batch's
+    // buffers exist beside the distinct blocks; a tree keeps them all for
+    // the splice.
+    std::size_t batch = desc.dag ? std::size_t(16 * threads) : tasks.size();
     tbb::task_arena arena(threads);
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t i) {
-        Walker::Task& task = tasks[i];
-        Walker walker(generator, desc, progress, task.words);
-        task.root = walker.build(split, task.origin);
-        task.samples = walker.samples(), task.classifies = walker.classifies();
-        if (walker.overflowed()) overflow = true;
+    for (std::size_t first = 0; first < tasks.size() && !top.cancelled() && !overflow; first += batch) {
+      std::size_t last = std::min(tasks.size(), first + batch);
+      arena.execute([&] {
+        tbb::parallel_for(first, last, [&](std::size_t i) {
+          Walker::Task& task = tasks[i];
+          Walker walker(generator, desc, progress, task.words);
+          task.root = walker.build(split, task.origin);
+          task.samples = walker.samples(), task.classifies = walker.classifies();
+          task.shared = walker.shared(), task.table_bytes = walker.table_bytes();
+          if (walker.overflowed()) overflow = true;
+        });
       });
-    });
-    std::size_t total = 0;
-    for (const auto& task : tasks) {
-      total += task.words.size();
-      peak_bytes += task.words.capacity() * 4ull;
-      samples += task.samples, classifies += task.classifies;
+      std::uint64_t batch_bytes = words.capacity() * 4ull + top.table_bytes();
+      for (std::size_t i = first; i < last; ++i) {
+        Walker::Task& task = tasks[i];
+        batch_bytes += task.words.capacity() * 4ull + task.table_bytes;
+        samples += task.samples, classifies += task.classifies, shared += task.shared;
+        if (desc.dag && !overflow) task.root = top.absorb(task);
+      }
+      peak_bytes = std::max(peak_bytes, batch_bytes);
+      if (top.overflowed()) overflow = true;
     }
-    if (!top.cancelled() && !overflow && total < k_max_words) {
+    std::size_t total = 0;
+    for (const auto& task : tasks) total += task.words.size();
+    if (!top.cancelled() && !overflow && words.size() + total < k_max_words) {
       // Room for the blocks above the split level too: at most W^l blocks at level l.
       std::size_t above = 0;
       for (int l = 0; l < split; ++l) {
         above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
       }
-      words.reserve(total + above);
+      words.reserve(words.size() + total + above);
       top.set_split(Walker::Mode::assemble, split, &tasks, &decisions);
       root = top.build(0, glm::ivec3(0));
       if (top.overflowed()) overflow = true;
     }
-    peak_bytes = std::max<std::uint64_t>(peak_bytes, words.capacity() * 4ull);
+    peak_bytes = std::max<std::uint64_t>(peak_bytes, words.capacity() * 4ull + top.table_bytes());
   }
-  samples += top.samples(), classifies += top.classifies();
+  samples += top.samples(), classifies += top.classifies(), shared += top.shared();
   if (top.cancelled()) return Error{"build cancelled"};
   if (overflow || words.size() >= k_max_words) {
     return Error{"tree too large: more than 2^32 node words; use a smaller depth or DAG mode"};
   }
 
-  std::uint64_t shared = desc.dag ? share_blocks(words, root, bits) : 0;
   SvoHeader header;
   header.branching = desc.branching;
   header.depth = static_cast<std::uint32_t>(desc.depth);

@@ -3,6 +3,7 @@
 // (branching, threads, DAG) describes the same grid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -131,6 +132,45 @@ TEST(Builder, DagLookupsEqualTreeLookups) {
         for (int x = 0; x < n; ++x) {
           for (int level : {-1, 1, 2}) ASSERT_EQ(dag.payload_at({x, y, z}, level), tree.payload_at({x, y, z}, level));
         }
+  }
+}
+
+// DAG mode shares every repeated block, whichever thread built it: no two
+// stored blocks are equal, word for word (brute force over all pairs).
+TEST(Builder, DagStoresEveryBlockOnce) {
+  auto scene = procgen::make_scene("menger");
+  ASSERT_TRUE(scene.ok());
+  for (Branching br : k_branchings) {
+    for (int threads : {1, 2}) {
+      Svo dag = build_ok(**scene, {.depth = 7, .branching = br, .dag = true, .threads = threads});
+      std::vector<std::vector<std::uint32_t>> blocks;
+      std::span<const std::uint32_t> words = dag.words();
+      for (std::uint32_t at = 0; at < words.size();) {
+        std::uint32_t n = block_word_count(words, at, dag.bits());
+        blocks.emplace_back(words.begin() + at, words.begin() + at + n);
+        at += n;
+      }
+      std::sort(blocks.begin(), blocks.end());
+      EXPECT_EQ(std::adjacent_find(blocks.begin(), blocks.end()), blocks.end())
+          << "branching " << static_cast<int>(br) << " threads " << threads;
+      EXPECT_GT(blocks.size(), 1u);
+    }
+  }
+}
+
+// Hash-consing while building: a DAG build never holds the whole tree, so
+// on a self-similar scene its peak stays far below the tree's size (the
+// peak counts buffer capacities, so it is deterministic).
+TEST(Builder, DagBuildPeakStaysBelowTheTree) {
+  auto scene = procgen::make_scene("menger");
+  ASSERT_TRUE(scene.ok());
+  BuildStats tree_stats;
+  build_ok(**scene, {.depth = 8, .threads = 2}, &tree_stats);
+  for (int threads : {1, 2}) {
+    BuildStats dag_stats;
+    build_ok(**scene, {.depth = 8, .dag = true, .threads = threads}, &dag_stats);
+    EXPECT_LT(dag_stats.peak_builder_bytes, tree_stats.bytes / 4)
+        << "threads " << threads << ": tree " << tree_stats.bytes << " bytes, DAG " << dag_stats.bytes;
   }
 }
 
