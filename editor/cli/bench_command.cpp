@@ -6,7 +6,8 @@
 //            mandelbulb (9), and the Stanford dragon mesh (10) when
 //            ../shared/models is there; --depth N builds every scene at N.
 //   build    per branching 8/64/512: wall time, builder peak heap, process
-//            peak RSS so far, nodes, bytes.
+//            peak RSS so far, nodes, bytes; with --dag the builds share
+//            identical blocks (the same images and counts, less memory).
 //   render   per backend (cpu; gpu where a GL 4.5 context exists), per
 //            branching, LOD off (bias 0) / on (bias 1), beam off/on: the
 //            fixed view of the golden images, --width x --height (default
@@ -56,6 +57,7 @@ struct BenchOptions {
   std::string json = "octaray-bench.json";
   std::string models = "../shared/models";
   bool quick = false;
+  bool dag = false;        // build (and render) DAGs
   bool streaming = false;  // run the streaming fly-through instead
   StreamBenchOptions stream;
 };
@@ -267,7 +269,7 @@ int run_bench(const BenchOptions& opt) {
   std::printf("octaray bench: %dx%d, %d runs per figure (medians), %d path frames, %d CPU threads%s\n", opt.width,
               opt.height, opt.runs, opt.frames, threads, gpu.renderer ? "" : ", CPU only");
   Json out{{"width", opt.width}, {"height", opt.height}, {"runs", opt.runs}, {"frames", opt.frames},
-           {"cpu_threads", threads}, {"scenes", Json::array()}};
+           {"dag", opt.dag}, {"cpu_threads", threads}, {"scenes", Json::array()}};
   if (gpu.renderer) {
     // Timings compare only on the same GPU and driver.
     std::printf("gpu: %s, %s (%s)\n", gpu.context->renderer_name().c_str(), gpu.context->version().c_str(),
@@ -285,18 +287,19 @@ int run_bench(const BenchOptions& opt) {
                 mesh ? (", loaded in " + fixed(load_ms, 0) + " ms").c_str() : "");
     Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"load_ms", load_ms}, {"builds", Json::array()},
                     {"renders", Json::array()}};
-    Table builds{{"branching", "build ms", "builder peak", "peak RSS", "nodes", "bytes"}, {}};
+    Table builds{{"branching", "build ms", "builder peak", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
     Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
     std::optional<Svo> b8;
     for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
       BuildStats stats;
-      auto svo = build(*source->generator, {.depth = bs.depth, .branching = b}, &stats);
+      auto svo = build(*source->generator, {.depth = bs.depth, .branching = b, .dag = opt.dag}, &stats);
       if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
       builds.rows.push_back({std::to_string(static_cast<int>(b)), fixed(stats.wall_ms, 0), human_bytes(stats.peak_builder_bytes),
-                             human_bytes(stats.peak_rss_bytes), std::to_string(stats.nodes), human_bytes(stats.bytes)});
+                             human_bytes(stats.peak_rss_bytes), std::to_string(stats.nodes), human_bytes(stats.bytes),
+                             std::to_string(stats.shared_blocks)});
       scene_json["builds"].push_back({{"branching", static_cast<int>(b)}, {"wall_ms", stats.wall_ms},
                                       {"peak_builder_bytes", stats.peak_builder_bytes}, {"peak_rss_bytes", stats.peak_rss_bytes},
-                                      {"nodes", stats.nodes}, {"bytes", stats.bytes}});
+                                      {"nodes", stats.nodes}, {"bytes", stats.bytes}, {"shared_blocks", stats.shared_blocks}});
       bool gpu_ok = gpu.renderer != nullptr;
       if (gpu_ok) {
         if (Status up = gpu.renderer->upload(*svo); !up) {
@@ -385,6 +388,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--json", opt->json, "Where to write the figures")->capture_default_str();
   sub->add_option("--models", opt->models, "Folder of the shared models (the dragon)")->capture_default_str();
   sub->add_flag("--quick", opt->quick, "Depth 7 at most: a smoke run of the protocol, not a measurement");
+  sub->add_flag("--dag", opt->dag, "Build DAGs (identical blocks shared): the same renders in less memory");
   sub->add_flag("--streaming", opt->streaming, "Run the chunk-streaming fly-through instead (stream_bench.cpp)");
   sub->add_option("--stream-frames", opt->stream.frames, "Frames of the streaming flight (60 Hz)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
