@@ -2,12 +2,14 @@
 // writes everything as JSON.
 //
 // Protocol (fixed; README "Benchmark"):
-//   scenes   sphere (depth 12), csg (11), terrain (11), menger (8),
-//            mandelbulb (9), and the Stanford dragon mesh (10) when
-//            ../shared/models is there; --depth N builds every scene at N.
+//   scenes   sphere (depth 12), csg (11), terrain (11), menger (10, as a
+//            DAG: a tree would be 675 MiB), mandelbulb (9), and the
+//            Stanford dragon mesh (10) when ../shared/models is there;
+//            --depth N builds every scene at N.
 //   build    per branching 8/64/512: wall time, builder peak heap, process
-//            peak RSS so far, nodes, bytes; with --dag the builds share
-//            identical blocks (the same images and counts, less memory).
+//            peak RSS so far, nodes, bytes, shared blocks; with --dag every
+//            scene is built as a DAG (the same images and counts, less
+//            memory).
 //   render   per backend (cpu; gpu where a GL 4.5 context exists), per
 //            branching, LOD off (bias 0) / on (bias 1), beam off/on: the
 //            fixed view of the golden images, --width x --height (default
@@ -65,10 +67,11 @@ struct BenchOptions {
 struct BenchScene {
   std::string name;  // built-in name or mesh path
   int depth;
+  bool dag = false;  // built as a DAG (identical blocks shared)
 };
 
 std::vector<BenchScene> protocol_scenes(const BenchOptions& opt) {
-  std::vector<BenchScene> out{{"sphere", 12}, {"csg", 11}, {"terrain", 11}, {"menger", 8}, {"mandelbulb", 9}};
+  std::vector<BenchScene> out{{"sphere", 12}, {"csg", 11}, {"terrain", 11}, {"menger", 10, true}, {"mandelbulb", 9}};
   std::filesystem::path dragon = std::filesystem::path(opt.models) / "stanford-dragon" / "dragon_vrip_res2.glb";
   std::error_code ec;
   if (std::filesystem::exists(dragon, ec)) out.push_back({dragon.string(), 10});
@@ -85,6 +88,7 @@ std::vector<BenchScene> protocol_scenes(const BenchOptions& opt) {
   for (BenchScene& s : out) {
     if (opt.depth > 0) s.depth = opt.depth;
     if (opt.quick) s.depth = std::min(s.depth, 7);
+    s.dag = s.dag || opt.dag;
   }
   return out;
 }
@@ -283,16 +287,16 @@ int run_bench(const BenchOptions& opt) {
     auto source = editor::resolve_scene(bs.name, {});
     if (!source) return fail(k_cmd, source.error().message, k_exit_error);
     double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("\n== %s, %u^3 (depth %d)%s\n", source->name.c_str(), 1u << bs.depth, bs.depth,
+    std::printf("\n== %s, %u^3 (depth %d)%s%s\n", source->name.c_str(), 1u << bs.depth, bs.depth, bs.dag ? ", DAG" : "",
                 mesh ? (", loaded in " + fixed(load_ms, 0) + " ms").c_str() : "");
-    Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"load_ms", load_ms}, {"builds", Json::array()},
+    Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"dag", bs.dag}, {"load_ms", load_ms}, {"builds", Json::array()},
                     {"renders", Json::array()}};
     Table builds{{"branching", "build ms", "builder peak", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
     Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
     std::optional<Svo> b8;
     for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
       BuildStats stats;
-      auto svo = build(*source->generator, {.depth = bs.depth, .branching = b, .dag = opt.dag}, &stats);
+      auto svo = build(*source->generator, {.depth = bs.depth, .branching = b, .dag = bs.dag}, &stats);
       if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
       builds.rows.push_back({std::to_string(static_cast<int>(b)), fixed(stats.wall_ms, 0), human_bytes(stats.peak_builder_bytes),
                              human_bytes(stats.peak_rss_bytes), std::to_string(stats.nodes), human_bytes(stats.bytes),

@@ -46,7 +46,7 @@ foreach(mode tree dag)
   if(mode STREQUAL "dag")
     set(flags "--dag")
   endif()
-  execute_process(COMMAND ${OCTARAY} bench menger --quick --backend cpu --runs 1 --width 32 --height 24 ${flags}
+  execute_process(COMMAND ${OCTARAY} bench csg --quick --backend cpu --runs 1 --width 32 --height 24 ${flags}
                           --json "${WORK}/bench_${mode}.json"
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
