@@ -42,6 +42,23 @@ constexpr double k_extent = 1.2;
 // the orbits sample() computes.
 constexpr double k_relative_rounding = 1e-10;
 
+// x^n for n >= 0 by repeated squaring: a few roundings, far inside
+// k_relative_rounding, and much cheaper than std::pow.
+double real_power(double x, int n) {
+  double result = 1.0;
+  for (; n > 0; n >>= 1) {
+    if (n & 1) result *= x;
+    x *= x;
+  }
+  return result;
+}
+
+// The length of (x, y), as glm::length computes |z| beside it. std::hypot
+// would guard against an overflow and underflow that eval() never meets
+// (|z| stays below 64^n and far above 2^-500), at several times the cost;
+// bound() checks its orbit for overflow (isfinite) either way.
+double planar_length(double x, double y) { return std::sqrt(x * x + y * y); }
+
 // w^n for complex w = (re, im) and n >= 0, by repeated squaring.
 glm::dvec2 complex_power(glm::dvec2 w, int n) {
   glm::dvec2 result(1.0, 0.0);
@@ -59,11 +76,11 @@ glm::dvec2 complex_power(glm::dvec2 w, int n) {
 glm::dvec3 triplex_power(glm::dvec3 z, int n) {
   const double r = glm::length(z);
   if (r == 0.0) return glm::dvec3(0.0);
-  const double axis = std::hypot(z.x, z.y);
+  const double axis = planar_length(z.x, z.y);
   const glm::dvec2 theta = complex_power({z.z / r, axis / r}, n);
   const glm::dvec2 phi =
       axis > 0.0 ? complex_power({z.x / axis, z.y / axis}, n) : glm::dvec2(1.0, 0.0);
-  const double rn = complex_power({r, 0.0}, n).x;
+  const double rn = real_power(r, n);
   return rn * glm::dvec3(theta.y * phi.x, theta.y * phi.y, theta.x);
 }
 
@@ -128,7 +145,7 @@ class MandelbulbField {
   // with bailout 2 alone the potential jumps between escape counts, and its
   // differences (the normals) would be noisy. Only the sign decides solidity.
   double escape_potential(glm::dvec3 z, glm::dvec3 c, int k) const {
-    double weight = std::pow(static_cast<double>(power_), k);
+    double weight = real_power(power_, k);
     for (int extra = 0; extra < k_smoothing_steps && glm::length(z) < k_smoothing_radius; ++extra) {
       z = triplex_power(z, power_) + c;
       weight *= power_;
@@ -143,17 +160,17 @@ class MandelbulbField {
   double step_spread(glm::dvec3 z, double rho) const {
     const double n = power_;
     const double reach = glm::length(z) + rho;
-    const double axis = std::hypot(z.x, z.y) - rho;
+    const double axis = planar_length(z.x, z.y) - rho;
     const double pole_factor = axis > 0.0 ? std::min(n, reach / axis) : n;
-    const double spread = n * std::pow(reach, n - 1.0) * pole_factor * rho;
-    return spread * (1.0 + k_relative_rounding) + k_relative_rounding * (1.0 + std::pow(reach, n));
+    const double spread = n * real_power(reach, power_ - 1) * pole_factor * rho;
+    return spread * (1.0 + k_relative_rounding) + k_relative_rounding * (1.0 + real_power(reach, power_));
   }
 
   // |z^n + c| lies in [|z|^n - |c|, |z|^n + |c|]: the triplex power raises
   // the radius to the n exactly.
   Interval step_radius(Interval radius, double c_max) const {
-    const double lo = std::pow(radius.lo, power_) - c_max;
-    const double hi = std::pow(radius.hi, power_) + c_max;
+    const double lo = real_power(radius.lo, power_) - c_max;
+    const double hi = real_power(radius.hi, power_) + c_max;
     return {std::max(lo * (1.0 - k_relative_rounding) - k_relative_rounding, 0.0),
             hi * (1.0 + k_relative_rounding) + k_relative_rounding};
   }
