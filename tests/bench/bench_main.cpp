@@ -4,6 +4,7 @@
 
 #include <map>
 #include <memory>
+#include <string>
 
 #include "octaray/builder.hpp"
 #include "octaray/procgen/scenes.hpp"
@@ -23,23 +24,25 @@ const Generator& scene_generator(int index) {
 
 Branching branching_arg(std::int64_t b) { return b == 64 ? Branching::b64 : b == 512 ? Branching::b512 : Branching::b8; }
 
-// Args: scene index, depth, branching, threads.
+// Args: scene index, depth, branching, threads, DAG (0/1).
 void BM_Build(benchmark::State& state) {
   const Generator& gen = scene_generator(static_cast<int>(state.range(0)));
   BuildDesc desc{.depth = static_cast<int>(state.range(1)), .branching = branching_arg(state.range(2)),
-                 .threads = static_cast<int>(state.range(3))};
+                 .dag = state.range(4) != 0, .threads = static_cast<int>(state.range(3))};
   BuildStats stats;
   for (auto _ : state) {
     auto svo = build(gen, desc, &stats);
     benchmark::DoNotOptimize(svo);
   }
-  state.SetLabel(k_scenes[state.range(0)]);
+  state.SetLabel(std::string(k_scenes[state.range(0)]) + (desc.dag ? " dag" : ""));
   state.counters["nodes"] = static_cast<double>(stats.nodes);
   state.counters["MiB"] = static_cast<double>(stats.bytes) / (1024.0 * 1024.0);
+  state.counters["peak MiB"] = static_cast<double>(stats.peak_builder_bytes) / (1024.0 * 1024.0);
   state.counters["samples"] = static_cast<double>(stats.sample_calls);
 }
 BENCHMARK(BM_Build)
-    ->ArgsProduct({{0, 1, 2}, {9, 10}, {8, 64}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {9, 10}, {8, 64}, {1, 2}, {0}})
+    ->ArgsProduct({{3, 4}, {9}, {8, 64}, {2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
