@@ -262,23 +262,27 @@ TEST(Builder, ProgressReachesOneAndCancelStops) {
   // Uniform cubes above the parallel split count once, not once per pass.
   auto sphere = procgen::make_scene("sphere");
   ASSERT_TRUE(sphere.ok());
-  for (int threads : {1, 2}) {
-    last = 0.0, monotonic = true;
-    BuildDesc big{.depth = 8, .threads = threads};
-    big.on_progress = desc.on_progress;
-    build_ok(**sphere, big);
-    EXPECT_TRUE(monotonic);
-    EXPECT_DOUBLE_EQ(last, 1.0) << "threads " << threads;
+  for (bool dag : {false, true}) {  // a DAG build runs in task batches even on one thread
+    for (int threads : {1, 2}) {
+      last = 0.0, monotonic = true;
+      BuildDesc big{.depth = 8, .dag = dag, .threads = threads};
+      big.on_progress = desc.on_progress;
+      build_ok(**sphere, big);
+      EXPECT_TRUE(monotonic);
+      EXPECT_DOUBLE_EQ(last, 1.0) << "threads " << threads << " dag " << dag;
+    }
   }
 
-  std::atomic<bool> cancel = false;
-  BuildDesc cancelled{.depth = 7, .threads = 1, .cancel = &cancel};
-  cancelled.on_progress = [&](double f) {
-    if (f > 0.2) cancel = true;
-  };
-  auto result = build(gen, cancelled);
-  ASSERT_FALSE(result.ok());
-  EXPECT_NE(result.error().message.find("cancel"), std::string::npos);
+  for (bool dag : {false, true}) {
+    std::atomic<bool> cancel = false;
+    BuildDesc cancelled{.depth = 7, .dag = dag, .threads = 1, .cancel = &cancel};
+    cancelled.on_progress = [&](double f) {
+      if (f > 0.2) cancel = true;
+    };
+    auto result = build(gen, cancelled);
+    ASSERT_FALSE(result.ok()) << "dag " << dag;
+    EXPECT_NE(result.error().message.find("cancel"), std::string::npos);
+  }
 }
 
 TEST(Builder, RejectsBadDesc) {
