@@ -10,18 +10,24 @@
 // 512-wide node it is asked about every octree cube between the node and
 // its children, so wide trees sample exactly the voxels an octree samples.
 //
-// DAG mode hash-conses while building: a block equal to one already written
-// is dropped again at once and its parent points at the first copy, so the
-// buffer only ever holds the distinct blocks.
-//
 // Parallel builds split the walk at a level k: the cubes of level k are
 // independent subtrees, built by worker threads into their own buffers, then
 // stitched by replaying the walk above level k in the same order as the
 // serial build, so the output is the same bytes.
+//
+// DAG mode hash-conses while building: a block equal to one already in its
+// buffer is dropped again at once and its parent points at the first copy.
+// A DAG build always splits, whatever the thread count: its tasks run in
+// batches, and after each batch their blocks are absorbed into the output
+// in task order, each shared with an equal block there. So the build holds
+// the distinct blocks and one batch of task buffers, and its layout (the
+// tasks' blocks in Morton order, then the blocks above the split) is the
+// same for every thread count.
 #include "octaray/builder.hpp"
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <chrono>
 #include <mutex>
 #include <optional>
@@ -37,19 +43,27 @@ namespace {
 
 constexpr std::uint32_t k_max_words = 0xFFFFFFF0u;
 
-// Shared progress in fixed point: the Morton range is `total` units, a cube
-// at level l is worth W^(unit_level - l) units.
+// Shared progress in fixed point: the unit is a cube of the unit level (a
+// few levels below the root) inside the grid; a settled cube counts the
+// unit cubes it holds inside the grid, so a partial top level still ends
+// at exactly 1.
 class Progress {
  public:
-  Progress(const BuildDesc& desc, int unit_level, int bits)
-      : callback_(desc.on_progress), unit_level_(unit_level), bits_(bits),
-        total_(1ull << (3 * bits * unit_level)) {}
+  Progress(const BuildDesc& desc, int levels, int unit_level, int bits)
+      : callback_(desc.on_progress), unit_log2_(bits * (levels - unit_level)), grid_(std::int64_t{1} << desc.depth) {
+    std::uint64_t per_axis = units_along(0, bits * levels);
+    total_ = per_axis * per_axis * per_axis;
+  }
 
-  int unit_level() const { return unit_level_; }
+  // Edge (log2 voxels) of the unit cube.
+  int unit_log2() const { return unit_log2_; }
 
-  void add_cube(int level, std::uint64_t count = 1) {
-    if (level > unit_level_ || count == 0) return;
-    std::uint64_t units = count << (3 * bits_ * (unit_level_ - level));
+  // Counts the cube at `origin` of edge 2^log2 as done; cubes smaller than
+  // a unit are counted by the unit cube holding them.
+  void add_cube(glm::ivec3 origin, int log2) {
+    if (log2 < unit_log2_) return;
+    std::uint64_t units = units_along(origin.x, log2) * units_along(origin.y, log2) * units_along(origin.z, log2);
+    if (units == 0) return;
     std::uint64_t done = done_.fetch_add(units) + units;
     if (!callback_) return;
     double fraction = static_cast<double>(done) / static_cast<double>(total_);
@@ -61,10 +75,18 @@ class Progress {
   }
 
  private:
+  // Unit cubes along one axis of [origin, origin + 2^log2) inside the grid.
+  std::uint64_t units_along(std::int64_t origin, int log2) const {
+    std::int64_t inside = std::min(std::int64_t{1} << log2, grid_ - origin);
+    if (inside <= 0) return 0;
+    std::int64_t unit = std::int64_t{1} << unit_log2_;
+    return static_cast<std::uint64_t>((inside + unit - 1) / unit);
+  }
+
   const std::function<void(double)>& callback_;
-  int unit_level_;
-  int bits_;
-  std::uint64_t total_;
+  int unit_log2_;
+  std::int64_t grid_;
+  std::uint64_t total_ = 1;
   std::atomic<std::uint64_t> done_{0};
   std::mutex mutex_;
   double reported_ = -1.0;
@@ -149,7 +171,8 @@ class BlockTable {
 // One walk over a cube of the grid. Three modes share the same recursion:
 // `full` builds everything below; `discover` stops at the split level and
 // records the cubes there as tasks (and every classify() answer above it);
-// `assemble` replays those answers and splices the finished task buffers.
+// `assemble` replays those answers and splices the finished task buffers
+// (DAG mode: takes the roots of the tasks absorbed already).
 class Walker {
  public:
   enum class Mode { full, discover, assemble };
@@ -178,19 +201,22 @@ class Walker {
     if (mode_ != Mode::full && level == split_level_) return split_point(origin);
     if (level == levels_) {
       ++samples_;
+      if (progress_.unit_log2() == 0) progress_.add_cube(origin, 0);  // a tree of few levels
       return {gen_.sample(origin, depth_), OCTARAY_LEAF};
     }
-    if (level + 2 < levels_ && cancelled()) return {};  // a relaxed load: cheap enough for every coarse node
+    // A relaxed load: cheap enough for every coarse node. After an overflow
+    // the build fails anyway, so the walk stops as for a cancel.
+    if (level + 2 < levels_ && (cancelled() || overflow_)) return {};
     Classification c = classify(VoxelBox{origin, log2_size});
     if (c.coverage != Coverage::mixed) {
-      if (mode_ != Mode::assemble) progress_.add_cube(level);  // the replay was counted when discovered
+      if (mode_ != Mode::assemble) progress_.add_cube(origin, log2_size);  // the replay was counted when discovered
       return {c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
     }
     // The children of this node, in Morton order of their sub-cubes; the
     // slot of a child is its linear index x | y<<b | z<<2b.
     Node* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
     build_children(level, origin, origin, log2_size, kids);
-    if (level == progress_.unit_level()) progress_.add_cube(level);
+    if (log2_size == progress_.unit_log2()) progress_.add_cube(origin, log2_size);
     return mode_ == Mode::discover ? Node{} : combine(kids);
   }
 
@@ -209,18 +235,23 @@ class Walker {
   Node absorb(Task& task) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> moved;  // (task offset, output offset), sorted
     auto remap = [&](std::uint32_t old) {
-      return std::lower_bound(moved.begin(), moved.end(), std::pair{old, 0u})->second;
+      auto it = std::lower_bound(moved.begin(), moved.end(), std::pair{old, 0u});
+      assert(it != moved.end() && it->first == old);  // a child is a block of the same task
+      return it->second;
     };
     const std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits_);
     for (std::uint32_t read = 0; read < task.words.size() && !overflow_;) {
       std::uint32_t n = block_word_count(task.words, read, bits_);
+      if (out_.size() + n > k_max_words) {
+        overflow_ = true;
+        break;
+      }
       auto offset = static_cast<std::uint32_t>(out_.size());
       out_.insert(out_.end(), task.words.begin() + read, task.words.begin() + read + n);
       for (std::uint32_t at = offset + header; at < offset + n; at += OCTARAY_NODE_WORDS) {
         if (out_[at + 1] != OCTARAY_LEAF) out_[at + 1] = remap(out_[at + 1]);
       }
       moved.push_back({read, share(offset)});
-      if (out_.size() > k_max_words) overflow_ = true;
       read += n;
     }
     std::vector<std::uint32_t>().swap(task.words);
@@ -261,8 +292,8 @@ class Walker {
       Classification c = classify(VoxelBox{origin, log2});
       if (c.coverage != Coverage::mixed) {
         Node leaf{c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
-        int counted = fill_children(node, origin, log2, child_log2, leaf, kids);
-        if (mode_ != Mode::assemble) progress_.add_cube(level + 1, static_cast<std::uint64_t>(counted));
+        fill_children(node, origin, log2, child_log2, leaf, kids);
+        if (mode_ != Mode::assemble) progress_.add_cube(origin, log2);
         return;
       }
     }
@@ -273,9 +304,9 @@ class Walker {
   }
 
   // Sets every child of the sub-cube to `leaf` (Node{} outside the grid, as
-  // build() gives there); returns how many were inside.
-  int fill_children(glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, Node leaf, Node* kids) {
-    int n = 1 << (log2 - child_log2), grid = 1 << depth_, inside = 0;
+  // build() gives there).
+  void fill_children(glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, Node leaf, Node* kids) {
+    int n = 1 << (log2 - child_log2), grid = 1 << depth_;
     glm::ivec3 first = (origin - node) >> child_log2;
     for (int z = 0; z < n; ++z) {
       for (int y = 0; y < n; ++y) {
@@ -284,11 +315,9 @@ class Walker {
           bool in = at.x < grid && at.y < grid && at.z < grid;
           glm::ivec3 sub = first + glm::ivec3(x, y, z);
           kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = in ? leaf : Node{};
-          inside += in ? 1 : 0;
         }
       }
     }
-    return inside;
   }
 
   Node split_point(glm::ivec3 origin) {
@@ -350,8 +379,7 @@ class Walker {
   std::uint32_t share(std::uint32_t offset) {
     auto n = static_cast<std::uint32_t>(out_.size()) - offset;
     std::uint64_t hash = hash_words(&out_[offset], n);
-    if (std::optional<std::uint32_t> same = blocks_.find(out_, &out_[offset], n, hash);
-        same && *same < offset) {
+    if (std::optional<std::uint32_t> same = blocks_.find(out_, &out_[offset], n, hash)) {
       out_.resize(offset);
       ++shared_;
       return *same;
@@ -401,11 +429,8 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
   auto start = std::chrono::steady_clock::now();
   int bits = bits_per_axis(desc.branching);
   int levels = levels_for(desc.depth, desc.branching);
-  Progress progress(desc, std::min(levels, bits == 1 ? 4 : 2), bits);
+  Progress progress(desc, levels, std::min(levels, bits == 1 ? 4 : 2), bits);
   int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
-  // A DAG build always splits, whatever the thread count, so that its
-  // layout (the tasks' distinct blocks in Morton order, then the blocks
-  // above the split) is the same for every thread count.
   int split = threads > 1 || desc.dag ? split_level_for(bits, levels) : -1;
 
   std::vector<std::uint32_t> words;
@@ -422,10 +447,12 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
     std::vector<Classification> decisions;
     top.set_split(Walker::Mode::discover, split, &tasks, &decisions);
     top.build(0, glm::ivec3(0));
-    // A DAG build absorbs its tasks batch by batch, so only one batch's
-    // buffers exist beside the distinct blocks; a tree keeps them all for
-    // the splice.
-    std::size_t batch = desc.dag ? std::size_t(16 * threads) : tasks.size();
+    // A DAG build absorbs its tasks batch by batch (at least one task per
+    // thread, at most an eighth of them); a tree keeps them all for the
+    // splice.
+    std::size_t batch = desc.dag ? std::clamp<std::size_t>(tasks.size() / 8, static_cast<std::size_t>(threads),
+                                                           std::size_t{16} * static_cast<std::size_t>(threads))
+                                 : tasks.size();
     tbb::task_arena arena(threads);
     for (std::size_t first = 0; first < tasks.size() && !top.cancelled() && !overflow; first += batch) {
       std::size_t last = std::min(tasks.size(), first + batch);
@@ -439,13 +466,17 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
           if (walker.overflowed()) overflow = true;
         });
       });
-      std::uint64_t batch_bytes = words.capacity() * 4ull + top.table_bytes();
+      // Capacities at the batch's end: the output, its table, the batch's
+      // buffers, and the tables of as many tasks as ran at once.
+      std::uint64_t batch_bytes = words.capacity() * 4ull + top.table_bytes(), largest_table = 0;
       for (std::size_t i = first; i < last; ++i) {
         Walker::Task& task = tasks[i];
-        batch_bytes += task.words.capacity() * 4ull + task.table_bytes;
+        batch_bytes += task.words.capacity() * 4ull;
+        largest_table = std::max(largest_table, task.table_bytes);
         samples += task.samples, classifies += task.classifies, shared += task.shared;
         if (desc.dag && !overflow) task.root = top.absorb(task);
       }
+      batch_bytes += largest_table * std::min<std::uint64_t>(static_cast<std::uint64_t>(threads), last - first);
       peak_bytes = std::max(peak_bytes, batch_bytes);
       if (top.overflowed()) overflow = true;
     }
@@ -467,7 +498,13 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
   samples += top.samples(), classifies += top.classifies(), shared += top.shared();
   if (top.cancelled()) return Error{"build cancelled"};
   if (overflow || words.size() >= k_max_words) {
-    return Error{"tree too large: more than 2^32 node words; use a smaller depth or DAG mode"};
+    return Error{std::string("tree too large: more than 2^32 node words; use a smaller depth") +
+                 (desc.dag ? "" : " or DAG mode")};
+  }
+
+  if (desc.dag) {  // the buffer grew by doubling: hand on only the DAG (the copy counts)
+    peak_bytes = std::max<std::uint64_t>(peak_bytes, (words.capacity() + words.size()) * 4ull);
+    words.shrink_to_fit();
   }
 
   SvoHeader header;

@@ -118,7 +118,7 @@ TEST(Builder, ParallelIsByteIdenticalToSerial) {
 TEST(Builder, DagLookupsEqualTreeLookups) {
   auto scene = procgen::make_scene("menger");
   ASSERT_TRUE(scene.ok());
-  for (Branching br : {Branching::b8, Branching::b64}) {
+  for (Branching br : k_branchings) {
     BuildStats tree_stats, dag_stats;
     Svo tree = build_ok(**scene, {.depth = 6, .branching = br}, &tree_stats);
     Svo dag = build_ok(**scene, {.depth = 6, .branching = br, .dag = true}, &dag_stats);
@@ -136,7 +136,7 @@ TEST(Builder, DagLookupsEqualTreeLookups) {
 }
 
 // DAG mode shares every repeated block, whichever thread built it: no two
-// stored blocks are equal, word for word (brute force over all pairs).
+// stored blocks are equal, word for word (all blocks sorted, neighbours compared).
 TEST(Builder, DagStoresEveryBlockOnce) {
   auto scene = procgen::make_scene("menger");
   ASSERT_TRUE(scene.ok());
@@ -273,15 +273,34 @@ TEST(Builder, ProgressReachesOneAndCancelStops) {
     }
   }
 
+  // Every branching and depth ends at exactly 1, partial top levels (64 at
+  // odd depths, 512 at depths not a multiple of 3) and trees of fewer
+  // levels than the progress unit included.
+  for (Branching br : k_branchings) {
+    for (int depth = 1; depth <= 7; ++depth) {
+      for (bool dag : {false, true}) {
+        last = 0.0, monotonic = true, calls = 0;
+        BuildDesc small{.depth = depth, .branching = br, .dag = dag, .threads = 2};
+        small.on_progress = desc.on_progress;
+        build_ok(gen, small);
+        EXPECT_TRUE(monotonic);
+        EXPECT_DOUBLE_EQ(last, 1.0) << "branching " << static_cast<int>(br) << " depth " << depth << " dag " << dag;
+      }
+    }
+  }
+
   for (bool dag : {false, true}) {
     std::atomic<bool> cancel = false;
+    double after = 0.0;  // the most progress reported after the cancel
     BuildDesc cancelled{.depth = 7, .dag = dag, .threads = 1, .cancel = &cancel};
     cancelled.on_progress = [&](double f) {
+      if (cancel) after = std::max(after, f);
       if (f > 0.2) cancel = true;
     };
     auto result = build(gen, cancelled);
     ASSERT_FALSE(result.ok()) << "dag " << dag;
     EXPECT_NE(result.error().message.find("cancel"), std::string::npos);
+    EXPECT_LT(after, 0.5) << "dag " << dag << ": the build went on after the cancel";
   }
 }
 
