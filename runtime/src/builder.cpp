@@ -10,7 +10,7 @@
 // 512-wide node it is asked about every octree cube between the node and
 // its children, so wide trees sample exactly the voxels an octree samples.
 //
-// Parallel builds split the walk at a level k: the cubes of level k are
+// Parallel tree builds split the walk at a level k: the cubes of level k are
 // independent subtrees, built by worker threads into their own buffers, then
 // stitched by replaying the walk above level k in the same order as the
 // serial build, so the output is the same bytes.

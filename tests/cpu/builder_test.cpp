@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 #include "octaray/builder.hpp"
@@ -135,12 +136,33 @@ TEST(Builder, DagLookupsEqualTreeLookups) {
   }
 }
 
+// The distinct subtrees of a tree, by brute force: blocks in storage order
+// (children first), each named by its words with every child offset
+// replaced by the child's name.
+std::size_t distinct_subtrees(const Svo& tree) {
+  std::span<const std::uint32_t> words = tree.words();
+  std::map<std::vector<std::uint32_t>, std::uint32_t> names;
+  std::map<std::uint32_t, std::uint32_t> name_at;  // block offset -> name
+  for (std::uint32_t at = 0; at < words.size();) {
+    std::uint32_t n = block_word_count(words, at, tree.bits());
+    std::vector<std::uint32_t> key(words.begin() + at, words.begin() + at + n);
+    for (std::uint32_t w = OCTARAY_BLOCK_HEADER_WORDS(tree.bits()); w < n; w += OCTARAY_NODE_WORDS) {
+      if (key[w + 1] != OCTARAY_LEAF) key[w + 1] = name_at.at(key[w + 1]);
+    }
+    name_at[at] = names.emplace(std::move(key), static_cast<std::uint32_t>(names.size())).first->second;
+    at += n;
+  }
+  return names.size();
+}
+
 // DAG mode shares every repeated block, whichever thread built it: no two
-// stored blocks are equal, word for word (all blocks sorted, neighbours compared).
+// stored blocks are equal, word for word (all blocks sorted, neighbours
+// compared), and there are as many blocks as the tree has distinct subtrees.
 TEST(Builder, DagStoresEveryBlockOnce) {
   auto scene = procgen::make_scene("menger");
   ASSERT_TRUE(scene.ok());
   for (Branching br : k_branchings) {
+    std::size_t distinct = distinct_subtrees(build_ok(**scene, {.depth = 7, .branching = br, .threads = 1}));
     for (int threads : {1, 2}) {
       Svo dag = build_ok(**scene, {.depth = 7, .branching = br, .dag = true, .threads = threads});
       std::vector<std::vector<std::uint32_t>> blocks;
@@ -150,6 +172,7 @@ TEST(Builder, DagStoresEveryBlockOnce) {
         blocks.emplace_back(words.begin() + at, words.begin() + at + n);
         at += n;
       }
+      EXPECT_EQ(blocks.size(), distinct) << "branching " << static_cast<int>(br) << " threads " << threads;
       std::sort(blocks.begin(), blocks.end());
       EXPECT_EQ(std::adjacent_find(blocks.begin(), blocks.end()), blocks.end())
           << "branching " << static_cast<int>(br) << " threads " << threads;
