@@ -15,10 +15,13 @@ using Json = nlohmann::json;
 bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Uniform Catmull-Rom through p1 (u = 0) and p2 (u = 1).
+// Written in offsets from p1, so a held pose (equal keys) gives p1 exactly
+// at every u: a still camera stays bit for bit still (reprojection then
+// reuses every pixel as it is).
 glm::vec3 catmull_rom(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, glm::vec3 p3, float u) {
   float u2 = u * u, u3 = u2 * u;
-  return 0.5f * ((2.0f * p1) + (-p0 + p2) * u + (2.0f * p0 - 5.0f * p1 + 4.0f * p2 - p3) * u2 +
-                 (-p0 + 3.0f * p1 - 3.0f * p2 + p3) * u3);
+  glm::vec3 d0 = p0 - p1, d2 = p2 - p1, d3 = p3 - p1;
+  return p1 + 0.5f * ((d2 - d0) * u + (2.0f * d0 + 4.0f * d2 - d3) * u2 + (d3 - d0 - 3.0f * d2) * u3);
 }
 
 Result<glm::vec3> read_vec3(const Json& v, const std::string& where) {

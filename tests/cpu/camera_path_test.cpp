@@ -49,6 +49,23 @@ TEST(CameraPath, MovesSmoothly) {
   EXPECT_LT(turn, 0.01f);
 }
 
+// A path whose keys are one pose holds it bit for bit at every frame, so a
+// renderer sees a still camera (and reprojection reuses every pixel).
+TEST(CameraPath, EqualKeysHoldThePoseExactly) {
+  CameraPath p;
+  p.duration = 3.0;
+  glm::vec3 position{1.45f, 1.05f, 1.75f}, target{0.5f, 0.35f, 0.5f};
+  for (int k = 0; k < 3; ++k) p.keys.push_back({position, target, 50.0f, static_cast<double>(k) * 1.5});
+  ASSERT_TRUE(check_camera_path(p).ok());
+  Camera want = camera_at(p, 0.0);
+  EXPECT_EQ(want.position, position);
+  for (const Camera& c : sample_camera_path(p, 97)) {
+    EXPECT_EQ(c.position, want.position);
+    EXPECT_EQ(c.orientation, want.orientation);
+    EXPECT_EQ(c.fov_y_degrees, want.fov_y_degrees);
+  }
+}
+
 TEST(CameraPath, ParsesEvenlySpacedKeys) {
   auto p = parse_camera_path(R"({"octaray_camera_path": 1, "duration": 3,
       "keys": [{"position": [1, 1, 1], "target": [0, 0, 0]}, {"position": [2, 1, 1], "target": [0, 0, 0], "fov": 30},
