@@ -155,6 +155,25 @@ bool lod_holds(TraceHit e, TraceRay ray, SvoInfo svo) {
   return parent_kept && (!e.lod_cut || float(1 << e.node_log2) < reach);
 }
 
+// The rolling refresh: while the view changes, each 8x8 tile of pixels is
+// cast again once every `period` frames, in the frame of its phase (a hash
+// of the tile), so about 1/period of the image is refreshed per frame and
+// warps stay coherent. Samples reached from other pixels also expire at
+// age `period` (find_sample); a still view reuses exactly and is never
+// refreshed.
+const int k_refresh_tile = 8;
+
+bool refresh_due(ivec2 px) {
+  int period = rp.flags.w;
+  if (period <= 0 || rp.flags.y == 0) return false;
+  uvec2 tile = uvec2(px / k_refresh_tile);
+  uint h = (tile.x * 0x8DA6B343u) ^ (tile.y * 0xD8163841u);
+  h ^= h >> 15u;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12u;
+  return int(h % uint(period)) == rp.refresh.x;
+}
+
 // Finds what the previous frame offers this pixel (see reproject.glsl), from
 // the winning samples of this pixel and its eight neighbours younger than
 // the refresh period: its own sample when it lies on this very ray (a still
@@ -167,9 +186,13 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
   o.age = 0;
   o.sun_visible = 1.0f;
   o.hit.level = -1;
-  if (rp.flags.x == 0) return k_cast;
+  if (rp.flags.x == 0 || refresh_due(px)) return k_cast;
   uint n = uint(rp.image.x * rp.image.y);
   bool seen_any = false;
+  // The age of what is reused: the sample the start depth comes from and the
+  // nearest sample node entered (its node, or its sun visibility).
+  int start_age = 0;
+  int nearest_age = 0;
   float start = 3.0e38f;
   float best = 3.0e38f;
   // Reuse without a short ray (rp.prev_depth.w == 0): the nearest of the
@@ -198,11 +221,11 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     if (history_level(h) < 0) {
       trusted = false;
       // A miss: kept on its own ray (a still camera) or where this ray
-      // misses the whole volume.
+      // misses the whole volume. Either is exact: the sample does not age.
       if (k != 0 || (p != ray.dir && !misses_volume(ray, svo))) continue;
       o.hit = svo_miss(ray.t_max);
       o.point = ray.dir;
-      o.age = age + 1;
+      o.age = age;
       o.color = p == ray.dir ? uintBitsToFloat(h.color.xyz) : shade_pixel(frame, o.hit, ray, 1.0f);
       return k_reuse;
     }
@@ -212,7 +235,7 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
         o.hit = history_hit(h, svo);
         o.hit.t = pr.depth;
         o.point = p;
-        o.age = age + 1;
+        o.age = age;  // on its own ray: as exact as a new cast
         o.sun_visible = (h.color.w & 1u) != 0u ? 1.0f : 0.0f;
         o.color = uintBitsToFloat(h.color.xyz);
         return k_reuse;
@@ -221,13 +244,17 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     // The margin: two edges of the sample's node, or the depth tolerance.
     float seen = dot(rp.view_t.xyz, p - rp.origin.xyz);
     float edge = float(1 << svo_node_log2(svo, history_level(h)));
-    start = min(start, seen - max(2.0f * edge / length(ray.dir), rp.prev_origin.w * seen));
+    float from = seen - max(2.0f * edge / length(ray.dir), rp.prev_origin.w * seen);
+    if (from < start) {
+      start = from;
+      start_age = age;
+    }
     seen_any = true;
-    o.age = max(o.age, age + 1);
     bool enters = false;
     TraceHit e = enter_node(ray, svo, h, enters);
     if (!enters || !(e.t < best)) continue;
     best = e.t;
+    nearest_age = age;
     nearest = e;
     nearest_open = enters_same_face(ray, e, h, p);
     o.hit.level = e.level;
@@ -235,6 +262,7 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     o.point = p;
     o.sun_visible = (h.color.w & 1u) != 0u ? 1.0f : 0.0f;
   }
+  o.age = max(start_age, nearest_age) + 1;
   if (trusted && nearest_open && lod_holds(nearest, ray, svo)) {
     o.hit = nearest;
     return k_trust;

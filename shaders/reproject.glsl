@@ -14,7 +14,11 @@
 //   3. raycast.comp (find_sample) looks at the winners of the pixel and its
 //      eight neighbours younger than the refresh period: its own sample is
 //      reused as it is when it lies on the pixel's ray (within 1/1000 pixel:
-//      a still camera); a miss only where the ray misses the whole volume.
+//      a still camera; such a reuse is exact, so it does not age the
+//      sample); a miss only where the ray misses the whole volume.
+//      While the view changes, the tiles of one refresh phase in `period`
+//      are cast again each frame (a rolling refresh: no frame re-casts the
+//      whole image at once); a still view is never refreshed.
 //      Otherwise the pixel's ray is traced from a margin (two node edges, or
 //      the depth tolerance) before the nearest surface those samples saw,
 //      or, with reprojection_verify off, the nearest sample node the ray
@@ -33,7 +37,8 @@ struct ReprojectParams {
   vec4 prev_depth;    // xyz: the previous frame's depth axis (view depth = dot(p - prev_origin, this));
                       // w: 1 = confirm reused surfaces by a short ray, 0 = trust them (see raycast.comp)
   ivec4 image;        // xy: this frame's size; zw: the previous frame's
-  ivec4 flags;        // x: the history is valid; y: the camera moved; z: write history; w: refresh period (0 = none)
+  ivec4 flags;        // x: the history is valid; y: the view changed; z: write history; w: refresh period (0 = none)
+  ivec4 refresh;      // x: the refresh phase of this frame, 0..period-1 (see refresh_due in raycast.comp)
 };
 
 struct HistoryRecord {

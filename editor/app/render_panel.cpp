@@ -94,7 +94,8 @@ void draw_render_panel(EditorState& state, UiState& ui) {
   item_help("Reuse the previous frame: a still view casts no rays, a moving one mostly short confirming rays");
   if (s.reprojection) {
     changed |= ImGui::SliderInt("refresh period", &s.refresh_period, 0, 600, "%d frames", ImGuiSliderFlags_AlwaysClamp);
-    item_help("A pixel reused this many frames in a row is cast in full again; 0 = never");
+    item_help("While the view moves, each tile is cast in full again once per this many frames, tiles taking turns; "
+              "0 = never");
     changed |= ImGui::SliderFloat("depth tolerance", &s.depth_tolerance, 0.001f, 0.2f, "%.3f",
                                   ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
     item_help("How far (relative to depth) in front of the surfaces seen last frame a confirming ray starts");

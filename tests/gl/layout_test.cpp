@@ -37,6 +37,7 @@ const Member k_reproject_members[] = {
     OCTARAY_MEMBER(gl::ReprojectParams, view_b),      OCTARAY_MEMBER(gl::ReprojectParams, origin),
     OCTARAY_MEMBER(gl::ReprojectParams, prev_origin), OCTARAY_MEMBER(gl::ReprojectParams, prev_depth),
     OCTARAY_MEMBER(gl::ReprojectParams, image),       OCTARAY_MEMBER(gl::ReprojectParams, flags),
+    OCTARAY_MEMBER(gl::ReprojectParams, refresh),
 };
 const Member k_history_members[] = {
     OCTARAY_MEMBER(gl::HistoryRecord, position),

@@ -61,13 +61,17 @@ RenderSettings reprojecting() {
   return s;
 }
 
+// Past the refresh period too: a still view reuses every sample on its own
+// ray, which is exact, so the refresh never has anything to renew.
 TEST_F(GlTest, StaticViewCastsNothingAfterTheFirstFrame) {
   Svo svo = build_scene("terrain", 8);
   auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
   ASSERT_NE(renderer, nullptr);
   ASSERT_TRUE(renderer->upload(svo).ok());
   Camera camera = look_at({1.45f, 1.05f, 1.75f}, {0.5f, 0.35f, 0.5f});
-  ASSERT_TRUE(renderer->render(camera, reprojecting(), k_size, k_size).ok());
+  RenderSettings settings = reprojecting();
+  settings.refresh_period = 3;
+  ASSERT_TRUE(renderer->render(camera, settings, k_size, k_size).ok());
   gl::RendererStats first = finished_stats(*renderer);
   // Every pixel cast but those the beam pre-pass proved misses: as on the CPU.
   auto cpu = render_cpu(svo, camera, reprojecting(), {.width = k_size, .height = k_size});
@@ -78,7 +82,7 @@ TEST_F(GlTest, StaticViewCastsNothingAfterTheFirstFrame) {
   auto hits = renderer->read_hits();
   ASSERT_TRUE(color.ok() && hits.ok());
   for (int frame = 2; frame <= 8; ++frame) {
-    ASSERT_TRUE(renderer->render(camera, reprojecting(), k_size, k_size).ok());
+    ASSERT_TRUE(renderer->render(camera, settings, k_size, k_size).ok());
     gl::RendererStats s = finished_stats(*renderer);
     EXPECT_EQ(s.frame.primary_rays, 0u) << "frame " << frame;
     EXPECT_EQ(s.frame.rays_cast, 0u) << "frame " << frame;
@@ -170,6 +174,60 @@ TEST_F(GlTest, SmoothFlightReusesMostPixelsCloseToFullRenders) {
     EXPECT_GT(verified / n, 0.0);  // the flight moved: reused surfaces were confirmed
   }
   EXPECT_LT(rays[1], rays[0]);
+}
+
+// The rolling refresh, along a slow flight with a short refresh period P:
+// a pixel is cast in full again once every P frames, by tiles that take
+// turns, so no frame re-casts most of the image at once (as it would if
+// every sample expired at the same age), and with reused surfaces trusted
+// (no confirming ray) no pixel that shows a surface goes P frames without
+// a ray of its own.
+TEST_F(GlTest, RollingRefreshSpreadsOverThePeriod) {
+  constexpr int k_period = 6;
+  constexpr int k_frames = 4 * k_period + 1;
+  Svo svo = build_scene("terrain", 8);
+  CameraPath path;
+  path.duration = 1.0;
+  path.keys.push_back({{1.45f, 1.05f, 1.75f}, {0.5f, 0.35f, 0.5f}, 50.0f, 0.0});
+  path.keys.push_back({{1.38f, 1.03f, 1.79f}, {0.5f, 0.33f, 0.5f}, 50.0f, 1.0});
+  ASSERT_TRUE(check_camera_path(path).ok());
+  std::vector<Camera> cameras = sample_camera_path(path, k_frames);
+  for (bool verify : {true, false}) {
+    SCOPED_TRACE(verify ? "confirmed" : "trusted");
+    auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+    ASSERT_NE(renderer, nullptr);
+    ASSERT_TRUE(renderer->upload(svo).ok());
+    RenderSettings settings = reprojecting();
+    settings.refresh_period = k_period;
+    settings.reprojection_verify = verify;
+    std::vector<int> unseen(static_cast<std::size_t>(k_size * k_size), 0);  // frames since the pixel's last ray
+    std::uint64_t first = 0, most = 0, total = 0;
+    int stale = 0;
+    for (int i = 0; i < k_frames; ++i) {
+      ASSERT_TRUE(renderer->render(cameras[static_cast<std::size_t>(i)], settings, k_size, k_size).ok());
+      std::uint64_t cast = finished_stats(*renderer).frame.primary_rays;
+      auto hits = renderer->read_hits();
+      ASSERT_TRUE(hits.ok());
+      for (std::size_t p = 0; p < hits->size(); ++p) {
+        const PixelHit& h = (*hits)[p];
+        unseen[p] = h.iterations > 0 || !h.hit ? 0 : unseen[p] + 1;
+        if (unseen[p] >= k_period) stale += 1;
+      }
+      if (i == 0) {
+        first = cast;
+        continue;
+      }
+      most = std::max(most, cast);
+      total += cast;
+    }
+    std::printf("[ REFRESH  ] %s, period %d: first frame %llu rays in full, then at most %llu, mean %.1f\n",
+                verify ? "confirmed" : "trusted", k_period, static_cast<unsigned long long>(first),
+                static_cast<unsigned long long>(most), static_cast<double>(total) / (k_frames - 1));
+    // Each frame renews about 1/P of the image plus what came into view.
+    EXPECT_LT(most, first / 2);
+    EXPECT_GT(total, first * (k_frames - 1) / (2 * k_period));  // the refresh ran
+    EXPECT_EQ(stale, 0);
+  }
 }
 
 // Each kind of change, then the frame must be the CPU reference's, hit for hit.

@@ -44,9 +44,11 @@ struct RenderSettings {
   int beam_tile = 8;            // tile edge in pixels, 1..64
   // Reprojection (GPU renderer): the previous frame's hits are moved into
   // the new view and reused; only holes, disocclusions, depth mismatches and
-  // pixels reused for refresh_period frames are cast again.
+  // pixels reused for refresh_period frames are cast again. The refresh
+  // rolls (tiles take turns, about 1/refresh_period of the image per moving
+  // frame); a still view reuses exactly and is never refreshed.
   bool reprojection = true;
-  int refresh_period = 60;      // frames a pixel may be reused before it is cast again; 0 = no limit
+  int refresh_period = 60;      // frames a pixel may be reused while the view moves; 0 = no limit
   float depth_tolerance = 0.01f;  // relative view-depth difference that rejects a reused pixel, (0, 1]
   // On: a pixel that may show a reprojected surface confirms it with a short
   // ray from just before it (near-exact frames). Off: a pixel whose own

@@ -213,6 +213,7 @@ struct Renderer::Impl {
   GlObject hits, own_color;
   GrowingBuffer beam, splat, history[2];
   int history_in = 0;                 // history[history_in] holds the previous frame's samples
+  std::uint64_t refresh_clock = 0;    // reprojecting frames so far: picks the rolling refresh's phase
   std::optional<PreviousFrame> previous;  // set when the previous frame wrote its samples
   std::uint64_t generation = 1;       // bumped by upload, update_range and invalidate_history
   std::optional<SvoHeader> svo;   // of the uploaded tree
@@ -281,6 +282,7 @@ ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const 
   rp.prev_origin = glm::vec4(xyz(f.cam_origin), settings.depth_tolerance);
   rp.image = {f.image.x, f.image.y, 0, 0};
   rp.flags = {0, 0, settings.reprojection ? 1 : 0, settings.refresh_period};
+  if (settings.refresh_period > 0) rp.refresh.x = static_cast<int>(refresh_clock % static_cast<std::uint64_t>(settings.refresh_period));
   if (use_history) {
     const shader::FrameParams& p = previous->setup.params;
     float angle = 2.0f * frame.tan_half_y / static_cast<float>(f.image.y);
@@ -291,7 +293,9 @@ ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const 
     rp.image.z = p.image.x;
     rp.image.w = p.image.y;
     rp.flags.x = 1;
-    rp.flags.y = xyz(p.cam_origin) != xyz(f.cam_origin) ? 1 : 0;
+    bool still = p.cam_origin == f.cam_origin && p.cam_forward == f.cam_forward && p.cam_right == f.cam_right &&
+                 p.cam_up == f.cam_up && p.image == f.image;
+    rp.flags.y = still ? 0 : 1;
   }
   return rp;
 }
@@ -359,6 +363,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   previous_world.valid = false;  // the target no longer holds a world frame
   setup = frame;
   if (settings.reprojection) {
+    refresh_clock += 1;
     history_in = history_out;
     previous = PreviousFrame{frame, settings, transform.world_from_volume, generation};
   } else {
