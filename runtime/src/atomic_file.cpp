@@ -37,7 +37,17 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
   return replace_with(tmp, path);
 }
 
+Status check_regular_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) return Error{path.string() + ": cannot open (missing or unreadable)"};
+  if (std::filesystem::is_directory(st)) return Error{path.string() + ": is a directory"};
+  if (!std::filesystem::is_regular_file(st)) return Error{path.string() + ": is not a regular file"};
+  return {};
+}
+
 Result<std::string> read_file(const std::filesystem::path& path) {
+  if (Status s = check_regular_file(path); !s) return s.error();
   std::ifstream f(path, std::ios::binary);
   if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
   std::stringstream text;

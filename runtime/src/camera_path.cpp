@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -57,6 +58,8 @@ Status check_camera_path(const CameraPath& path) {
 
 Camera camera_at(const CameraPath& path, double t) {
   const std::vector<CameraKey>& k = path.keys;
+  if (k.empty()) return Camera{};
+  if (k.size() == 1) return look_at(k[0].position, k[0].target, k[0].fov_y_degrees);
   t = std::clamp(t, 0.0, path.duration);
   std::size_t i = 0;
   while (i + 2 < k.size() && t > k[i + 1].time) ++i;
@@ -97,12 +100,12 @@ Result<CameraPath> parse_camera_path(const std::string& text, const std::string&
   if (!(path.duration > 0.0 && std::isfinite(path.duration))) return fail("duration: must be positive");
   if (!root.contains("keys") || !root["keys"].is_array() || root["keys"].size() < 2) return fail("keys: at least 2 keys are required");
   const Json& keys = root["keys"];
-  bool timed = false;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     std::string where = "keys[" + std::to_string(i) + "]";
     const Json& j = keys[i];
     if (!j.is_object()) return fail(where + ": must be an object");
     CameraKey key;
+    key.time = std::numeric_limits<double>::quiet_NaN();  // not given
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string& name = it.key();
       if (name == "position" || name == "target") {
@@ -112,7 +115,7 @@ Result<CameraPath> parse_camera_path(const std::string& text, const std::string&
       } else if (name == "fov" || name == "time") {
         if (!it->is_number()) return fail(where + "." + name + ": must be a number");
         if (name == "fov") key.fov_y_degrees = it->get<float>();
-        else key.time = it->get<double>(), timed = true;
+        else key.time = it->get<double>();
       } else {
         return fail(where + "." + name + ": unknown key");
       }
@@ -120,10 +123,20 @@ Result<CameraPath> parse_camera_path(const std::string& text, const std::string&
     if (!j.contains("position") || !j.contains("target")) return fail(where + ": needs position and target");
     path.keys.push_back(key);
   }
-  if (!timed) {
-    for (std::size_t i = 0; i < path.keys.size(); ++i) {
-      path.keys[i].time = path.duration * static_cast<double>(i) / static_cast<double>(path.keys.size() - 1);
+  // Keys without a time: the first at 0, the last at the duration, and
+  // each run between two timed keys spread evenly between them.
+  std::vector<CameraKey>& k = path.keys;
+  if (std::isnan(k.front().time)) k.front().time = 0.0;
+  if (std::isnan(k.back().time)) k.back().time = path.duration;
+  for (std::size_t i = 1; i < k.size(); ++i) {
+    if (!std::isnan(k[i].time)) continue;
+    std::size_t j = i;  // the next timed key
+    while (std::isnan(k[j].time)) ++j;
+    double t0 = k[i - 1].time, t1 = k[j].time;
+    for (std::size_t m = i; m < j; ++m) {
+      k[m].time = t0 + (t1 - t0) * static_cast<double>(m - i + 1) / static_cast<double>(j - i + 1);
     }
+    i = j;
   }
   if (Status s = check_camera_path(path); !s) return fail(s.error().message);
   return path;

@@ -186,6 +186,7 @@ Status save_svo(const Svo& svo, const std::filesystem::path& path) {
 }
 
 Result<Svo> load_svo(const std::filesystem::path& path) {
+  if (Status s = check_regular_file(path); !s) return s.error();
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
   std::streamoff size = f.tellg();

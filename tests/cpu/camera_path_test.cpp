@@ -66,6 +66,46 @@ TEST(CameraPath, EqualKeysHoldThePoseExactly) {
   }
 }
 
+// Keys without times between timed ones are spread between those; the
+// README's example (a time on the first key only) parses so.
+TEST(CameraPath, UntimedKeysSpreadBetweenTimedOnes) {
+  auto p = parse_camera_path(R"({"duration": 4.0, "keys": [
+      {"position": [1.6, 1.0, 1.9], "target": [0.5, 0.3, 0.5], "fov": 50, "time": 0},
+      {"position": [1.2, 0.9, 2.0], "target": [0.5, 0.3, 0.5]},
+      {"position": [0.9, 0.8, 1.9], "target": [0.5, 0.25, 0.5]}]})",
+                             "readme");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_EQ(p->keys[1].time, 2.0);
+  EXPECT_EQ(p->keys[2].time, 4.0);
+  auto q = parse_camera_path(R"({"duration": 9.0, "keys": [
+      {"position": [1, 1, 1], "target": [0, 0, 0]},
+      {"position": [2, 1, 1], "target": [0, 0, 0], "time": 6},
+      {"position": [3, 1, 1], "target": [0, 0, 0]},
+      {"position": [4, 1, 1], "target": [0, 0, 0]},
+      {"position": [5, 1, 1], "target": [0, 0, 0]}]})",
+                             "q");
+  ASSERT_TRUE(q.ok()) << q.error().message;
+  EXPECT_EQ(q->keys[0].time, 0.0);
+  EXPECT_EQ(q->keys[2].time, 7.0);
+  EXPECT_EQ(q->keys[3].time, 8.0);
+  EXPECT_EQ(q->keys[4].time, 9.0);
+  EXPECT_FALSE(parse_camera_path(R"({"duration": 2.0, "keys": [
+      {"position": [1, 1, 1], "target": [0, 0, 0], "time": 1},
+      {"position": [2, 1, 1], "target": [0, 0, 0]}]})", "late").ok());  // the first key is at 0
+}
+
+// A path too short to check still answers without reading past its keys.
+TEST(CameraPath, ShortPathsGiveTheirOnlyPose) {
+  CameraPath none;
+  EXPECT_EQ(camera_at(none, 0.5).position, Camera{}.position);
+  CameraPath one;
+  one.keys.push_back({{2.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 40.0f, 0.0});
+  std::vector<Camera> frames = sample_camera_path(one, 3);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[2].position, one.keys[0].position);
+  EXPECT_EQ(frames[2].fov_y_degrees, 40.0f);
+}
+
 TEST(CameraPath, ParsesEvenlySpacedKeys) {
   auto p = parse_camera_path(R"({"octaray_camera_path": 1, "duration": 3,
       "keys": [{"position": [1, 1, 1], "target": [0, 0, 0]}, {"position": [2, 1, 1], "target": [0, 0, 0], "fov": 30},

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "octaray/atomic_file.hpp"
 #include "octaray/builder.hpp"
 #include "octaray/camera.hpp"
 #include "octaray/render.hpp"
@@ -189,6 +190,22 @@ TEST(SvoFile, MissingFileAndBadMagicNameTheProblem) {
   auto m = deserialize_svo(junk, "junk");
   ASSERT_FALSE(m.ok());
   EXPECT_NE(m.error().message.find("magic"), std::string::npos);
+}
+
+// A directory or a device is named as such, before any byte is read: a
+// directory's size is meaningless and /dev/zero never ends.
+TEST(SvoFile, DirectoriesAndDevicesAreNotFiles) {
+  auto dir = temp_dir();
+  auto d = load_svo(dir);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().message.find("is a directory"), std::string::npos) << d.error().message;
+  auto z = load_svo("/dev/zero");
+  ASSERT_FALSE(z.ok());
+  EXPECT_NE(z.error().message.find("not a regular file"), std::string::npos) << z.error().message;
+  auto text = read_file("/dev/zero");
+  ASSERT_FALSE(text.ok());
+  EXPECT_NE(text.error().message.find("/dev/zero: is not a regular file"), std::string::npos);
+  EXPECT_FALSE(read_file(dir).ok());
 }
 
 TEST(SvoFile, SaveDoesNotClobberOnFailure) {

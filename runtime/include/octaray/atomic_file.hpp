@@ -19,8 +19,12 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path);
 // Writes `bytes` to `path` through a temporary file and a rename.
 Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
-// The whole of `path` (scene files, camera paths); Error "PATH: cannot open
-// (missing or unreadable)".
+// Whether `path` names a regular file (after symlinks) that can be read
+// whole: Error "PATH: cannot open (missing or unreadable)", or "PATH: is a
+// directory" / "is not a regular file" (a device or pipe may never end).
+Status check_regular_file(const std::filesystem::path& path);
+// The whole of `path` (scene files, camera paths), with the errors of
+// check_regular_file.
 Result<std::string> read_file(const std::filesystem::path& path);
 
 }  // namespace octaray

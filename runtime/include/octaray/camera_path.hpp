@@ -15,9 +15,11 @@
 //     ]
 //   }
 //
-// "fov" defaults to 50 degrees; "time" (seconds) is optional on every key
-// and, where no key gives one, keys are spread evenly over the duration.
-// Times must increase. Unknown keys and bad values are errors naming them.
+// "fov" defaults to 50 degrees; "time" (seconds) is optional on every key:
+// the first key is at 0 and the last at the duration unless they say so,
+// and keys without a time are spread evenly between the timed keys around
+// them. Times must increase. Unknown keys and bad values are errors naming
+// them.
 #pragma once
 
 #include <filesystem>
@@ -45,7 +47,9 @@ struct CameraPath {
 // fov in 1..170, times from 0 increasing to `duration`.
 Status check_camera_path(const CameraPath& path);
 
-// The pose at time t (clamped to [0, duration]).
+// The pose at time t (clamped to [0, duration]). A path that
+// check_camera_path() would reject for having fewer than 2 keys gives its
+// one key's pose, or with no key a default Camera.
 Camera camera_at(const CameraPath& path, double t);
 // `frames` poses evenly over the path: frame i at duration * i / (frames - 1)
 // (one frame: the start).
