@@ -10,6 +10,7 @@ namespace {
 // and renderers stay independent objects; only their messages meet here.
 std::mutex g_log_mutex;
 LogCallback g_log_callback;
+std::recursive_mutex g_call_mutex;
 
 const char* level_name(LogLevel level) {
   switch (level) {
@@ -28,10 +29,18 @@ void set_log_callback(LogCallback callback) {
   g_log_callback = std::move(callback);
 }
 
+// Calls are serialised by a recursive lock of their own, and the callback
+// runs on a copy taken under the callback's lock, so a callback may itself
+// log or replace the callback.
 void log(LogLevel level, std::string_view message) {
-  std::lock_guard lock(g_log_mutex);
-  if (g_log_callback) {
-    g_log_callback(level, message);
+  LogCallback callback;
+  {
+    std::lock_guard lock(g_log_mutex);
+    callback = g_log_callback;
+  }
+  std::lock_guard calling(g_call_mutex);
+  if (callback) {
+    callback(level, message);
   } else if (level >= LogLevel::warning) {
     std::fprintf(stderr, "octaray %s: %.*s\n", level_name(level), static_cast<int>(message.size()),
                  message.data());

@@ -77,6 +77,7 @@ Snapshot snapshot() {
     GLboolean mask[4];
     glGetBooleani_v(GL_COLOR_WRITEMASK, i, mask);
     s[key("color_mask", i)] = {mask[0], mask[1], mask[2], mask[3]};
+    s[key("blend_enabled", i)] = {glIsEnabledi(GL_BLEND, i)};
   }
   GLint active = 0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
@@ -120,6 +121,7 @@ class HostState {
     glViewport(0, 0, 1, 1);
     for (GLenum e : {GL_BLEND, GL_DEPTH_TEST, GL_STENCIL_TEST, GL_CULL_FACE, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glDisable(e);
     glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glPixelStorei(GL_PACK_ROW_LENGTH, 0);
@@ -171,7 +173,9 @@ class HostState {
     glViewport(1, 2, 13, 11);
     glScissor(2, 3, 4, 5);
     for (GLenum e : {GL_BLEND, GL_DEPTH_TEST, GL_STENCIL_TEST, GL_CULL_FACE, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glEnable(e);
+    glDisablei(GL_BLEND, 1);  // blending is per draw buffer
     glColorMaski(0, GL_TRUE, GL_FALSE, GL_TRUE, GL_FALSE);
+    glColorMaski(1, GL_FALSE, GL_TRUE, GL_FALSE, GL_TRUE);
     glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_PACK_ROW_LENGTH, 7);
@@ -234,6 +238,42 @@ TEST_F(GlStateTest, EveryCallRestoresTheHostState) {
   HitDiff diff;
   compare_colors(*clean, *color, diff);
   EXPECT_LT(diff.max_color_error, 4e-3f);  // rgba16f rounding
+}
+
+// present() draws into draw buffer 0 only: a host framebuffer's other
+// attachments keep their contents.
+TEST_F(GlStateTest, PresentLeavesTheHostsOtherAttachments) {
+  BoxesGenerator generator(5u, 5, 6, 4);
+  auto svo = build(generator, build_desc(5));
+  ASSERT_TRUE(svo.ok());
+  auto renderer = make_renderer();
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(*svo).ok());
+  ASSERT_TRUE(renderer->render(look_at({1.5f, 1.1f, 1.7f}, glm::vec3(0.5f)), {}, 16, 16).ok());
+  GLuint textures[2] = {}, framebuffer = 0;
+  glCreateTextures(GL_TEXTURE_2D, 2, textures);
+  for (GLuint t : textures) glTextureStorage2D(t, 1, GL_RGBA32F, 16, 16);
+  glCreateFramebuffers(1, &framebuffer);
+  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, textures[0], 0);
+  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT1, textures[1], 0);
+  const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glNamedFramebufferDrawBuffers(framebuffer, 2, buffers);
+  const float green[4] = {0.0f, 1.0f, 0.0f, 1.0f};
+  glClearNamedFramebufferfv(framebuffer, GL_COLOR, 1, green);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+  ASSERT_TRUE(renderer->present(0, 0, 16, 16).ok());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  std::vector<float> other(16 * 16 * 4), drawn(16 * 16 * 4);
+  glGetTextureImage(textures[1], 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(other.size() * sizeof(float)), other.data());
+  glGetTextureImage(textures[0], 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(drawn.size() * sizeof(float)), drawn.data());
+  int changed = 0;
+  for (std::size_t i = 0; i < other.size(); ++i) changed += other[i] == green[i % 4] ? 0 : 1;
+  EXPECT_EQ(changed, 0) << "attachment 1 was written";
+  float lit = 0.0f;
+  for (float v : drawn) lit = std::max(lit, v);
+  EXPECT_GT(lit, 0.0f) << "attachment 0 holds the frame";
+  glDeleteFramebuffers(1, &framebuffer);
+  glDeleteTextures(2, textures);
 }
 
 TEST_F(GlStateTest, PresentDrawsTheSrgbEncodedFrameIntoTheHostFramebuffer) {

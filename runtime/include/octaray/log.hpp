@@ -9,7 +9,8 @@ namespace octaray {
 
 enum class LogLevel { debug, info, warning, error };
 
-// Receives every library message. Called from any thread, serialised.
+// Receives every library message. Called from any thread, serialised; it
+// may itself call log() or set_log_callback().
 using LogCallback = std::function<void(LogLevel, std::string_view message)>;
 
 // Replaces the log callback; an empty function restores the stderr default.

@@ -103,7 +103,10 @@ void ScopedGlState::save_present() {
   glActiveTexture(static_cast<GLenum>(active_texture_));
   glGetIntegerv(GL_VIEWPORT, viewport_.data());
   for (int i = 0; i < k_enables; ++i) enabled_[i] = glIsEnabled(k_raster_enables[i]);
-  glGetBooleani_v(GL_COLOR_WRITEMASK, 0, color_mask_.data());
+  for (int i = 0; i < k_draw_buffers; ++i) {
+    blend_[i] = glIsEnabledi(GL_BLEND, static_cast<GLuint>(i));
+    glGetBooleani_v(GL_COLOR_WRITEMASK, static_cast<GLuint>(i), color_masks_[i].data());
+  }
   GLint modes[2] = {GL_FILL, GL_FILL};  // some drivers report front and back
   glGetIntegerv(GL_POLYGON_MODE, modes);
   polygon_mode_ = modes[0];
@@ -118,7 +121,11 @@ void ScopedGlState::restore_present() const {
   glBindSampler(k_present_unit, static_cast<GLuint>(sampler_));
   glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
   for (int i = 0; i < k_enables; ++i) (enabled_[i] ? glEnable : glDisable)(k_raster_enables[i]);
-  glColorMaski(0, color_mask_[0], color_mask_[1], color_mask_[2], color_mask_[3]);
+  for (int i = 0; i < k_draw_buffers; ++i) {
+    auto b = static_cast<GLuint>(i);
+    (blend_[i] ? glEnablei : glDisablei)(GL_BLEND, b);
+    glColorMaski(b, color_masks_[i][0], color_masks_[i][1], color_masks_[i][2], color_masks_[i][3]);
+  }
   glPolygonMode(GL_FRONT_AND_BACK, static_cast<GLenum>(polygon_mode_));
 }
 
@@ -135,6 +142,7 @@ void ScopedGlState::restore_pack() const {
 void set_present_raster_state() {
   for (GLenum e : k_raster_enables) glDisable(e);
   glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  for (GLuint i = 1; i < k_draw_buffers; ++i) glColorMaski(i, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 }
 

@@ -19,6 +19,8 @@ enum GlStateParts : unsigned {
 // The texture unit the present pass samples from (OCTARAY_PRESENT_UNIT).
 inline constexpr GLuint k_present_unit = 0;
 
+constexpr int k_draw_buffers = 8;  // GL 4.5's least GL_MAX_DRAW_BUFFERS
+
 class ScopedGlState {
  public:
   explicit ScopedGlState(unsigned parts);
@@ -56,7 +58,8 @@ class ScopedGlState {
   GLint vertex_array_ = 0, active_texture_ = GL_TEXTURE0, texture_ = 0, sampler_ = 0;
   std::array<GLint, 4> viewport_{};
   std::array<GLboolean, k_enables> enabled_{};
-  std::array<GLboolean, 4> color_mask_{};
+  std::array<GLboolean, k_draw_buffers> blend_{};                     // per draw buffer
+  std::array<std::array<GLboolean, 4>, k_draw_buffers> color_masks_{};  // per draw buffer
   GLint polygon_mode_ = GL_FILL;
   // pack
   GLint pack_buffer_ = 0;
@@ -64,7 +67,9 @@ class ScopedGlState {
 };
 
 // Puts the raster state the present pass needs: no blending, tests or
-// culling, no sRGB conversion (the shader encodes), all colour channels, fill.
+// culling, no sRGB conversion (the shader encodes), all colour channels of
+// draw buffer 0 and none of the others (the pass writes only output 0, so
+// a host's other attachments stay as they are), fill.
 void set_present_raster_state();
 // Pack parameters for tightly packed rows (row length 0, no skips, alignment 4).
 void set_default_pack_state();
