@@ -1,5 +1,7 @@
 #include "octaray/fly_camera.hpp"
 
+#include "octaray/log.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -57,7 +59,16 @@ Status check_fly_camera_desc(const FlyCameraDesc& d) {
   return {};
 }
 
-FlyCamera::FlyCamera(const FlyCameraDesc& desc, const Camera& start) : desc_(desc) { set_pose(start); }
+FlyCamera::FlyCamera(const FlyCameraDesc& desc, const Camera& start) {
+  if (Status s = set_desc(desc); !s) log(LogLevel::error, "FlyCamera: " + s.error().message + "; using the defaults");
+  set_pose(start);
+}
+
+Status FlyCamera::set_desc(const FlyCameraDesc& desc) {
+  if (Status s = check_fly_camera_desc(desc); !s) return s;
+  desc_ = desc;
+  return {};
+}
 
 void FlyCamera::set_pose(const Camera& camera) {
   lens_ = camera;

@@ -335,6 +335,13 @@ TEST(Builder, RejectsBadDesc) {
     EXPECT_NE(r.error().message.find("depth"), std::string::npos);
   }
   EXPECT_FALSE(build(gen, {.depth = 4, .threads = -1}).ok());
+  auto many = build(gen, {.depth = 4, .threads = k_max_build_threads + 1});
+  ASSERT_FALSE(many.ok());
+  EXPECT_NE(many.error().message.find("threads must be 0..1024"), std::string::npos);
+  EXPECT_TRUE(build(gen, {.depth = 4, .threads = k_max_build_threads}).ok());
+  auto odd = build(gen, {.depth = 4, .branching = static_cast<Branching>(5)});
+  ASSERT_FALSE(odd.ok());
+  EXPECT_NE(odd.error().message.find("branching must be 8, 64 or 512 (got 5)"), std::string::npos);
 }
 
 TEST(Builder, DeepUniformVolumeIsOneLeaf) {

@@ -101,6 +101,27 @@ TEST(FlyCamera, CollisionNeverEntersASolidVoxel) {
   EXPECT_GT(cam.position().z * 128.0f, 25.0f);
 }
 
+// Settings that would stall or explode the integrator never reach it: the
+// constructor falls back to the defaults, set_desc() refuses and keeps them.
+TEST(FlyCamera, BadSettingsAreRefused) {
+  FlyCameraDesc bad;
+  bad.step_hz = -1.0f;  // the step loop would never end
+  FlyCamera cam(bad);
+  EXPECT_EQ(cam.desc().step_hz, FlyCameraDesc{}.step_hz);
+  cam.update({.thrust = {0.0f, 0.0f, 1.0f}}, 0.1);
+  EXPECT_EQ(cam.steps(), 12);  // 0.1 s at 120 Hz
+  for (float FlyCameraDesc::*field : {&FlyCameraDesc::mass, &FlyCameraDesc::step_hz, &FlyCameraDesc::linear_damping}) {
+    FlyCameraDesc d;
+    d.*field = std::nanf("");
+    Status s = cam.set_desc(d);
+    EXPECT_FALSE(s.ok());
+  }
+  bad = FlyCameraDesc{};
+  bad.step_hz = 1e9f;
+  EXPECT_FALSE(cam.set_desc(bad).ok());
+  EXPECT_EQ(cam.desc().step_hz, FlyCameraDesc{}.step_hz);
+}
+
 TEST(OrbitCamera, LooksAtItsTargetFromItsDistance) {
   OrbitCamera orbit{.target = {0.5f, 0.4f, 0.5f}, .distance = 2.0f};
   orbit.drag(100.0f, -40.0f);

@@ -12,12 +12,15 @@
 
 namespace octaray {
 
+// The most worker threads a build takes.
+inline constexpr int k_max_build_threads = 1024;
+
 // How to build. Defaults: 256^3 voxels, branching 8, all cores.
 struct BuildDesc {
   int depth = 8;                         // 2^depth voxels per axis, 1..OCTARAY_MAX_DEPTH
   Branching branching = Branching::b8;   // children per node
   bool dag = false;                      // share identical child blocks
-  int threads = 0;                       // worker threads; 0 = all cores, 1 = serial
+  int threads = 0;                       // worker threads, 0..k_max_build_threads; 0 = all cores, 1 = serial
   // Called with the fraction (0..1) of the Morton range done; from any
   // worker thread, never two at once. May be empty.
   std::function<void(double fraction)> on_progress;

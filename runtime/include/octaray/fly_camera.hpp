@@ -44,6 +44,8 @@ Status check_fly_camera_desc(const FlyCameraDesc& desc);
 // A fly camera. Not thread-safe; a plain value otherwise (copyable).
 class FlyCamera {
  public:
+  // A desc that check_fly_camera_desc() rejects is logged as an error and
+  // replaced by the defaults (a step rate of 0 or NaN would never finish a step).
   explicit FlyCamera(const FlyCameraDesc& desc = {}, const Camera& start = {});
 
   // Advances by `dt` seconds of wall time with `input` held, in whole fixed
@@ -62,8 +64,9 @@ class FlyCamera {
   long long steps() const { return steps_; }
 
   const FlyCameraDesc& desc() const { return desc_; }
-  // Changes settings; momentum is kept.
-  void set_desc(const FlyCameraDesc& desc) { desc_ = desc; }
+  // Changes settings; momentum is kept. Errors as check_fly_camera_desc(),
+  // and then the settings stay as they were.
+  Status set_desc(const FlyCameraDesc& desc);
   // Jumps to a pose (a bookmark) and stops.
   void set_pose(const Camera& camera);
 
