@@ -1,5 +1,7 @@
 #include "octaray/world.hpp"
 
+#include "octaray/svo_file.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <string>
@@ -70,6 +72,27 @@ std::uint32_t take_slot(std::vector<Slot>& slots, std::vector<std::uint32_t>& fr
 
 World::World() : id_(g_next_world_id.fetch_add(1)) {}
 
+World::World(World&& other) noexcept : World() { swap(other); }
+
+World& World::operator=(World&& other) noexcept {
+  if (this != &other) {
+    World old(std::move(*this));  // this: empty, with a new id
+    swap(other);                  // this: other's; other: empty, with that new id
+  }
+  return *this;
+}
+
+void World::swap(World& other) noexcept {
+  std::swap(id_, other.id_);
+  volumes_.swap(other.volumes_);
+  instances_.swap(other.instances_);
+  free_volumes_.swap(other.free_volumes_);
+  free_instances_.swap(other.free_instances_);
+  std::swap(volume_count_, other.volume_count_);
+  std::swap(instance_count_, other.instance_count_);
+  std::swap(next_revision_, other.next_revision_);
+}
+
 Result<std::uint32_t> World::check(VolumeHandle h, const char* what) const {
   return check_handle(h, volumes_, id_, what, "volume");
 }
@@ -80,6 +103,7 @@ Result<std::uint32_t> World::check(InstanceHandle h, const char* what) const {
 
 Result<VolumeHandle> World::add_volume(Svo svo, VolumeSource source) {
   if (svo.depth() < 1) return Error{"add_volume: the tree is empty (depth 0); build() or load_svo() one"};
+  if (Status v = validate_svo(svo.header(), svo.words()); !v) return Error{"add_volume: " + v.error().message};
   std::uint32_t i = take_slot(volumes_, free_volumes_);
   VolumeSlot& s = volumes_[i];
   s.svo = std::move(svo);
@@ -103,6 +127,7 @@ Status World::replace_volume(VolumeHandle volume, Svo svo, VolumeSource source) 
   auto i = check(volume, "replace_volume");
   if (!i) return i.error();
   if (svo.depth() < 1) return Error{"replace_volume: the tree is empty (depth 0)"};
+  if (Status v = validate_svo(svo.header(), svo.words()); !v) return Error{"replace_volume: " + v.error().message};
   VolumeSlot& s = volumes_[*i];
   s.svo = std::move(svo);
   s.occupied = occupied_cells(s.svo);

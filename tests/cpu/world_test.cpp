@@ -156,6 +156,39 @@ TEST(WorldHandles, BadInputIsRejected) {
   ASSERT_TRUE(world.replace_volume(*v, build_scene("sphere", 5)));
   EXPECT_GT(*world.revision(*v), *r0);
   EXPECT_EQ((*world.svo(*v))->depth(), 5);
+  // A tree made in code from raw words is validated: a child offset past the
+  // buffer is an error, not a read out of bounds.
+  SvoHeader header = build_scene("sphere", 4).header();
+  header.root.child = 1000;
+  Svo broken(header, std::vector<std::uint32_t>(8, 0u));
+  auto added = world.add_volume(broken);
+  ASSERT_FALSE(added);
+  EXPECT_NE(added.error().message.find("add_volume"), std::string::npos) << added.error().message;
+  EXPECT_FALSE(world.replace_volume(*v, broken));
+}
+
+// A moved-from world is empty and another world: its old handles are errors
+// there, and they keep working in the world they moved to.
+TEST(WorldHandles, MovedFromWorldTakesANewId) {
+  World a;
+  auto v = a.add_volume(build_scene("sphere", 4));
+  ASSERT_TRUE(v);
+  std::uint32_t id = a.id();
+  World b(std::move(a));
+  EXPECT_EQ(b.id(), id);
+  EXPECT_NE(a.id(), id);  // NOLINT(bugprone-use-after-move): moved-from state is specified
+  EXPECT_EQ(a.volume_count(), 0u);
+  EXPECT_TRUE(b.svo(*v));
+  auto again = a.add_volume(build_scene("sphere", 5));
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->index, v->index);
+  EXPECT_FALSE(a.svo(*v));     // b's handle, not a's
+  EXPECT_FALSE(b.svo(*again)); // a's handle, not b's
+  World c;
+  c = std::move(b);
+  EXPECT_EQ(c.id(), id);
+  EXPECT_EQ((*c.svo(*v))->depth(), 4);
+  EXPECT_FALSE(b.svo(*v));  // NOLINT(bugprone-use-after-move)
 }
 
 // A world of one transformed instance draws what the single-volume renderer

@@ -86,8 +86,10 @@ class World {
   };
 
   World();
-  World(World&&) noexcept = default;
-  World& operator=(World&&) noexcept = default;
+  // A moved-from World is empty and takes a new id, so the handles it gave
+  // out before are another world's (the moved-to one's) and fail its checks.
+  World(World&& other) noexcept;
+  World& operator=(World&& other) noexcept;
   World(const World&) = delete;  // a copy would accept the original's handles
   World& operator=(const World&) = delete;
 
@@ -126,6 +128,7 @@ class World {
  private:
   Result<std::uint32_t> check(VolumeHandle h, const char* what) const;
   Result<std::uint32_t> check(InstanceHandle h, const char* what) const;
+  void swap(World& other) noexcept;
 
   std::uint32_t id_;
   std::vector<VolumeSlot> volumes_;
