@@ -14,6 +14,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "octaray/builder.hpp"
 #include "octaray/log.hpp"
@@ -386,12 +387,18 @@ Status ChunkStreamer::Impl::edit(EditOp op, const Brush& brush, glm::vec3 color)
   if (!(h.x > 0.0f && h.y > 0.0f && h.z > 0.0f)) return Error{"edit: the brush size must be positive"};
   Edit e{op, brush, color, brush.center - h, brush.center + h};
   // Chunks whose box meets the brush's box (a voxel of margin).
-  float edge = std::ldexp(desc.voxel_size, desc.chunk_log2);
-  glm::ivec3 lo = glm::ivec3(glm::floor((e.lo - desc.voxel_size) / edge));
-  glm::ivec3 hi = glm::ivec3(glm::floor((e.hi + desc.voxel_size) / edge));
-  std::uint64_t chunks = static_cast<std::uint64_t>(hi.x - lo.x + 1) * static_cast<std::uint64_t>(hi.y - lo.y + 1) *
-                         static_cast<std::uint64_t>(hi.z - lo.z + 1);
-  if (chunks > 100000) return Error{"edit: the brush covers " + std::to_string(chunks) + " chunks (at most 100000)"};
+  // Counted in doubles first: chunk coordinates of a huge brush would
+  // overflow an int.
+  double edge = std::ldexp(static_cast<double>(desc.voxel_size), desc.chunk_log2);
+  glm::dvec3 lo_d = glm::floor((glm::dvec3(e.lo) - static_cast<double>(desc.voxel_size)) / edge);
+  glm::dvec3 hi_d = glm::floor((glm::dvec3(e.hi) + static_cast<double>(desc.voxel_size)) / edge);
+  double chunks = (hi_d.x - lo_d.x + 1.0) * (hi_d.y - lo_d.y + 1.0) * (hi_d.z - lo_d.z + 1.0);
+  constexpr double k_max_chunks = 100000.0;
+  if (!(chunks <= k_max_chunks)) return Error{"edit: the brush covers more than 100000 chunks"};
+  if (glm::any(glm::greaterThan(glm::abs(lo_d), glm::dvec3(1e9))) || glm::any(glm::greaterThan(glm::abs(hi_d), glm::dvec3(1e9)))) {
+    return Error{"edit: the brush lies beyond a billion chunks from the origin"};
+  }
+  glm::ivec3 lo(lo_d), hi(hi_d);
   std::uint64_t version = 0;
   {
     std::lock_guard lock(m);

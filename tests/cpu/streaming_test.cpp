@@ -97,6 +97,17 @@ TEST(Streaming, BadDescriptionsAreErrors) {
   EXPECT_FALSE((*s)->carve(b));
   b.half_extent = glm::vec3(std::nanf(""));
   EXPECT_FALSE((*s)->fill(b, glm::vec3(1.0f)));
+  // Brushes too large to rebuild, up to sizes whose chunk coordinates are
+  // past any integer, are refused (not kept as an edit nothing rebuilt).
+  for (float size : {1e6f, 1e12f, 1e20f, 3e38f}) {
+    b.half_extent = glm::vec3(size);
+    Status big = (*s)->carve(b);
+    ASSERT_FALSE(big) << size;
+    EXPECT_NE(big.error().message.find("more than 100000 chunks"), std::string::npos) << big.error().message;
+  }
+  b.center = glm::vec3(1e30f);
+  b.half_extent = glm::vec3(0.01f);
+  EXPECT_FALSE((*s)->carve(b));  // far past the streamed range
 }
 
 // Once the queue drains, every chunk within the near radius is resident at
