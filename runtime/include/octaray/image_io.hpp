@@ -1,6 +1,7 @@
 // octaray::import: image files through OpenImageIO.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <vector>
@@ -29,7 +30,11 @@ Status save_image(const std::filesystem::path& path, int width, int height, std:
 //   iterations loop steps of the ray
 Status save_aov_exr(const std::filesystem::path& path, int width, int height, std::span<const PixelHit> hits);
 
-// Reads an image as linear RGB (8-bit files are taken as sRGB).
+// The most pixels load_image reads (16384 x 16384): a header may claim any size.
+inline constexpr std::uint64_t k_max_image_pixels = 1ull << 28;
+// Reads an image as linear RGB (8- and 16-bit integer files are taken as
+// sRGB, float files as linear). Errors: missing, unreadable, empty, or
+// larger than k_max_image_pixels.
 Result<Image> load_image(const std::filesystem::path& path);
 
 // sRGB encoding of one linear channel (clamped to 0..1).

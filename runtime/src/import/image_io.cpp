@@ -84,6 +84,11 @@ Result<Image> load_image(const std::filesystem::path& path) {
   if (!in) return Error{path.string() + ": cannot open image (" + OIIO::geterror() + ")"};
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) return Error{path.string() + ": empty image"};
+  if (spec.nchannels > 64) return Error{path.string() + ": " + std::to_string(spec.nchannels) + " channels (at most 64)"};
+  if (static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) > k_max_image_pixels) {
+    return Error{path.string() + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                 " pixels is more than load_image reads (" + std::to_string(k_max_image_pixels) + ")"};
+  }
   bool encoded = spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
   std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data())) {
