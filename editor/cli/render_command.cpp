@@ -62,9 +62,9 @@ Result<glm::vec3> parse_vec3(const std::string& option, const std::string& text)
 // Where `octaray render model.glb` looks from: the whole unit cube in view.
 constexpr glm::vec3 k_mesh_camera_position{1.55f, 1.15f, 1.85f};
 
-// The scene file the options describe: a .json file read as it is, or the
-// defaults around a built-in scene name or an .svo path; then the options.
-Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
+// The scene the positional argument names: a .json file read as it is, or
+// the defaults around a built-in scene name, an .svo or a mesh path.
+Result<editor::SceneFile> base_scene(const RenderOptions& opt) {
   editor::SceneFile scene;
   if (ends_with(opt.scene, ".json")) {
     auto loaded = editor::load_scene_file(opt.scene);
@@ -81,6 +81,11 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt) {
   } else {
     scene.generator = opt.scene;
   }
+  return scene;
+}
+
+// The scene with the options over it (errors: bad option values).
+Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile scene) {
   if (opt.solid) {
     if (scene.mesh.empty()) return Error{"--solid applies to meshes (.gltf, .glb)"};
     scene.solid_fill = true;
@@ -312,7 +317,9 @@ int run_render(const RenderOptions& opt) {
   constexpr std::string_view k_cmd = "render";
   if (opt.path.empty() && opt.frames != 0) return fail(k_cmd, "--frames needs --path", k_exit_usage);
   if (!opt.path.empty() && !opt.aov.empty()) return fail(k_cmd, "--aov writes one frame; not with --path", k_exit_usage);
-  auto scene = scene_for(opt);
+  auto base = base_scene(opt);  // a missing, unreadable or malformed scene file: bad input
+  if (!base) return fail(k_cmd, base.error().message, k_exit_error);
+  auto scene = scene_for(opt, std::move(*base));
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_usage);
   std::string label;
   auto svo = tree_for(*scene, opt, label);

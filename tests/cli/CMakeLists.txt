@@ -108,14 +108,14 @@ cli_expect(render_svo 0 "${cli}|render|${work}/valid.svo|--width|32|--height|24|
            EXPECT "valid.png: 32x24 depth" FIXTURE cli_damaged)
 cli_expect(render_corrupt_svo nonzero "${cli}|render|${work}/flipped.svo|-o|${work}/flipped.png"
            EXPECT "flipped.svo: checksum mismatch" ABSENT ${work}/flipped.png FIXTURE cli_damaged)
-cli_expect(render_typo_key nonzero "${cli}|render|${data}/typo_key.json|-o|${work}/typo.png"
+cli_expect(render_typo_key 1 "${cli}|render|${data}/typo_key.json|-o|${work}/typo.png"
            EXPECT "typo_key.json: render.lod_bais: unknown key" ABSENT ${work}/typo.png)
 cli_expect(render_out_of_range nonzero "${cli}|render|${data}/out_of_range.json|-o|${work}/range.png"
            EXPECT "render.lod_bias: must be in 0..64")
 cli_expect(render_bad_param nonzero "${cli}|render|${data}/bad_param.json|-o|${work}/param.png"
            EXPECT "generator.params.radius: must be a number")
 cli_expect(render_broken_json nonzero "${cli}|render|${data}/broken.json|-o|${work}/broken.png" EXPECT "not valid JSON")
-cli_expect(render_missing_scene_file nonzero "${cli}|render|${work}/none.json|-o|${work}/none.png" EXPECT "none.json: cannot open")
+cli_expect(render_missing_scene_file 1 "${cli}|render|${work}/none.json|-o|${work}/none.png" EXPECT "none.json: cannot open")
 cli_expect(render_bad_mode nonzero "${cli}|render|sphere|--depth|4|--mode|wireframe|-o|${work}/m.png" EXPECT "unknown render mode 'wireframe'")
 cli_expect(render_bad_camera nonzero "${cli}|render|sphere|--depth|4|--camera-pos|1,2|-o|${work}/c.png" EXPECT "--camera-pos: expected x,y,z")
 cli_expect(render_nan_camera nonzero "${cli}|render|sphere|--depth|4|--camera-pos|nan,0,0|-o|${work}/c.png" EXPECT "--camera-pos")
