@@ -1,10 +1,11 @@
 // 01_embed_glfw: a host program that owns its GLFW window, its GL context and
 // its own drawing, and lets octaray raycast into its frame. Public API only.
-//   build/release/samples/01_embed_glfw/01_embed_glfw [--frames N]
+//   build/release/samples/01_embed_glfw [--frames N]
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include <epoxy/gl.h>
 #include <GLFW/glfw3.h>
@@ -24,13 +25,19 @@ int main(int argc, char** argv) {
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
 
-  auto scene = octaray::procgen::make_scene("sphere");
-  auto svo = octaray::build(**scene, {.depth = 8});
-  auto renderer = octaray::gl::Renderer::create({});
-  if (!svo || !renderer || !(*renderer)->upload(*svo)) {
-    std::fprintf(stderr, "01_embed_glfw: %s\n", !svo ? svo.error().message.c_str() : "renderer setup failed");
+  auto fail = [&](const std::string& message) {
+    std::fprintf(stderr, "01_embed_glfw: %s\n", message.c_str());
+    glfwDestroyWindow(window);
+    glfwTerminate();
     return 1;
-  }
+  };
+  auto scene = octaray::procgen::make_scene("sphere");
+  if (!scene) return fail(scene.error().message);
+  auto svo = octaray::build(**scene, {.depth = 8});
+  if (!svo) return fail(svo.error().message);
+  auto renderer = octaray::gl::Renderer::create({});
+  if (!renderer) return fail(renderer.error().message);
+  if (octaray::Status up = (*renderer)->upload(*svo); !up) return fail(up.error().message);
 
   for (int frame = 0; !glfwWindowShouldClose(window) && frame != frames; ++frame) {
     int w, h;

@@ -1,8 +1,8 @@
 // octaray: chunk streaming of an unbounded procedural world into a World.
 //
-//   auto field = octaray::procgen::make_world_terrain({});
+//   auto field = octaray::procgen::make_world_terrain({});   // Result<>: check it
 //   octaray::StreamingDesc desc;
-//   desc.field = std::move(field);
+//   desc.field = std::move(*field);
 //   auto streamer = octaray::ChunkStreamer::create(world, desc);
 //   each frame:  (*streamer)->update(camera.position);     // never waits for a build
 //                renderer->render(world, camera, settings, w, h);
@@ -17,6 +17,9 @@
 // the background; the old tree is drawn until the new one lands.
 //
 // Threading: call every method from one thread (the one that owns the World).
+// Lifetime: the streamer holds a reference to its World, which must outlive
+// it and must not be moved from while it runs; destroying the streamer
+// leaves the chunks it added in the World.
 #pragma once
 
 #include <cstdint>

@@ -105,6 +105,8 @@ class World {
   Status replace_volume(VolumeHandle volume, Svo svo, VolumeSource source);
   // Removes a volume. Errors: bad handle; instances still use it.
   Status remove_volume(VolumeHandle volume);
+  // Pointers into the world's slots: valid until the next add_volume,
+  // replace_volume or remove_volume (as a std::vector element's address).
   Result<const Svo*> svo(VolumeHandle volume) const;
   Result<const VolumeSource*> source(VolumeHandle volume) const;
   Result<std::uint64_t> revision(VolumeHandle volume) const;
