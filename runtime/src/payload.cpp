@@ -56,6 +56,7 @@ glm::vec3 payload_normal(Payload p) { return decode_normal(p & OCTARAY_NORMAL_MA
 Payload payload_without_normal(Payload p) { return ensure_solid(p & ~OCTARAY_NORMAL_MASK); }
 
 Payload average_payloads(const Payload* payloads, int count) {
+  if (count <= 0) return 0;  // nothing to average: empty space
   std::uint32_t r = 0, g = 0, b = 0;
   glm::vec3 normal_sum(0.0f);
   bool any_normal = false;

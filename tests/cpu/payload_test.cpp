@@ -37,6 +37,7 @@ TEST(Payload, AverageOfEqualPayloadsIsThatPayload) {
   EXPECT_GT(payload_normal(average_payloads(ps, 8)).z, 0.999f);
   Payload interior[2] = {make_interior_payload({1, 1, 1}), make_interior_payload({0, 0, 0})};
   EXPECT_FALSE(payload_has_normal(average_payloads(interior, 2)));
+  EXPECT_EQ(average_payloads(ps, 0), 0u);  // nothing to average: empty, not a division by zero
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ glm::vec3 decode_normal(std::uint32_t code);
 
 // Average of `count` solid payloads, as the builder stores in inner nodes:
 // colour channels averaged (rounded), normals of those that have one summed
-// and renormalised; no normal if none has one. Deterministic.
+// and renormalised; no normal if none has one. Deterministic. A count of
+// 0 (or less) gives 0, empty space.
 Payload average_payloads(const Payload* payloads, int count);
 
 }  // namespace octaray
