@@ -58,6 +58,28 @@ TEST(GltfVoxelise, RandomMeshesMatchBruteForce) {
   }
 }
 
+// Coincident triangles (each repeated 12 times, as a mesh instanced in
+// place) voxelise as the mesh does, and the binning octree stops where
+// splitting no longer sorts them. It still splits to its deepest level
+// along the lines where copies of two triangles meet (2225 nodes here),
+// but no longer over every surface (1936761 nodes before).
+TEST(GltfVoxelise, CoincidentTrianglesKeepTheOctreeSmall) {
+  SoupMesh once = random_soup(3, 40), repeated;
+  for (std::size_t t = 0; t + 2 < once.corners.size(); t += 3) {
+    for (int copy = 0; copy < 12; ++copy) repeated.corners.insert(repeated.corners.end(), once.corners.begin() + t, once.corners.begin() + t + 3);
+  }
+  auto single = load_ok(encode_soup(once, 0), {.transform = k_identity});
+  auto many = load_ok(encode_soup(repeated, 0), {.transform = k_identity});
+  ASSERT_TRUE(single && many);
+  Grid want = brute_force_voxels(as_triangles(once.corners), k_depth);
+  ASSERT_EQ(sampled_voxels(*many, k_depth), want);
+  expect_classify_exact(*many, want, k_depth);
+  std::printf("[ OCTREE   ] 40 triangles: %u nodes, level %d; each 12 times: %u nodes, level %d\n",
+              single->stats().octree_nodes, single->stats().octree_levels, many->stats().octree_nodes,
+              many->stats().octree_levels);
+  EXPECT_LT(many->stats().octree_nodes, 10000u);
+}
+
 TEST(GltfVoxelise, TouchingCountsAndDeepQueriesAgree) {
   // An axis-aligned square exactly on the plane x = 0.5 touches the voxels
   // on both sides; a query deeper than the binning octree still agrees.

@@ -1,5 +1,7 @@
 #include "triangle_octree.hpp"
 
+#include <algorithm>
+
 #include <tbb/parallel_for.h>
 
 #include <array>
@@ -93,17 +95,26 @@ bool OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List&
   return triangles.size() > desc_.split_above && level < desc_.max_level;
 }
 
+// Whether splitting sorts the triangles at all: some child that holds any
+// holds fewer than the node. Coincident triangles (a face repeated, a mesh
+// instanced in place) otherwise fill every child along their surface with
+// the whole list, down to max_level: a small file could take gigabytes.
+bool divides(const std::array<List, 8>& lists, std::size_t count) {
+  return std::any_of(lists.begin(), lists.end(), [&](const List& l) { return !l.empty() && l.size() < count; });
+}
+
 // Stores the node's list, then its eight children, each labelled from this
 // node (while this node's list is at hand) before recursing. Depth is
 // bounded by max_level, so recursion is fine.
 void OctreeBuilder::split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const {
   if (!store(tree, node, level, triangles)) return;
+  std::array<List, 8> lists = bin_children(level, coords, triangles);
+  if (!divides(lists, triangles.size())) return;
   auto first = static_cast<std::uint32_t>(tree.nodes.size());
   tree.nodes[node].first_child = first;
   tree.nodes.resize(tree.nodes.size() + 8);
   if (desc_.label_inside) tree.labels.resize(tree.nodes.size());
   Cube cube = cell_cube(level, coords);
-  std::array<List, 8> lists = bin_children(level, coords, triangles);
   for (int slot = 0; slot < 8; ++slot) {
     glm::ivec3 child = child_coords(coords, slot);
     if (desc_.label_inside) {
@@ -125,8 +136,9 @@ Tree OctreeBuilder::build() const {
   }
   if (desc_.label_inside) tree.labels.push_back(root_label());
   if (!store(tree, 0, 0, in_root)) return tree;
-  tree.nodes[0].first_child = 1;
   std::array<List, 8> lists = bin_children(0, glm::ivec3(0), in_root);
+  if (!divides(lists, in_root.size())) return tree;
+  tree.nodes[0].first_child = 1;
   std::array<Tree, 8> parts;
   for (int slot = 0; slot < 8; ++slot) {
     parts[slot].nodes.emplace_back();
