@@ -140,11 +140,8 @@ int run_build(const BuildOptions& opt) {
   if (!branching) return fail(k_cmd, "--branching: " + branching.error().message, k_exit_usage);
 
   std::filesystem::path output(opt.output);
-  std::filesystem::path dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) {
-    return fail(k_cmd, "-o " + opt.output + ": directory " + dir.string() + " does not exist", k_exit_error);
-  }
+  if (Status s = check_outputs({{"-o", opt.output, {".svo"}}}, {opt.scene}); !s) return fail(k_cmd, s.error().message, k_exit_usage);
 
   if (opt.solid && !editor::is_mesh_path(opt.scene)) return fail(k_cmd, "--solid applies to meshes (.gltf, .glb)", k_exit_usage);
   Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params, {.solid_fill = opt.solid});

@@ -23,6 +23,47 @@ bool looks_numeric(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+// Two names of one file: compared after resolving ".", ".." and links (the
+// file need not exist yet).
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ea, eb;
+  std::filesystem::path pa = std::filesystem::weakly_canonical(a, ea), pb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && pa == pb;
+}
+
+}  // namespace
+
+Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const OutputFile& o = outputs[i];
+    std::string what = o.option + " " + o.path;
+    if (o.path.empty()) return Error{o.option + ": an output file name is required"};
+    std::filesystem::path p(o.path);
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) return Error{what + ": is a directory, not a file"};
+    std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+    if (!std::filesystem::is_directory(dir, ec)) return Error{what + ": directory " + dir.string() + " does not exist"};
+    if (!o.extensions.empty()) {
+      std::string ext = p.extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      if (std::find(o.extensions.begin(), o.extensions.end(), ext) == o.extensions.end()) {
+        std::string list;
+        for (const std::string& e : o.extensions) list += (list.empty() ? "" : ", ") + e;
+        return Error{what + ": the file name must end in " + list};
+      }
+    }
+    for (const std::string& in : inputs) {
+      if (!in.empty() && same_file(o.path, in)) return Error{what + ": is the input " + in + " (it would be replaced)"};
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (same_file(o.path, outputs[j].path)) return Error{what + ": is also the " + outputs[j].option + " file"};
+    }
+  }
+  return {};
+}
+
 int fail(std::string_view command, std::string_view message, int code) {
   std::fflush(stdout);
   std::fprintf(stderr, "octaray %.*s: error: %.*s\n", static_cast<int>(command.size()), command.data(),

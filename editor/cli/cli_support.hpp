@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -16,12 +17,26 @@
 #include <nlohmann/json.hpp>
 
 #include "octaray/procgen/scenes.hpp"
+#include "octaray/result.hpp"
 #include "octaray/svo.hpp"
 
 namespace octaray::cli {
 
 // JSON with keys in insertion order, so output reads like the table.
 using Json = nlohmann::ordered_json;
+
+// A file a command will write, checked before any work: `option` names it
+// in errors ("-o", "--aov"); `extensions` lists the accepted endings (empty:
+// any).
+struct OutputFile {
+  std::string option;
+  std::string path;
+  std::vector<std::string> extensions;
+};
+// Errors: an output that is empty, a directory, in a folder that does not
+// exist, of an extension not accepted, the same file as an input (which it
+// would replace) or as another output (one would overwrite the other).
+Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs);
 
 // Prints "octaray <command>: error: <message>" to stderr and returns `code`.
 int fail(std::string_view command, std::string_view message, int code);

@@ -232,25 +232,30 @@ Result<std::string> frame_name(const std::string& pattern, int n) {
     return Error{"-o " + pattern + ": a path needs one frame number in the name, e.g. frames/%04d.png"};
   }
   std::string spec = pattern.substr(at, end - at + 1);
-  char number[32];
+  if (end - at > 4) return Error{"-o " + pattern + ": a frame number of at most 99 digits, e.g. %04d"};  // "%0NNd"
+  char number[128];  // a width of at most 99
   std::snprintf(number, sizeof number, spec.c_str(), n);
   return pattern.substr(0, at) + number + pattern.substr(end + 1);
 }
 
+// Image formats -o may name (OpenImageIO writers every build has).
+const std::vector<std::string> k_image_extensions{".png", ".exr", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".tga", ".hdr"};
+
+// The image a single render writes: -o, or SCENE.png.
+std::string image_output(const RenderOptions& opt) {
+  return opt.output.empty() ? std::filesystem::path(opt.scene).stem().string() + ".png" : opt.output;
+}
+
+// The frame names of --path: -o, or frames/%04d.png.
+std::string frame_pattern(const RenderOptions& opt) { return opt.output.empty() ? "frames/%04d.png" : opt.output; }
+
 // Renders every frame of a camera path: on the GPU through one renderer,
 // so reprojection carries from frame to frame; on the CPU each frame in full.
-int run_path(const RenderOptions& opt, const editor::SceneFile& scene, const Svo& svo, const std::string& label) {
+int run_path(const RenderOptions& opt, const CameraPath& path, const editor::SceneFile& scene, const Svo& svo,
+             const std::string& label) {
   constexpr std::string_view k_cmd = "render";
-  auto path = load_camera_path(opt.path);
-  if (!path) return fail(k_cmd, path.error().message, k_exit_error);
-  std::string pattern = opt.output.empty() ? "frames/%04d.png" : opt.output;
-  if (auto first = frame_name(pattern, 1); !first) return fail(k_cmd, first.error().message, k_exit_usage);
-  std::filesystem::path dir = std::filesystem::path(*frame_name(pattern, 1)).parent_path();
-  std::error_code ec;
-  if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-  if (ec) return fail(k_cmd, "cannot create " + dir.string() + ": " + ec.message(), k_exit_error);
-
-  std::vector<Camera> cameras = sample_camera_path(*path, opt.frames);
+  std::string pattern = frame_pattern(opt);
+  std::vector<Camera> cameras = sample_camera_path(path, opt.frames);
   for (Camera& c : cameras) c.near_plane = scene.near_plane, c.far_plane = scene.far_plane;
   std::unique_ptr<gl::HeadlessContext> context;
   std::unique_ptr<gl::Renderer> renderer;
@@ -290,6 +295,11 @@ int run_path(const RenderOptions& opt, const editor::SceneFile& scene, const Svo
       frame = std::move(*f);
     }
     std::string name = *frame_name(pattern, static_cast<int>(i) + 1);
+    // The pattern may number folders too ("run%d/frame.png").
+    std::filesystem::path dir = std::filesystem::path(name).parent_path();
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    if (ec) return fail(k_cmd, "cannot create " + dir.string() + ": " + ec.message(), k_exit_error);
     if (Status s = save_image(name, frame.width, frame.height, frame.color); !s) return fail(k_cmd, s.error().message, k_exit_error);
     const FrameStats& st = frame.stats;
     if (i > 0) recast += st.recast_fraction;
@@ -321,19 +331,35 @@ int run_render(const RenderOptions& opt) {
   if (!base) return fail(k_cmd, base.error().message, k_exit_error);
   auto scene = scene_for(opt, std::move(*base));
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_usage);
+  // Everything that can be checked before the build and the render.
+  Result<CameraPath> path = Error{"no --path"};
+  std::vector<OutputFile> outputs;
+  if (!opt.path.empty()) {
+    path = load_camera_path(opt.path);
+    if (!path) return fail(k_cmd, path.error().message, k_exit_error);
+    auto first = frame_name(frame_pattern(opt), 1);
+    if (!first) return fail(k_cmd, first.error().message, k_exit_usage);
+  } else {
+    outputs.push_back({"-o", image_output(opt), k_image_extensions});
+  }
+  if (!opt.aov.empty()) outputs.push_back({"--aov", opt.aov, {".exr"}});
+  if (!opt.stats_json.empty()) outputs.push_back({"--stats-json", opt.stats_json, {}});
+  if (Status s = check_outputs(outputs, {opt.scene, scene->svo.string(), scene->mesh.string(), opt.path}); !s) {
+    return fail(k_cmd, s.error().message, k_exit_usage);
+  }
   std::string label;
   auto svo = tree_for(*scene, opt, label);
   if (!svo) return fail(k_cmd, svo.error().message, svo.error().message == "cancelled" ? k_exit_cancelled : k_exit_error);
   if (!opt.path.empty()) {
     RenderOptions with_frames = opt;
     if (with_frames.frames == 0) with_frames.frames = 60;
-    return run_path(with_frames, *scene, *svo, label);
+    return run_path(with_frames, *path, *scene, *svo, label);
   }
 
   std::string backend;
   auto frame = render_frame(*svo, *scene, opt, backend);
   if (!frame) return fail(k_cmd, frame.error().message, k_exit_error);
-  std::string output = opt.output.empty() ? std::filesystem::path(opt.scene).stem().string() + ".png" : opt.output;
+  std::string output = image_output(opt);
   if (Status s = save_image(output, frame->width, frame->height, frame->color); !s) return fail(k_cmd, s.error().message, k_exit_error);
   if (!opt.aov.empty()) {
     if (Status s = save_aov_exr(opt.aov, frame->width, frame->height, frame->hits); !s) return fail(k_cmd, s.error().message, k_exit_error);

@@ -153,6 +153,20 @@ cli_expect(path_bad_key nonzero "${cli}|render|sphere|--depth|4|--path|${data}/b
            EXPECT "bad_path.json: keys\\[0\\].fvo: unknown key")
 cli_expect(path_bad_pattern nonzero "${cli}|render|sphere|--depth|4|--path|${data}/orbit_path.json|-o|${work}/plain.png"
            EXPECT "one frame number" ABSENT ${work}/plain.png)
+cli_expect(path_numbered_folders 0 "${cli}|render|sphere|--depth|4|--width|16|--height|16|--backend|cpu|--path|${data}/orbit_path.json|--frames|2|-o|${work}/run%d/f.png"
+           EXPECT "run2/f.png: frame 2/2")
+cli_expect(path_wide_number 0 "${cli}|render|sphere|--depth|4|--width|16|--height|16|--backend|cpu|--path|${data}/orbit_path.json|--frames|2|-o|${work}/wide/%040d.png"
+           EXPECT "0000000000000000000000000000000000000002.png: frame 2/2")
+
+# Outputs are checked before any work: none may replace an input or another output.
+cli_expect(render_stats_over_input 2 "${cli}|render|${work}/valid.svo|--backend|cpu|-o|${work}/vi.png|--stats-json|${work}/valid.svo"
+           EXPECT "--stats-json .*valid.svo: is the input" ABSENT ${work}/vi.png FIXTURE cli_damaged)
+cli_expect(render_aov_over_image 2 "${cli}|render|sphere|--depth|4|-o|${work}/same.exr|--aov|${work}/same.exr"
+           EXPECT "--aov .*same.exr: is also the -o file" ABSENT ${work}/same.exr)
+cli_expect(render_aov_not_exr 2 "${cli}|render|sphere|--depth|4|-o|${work}/ap.png|--aov|${work}/ap_aov.png"
+           EXPECT "ap_aov.png: the file name must end in .exr" ABSENT ${work}/ap.png)
+cli_expect(render_output_folder_missing 2 "${cli}|render|sphere|--depth|4|-o|${work}/no/such/x.png" EXPECT "does not exist")
+cli_expect(build_over_mesh 2 "${cli}|build|${data}/cube.gltf|-o|${data}/cube.gltf" EXPECT "must end in .svo")
 cli_expect(frames_without_path nonzero "${cli}|render|sphere|--depth|4|--frames|3|-o|${work}/f.png" EXPECT "--frames needs --path")
 cli_expect(beam_bad_value nonzero "${cli}|render|sphere|--depth|4|--beam|maybe|-o|${work}/b.png" EXPECT "--beam")
 
