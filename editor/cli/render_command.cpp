@@ -98,6 +98,9 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile 
     if (!b) return Error{"--branching: " + b.error().message};
     scene.branching = *b;
   }
+  // CLI11's range checks let NaN through (every comparison with it is false).
+  if (opt.fov && !std::isfinite(*opt.fov)) return Error{"--fov: must be a number in 1..170"};
+  if (opt.lod_bias && !std::isfinite(*opt.lod_bias)) return Error{"--lod-bias: must be a number in 0..64"};
   if (opt.fov) scene.fov_y_degrees = *opt.fov;
   if (opt.lod_bias) scene.render.lod_bias = *opt.lod_bias;
   if (opt.max_iterations) scene.render.max_iterations = *opt.max_iterations;
@@ -120,6 +123,7 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile 
     if (!v) return v.error();
     scene.camera_target = *v;
   }
+  if (scene.camera_position == scene.camera_target) return Error{"--camera-target: must differ from the camera position"};
   return scene;
 }
 

@@ -174,6 +174,7 @@ Status read_camera(const Reader& r, SceneFile& scene) {
   OCTARAY_TRY(r.unknown_keys({"position", "target", "fov", "near", "far", "bookmarks"}));
   OCTARAY_TRY(r.vec3("position", scene.camera_position, -1e6, 1e6));
   OCTARAY_TRY(r.vec3("target", scene.camera_target, -1e6, 1e6));
+  if (scene.camera_position == scene.camera_target) return Error{r.where("target") + "must differ from position"};
   OCTARAY_TRY(r.number("fov", scene.fov_y_degrees, 1.0, 170.0));
   OCTARAY_TRY(r.number("near", scene.near_plane, 0.0, 1e6));
   OCTARAY_TRY(r.number("far", scene.far_plane, 1e-6, 1e9));

@@ -167,6 +167,9 @@ cli_expect(render_aov_not_exr 2 "${cli}|render|sphere|--depth|4|-o|${work}/ap.pn
            EXPECT "ap_aov.png: the file name must end in .exr" ABSENT ${work}/ap.png)
 cli_expect(render_output_folder_missing 2 "${cli}|render|sphere|--depth|4|-o|${work}/no/such/x.png" EXPECT "does not exist")
 cli_expect(build_over_mesh 2 "${cli}|build|${data}/cube.gltf|-o|${data}/cube.gltf" EXPECT "must end in .svo")
+cli_expect(render_fov_nan 2 "${cli}|render|sphere|--depth|4|--fov|nan|-o|${work}/fn.png" EXPECT "--fov: must be a number" ABSENT ${work}/fn.png)
+cli_expect(render_camera_on_target 2 "${cli}|render|sphere|--depth|4|--camera-pos|1,1,1|--camera-target|1,1,1|-o|${work}/ct.png"
+           EXPECT "must differ from the camera position" ABSENT ${work}/ct.png)
 cli_expect(frames_without_path nonzero "${cli}|render|sphere|--depth|4|--frames|3|-o|${work}/f.png" EXPECT "--frames needs --path")
 cli_expect(beam_bad_value nonzero "${cli}|render|sphere|--depth|4|--beam|maybe|-o|${work}/b.png" EXPECT "--beam")
 
