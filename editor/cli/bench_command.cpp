@@ -79,7 +79,8 @@ std::vector<BenchScene> protocol_scenes(const BenchOptions& opt) {
     std::vector<BenchScene> chosen;
     for (const std::string& s : opt.scenes) {
       auto it = std::find_if(out.begin(), out.end(), [&](const BenchScene& b) {
-        return b.name == s || std::filesystem::path(b.name).stem() == std::filesystem::path(s).stem();
+        // The protocol's mesh may be named by its file's stem ("dragon_vrip_res2").
+        return b.name == s || (editor::is_mesh_path(b.name) && std::filesystem::path(b.name).stem() == s);
       });
       chosen.push_back(it != out.end() ? *it : BenchScene{s, 10});
     }
@@ -259,6 +260,15 @@ std::string on_off(bool b) { return b ? "on" : "off"; }
 int run_bench(const BenchOptions& opt) {
   constexpr std::string_view k_cmd = "bench";
   std::vector<BenchScene> scenes = protocol_scenes(opt);
+  // What can fail is checked before minutes of measuring: the JSON file and every scene.
+  if (Status s = check_outputs({{"--json", opt.json, {".json"}}}, {}); !s) return fail(k_cmd, s.error().message, k_exit_usage);
+  for (const BenchScene& bs : scenes) {
+    if (editor::is_mesh_path(bs.name)) {
+      if (Status s = check_regular_file(bs.name); !s) return fail(k_cmd, s.error().message, k_exit_error);
+    } else if (auto g = procgen::make_scene(bs.name); !g) {
+      return fail(k_cmd, g.error().message, k_exit_usage);
+    }
+  }
   Gpu gpu;
   if (opt.backend != "cpu") {
     gpu = make_gpu();

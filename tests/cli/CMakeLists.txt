@@ -173,6 +173,10 @@ cli_expect(render_camera_on_target 2 "${cli}|render|sphere|--depth|4|--camera-po
 cli_expect(frames_without_path nonzero "${cli}|render|sphere|--depth|4|--frames|3|-o|${work}/f.png" EXPECT "--frames needs --path")
 cli_expect(beam_bad_value nonzero "${cli}|render|sphere|--depth|4|--beam|maybe|-o|${work}/b.png" EXPECT "--beam")
 
+cli_expect(bench_json_folder_missing 2 "${cli}|bench|sphere|--quick|--json|${work}/no/such/b.json" EXPECT "--json .*does not exist")
+cli_expect(bench_unknown_scene_first 2 "${cli}|bench|sphere|teapot|--quick|--json|${work}/bt.json" EXPECT "unknown scene 'teapot'"
+           REJECT "== sphere" ABSENT ${work}/bt.json)
+
 # The benchmark protocol, end to end, tiny.
 add_test(NAME cli.bench_quick COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DWORK=${work}
                                       -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick.cmake)
