@@ -106,6 +106,13 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
     if (!std::isfinite(h.bounds_min[a]) || !std::isfinite(h.bounds_max[a]) || !(h.bounds_min[a] < h.bounds_max[a])) {
       return Error{"bounds are not a finite box with min < max"};
     }
+    // A box a renderer can invert in floats: not past 1e12 world units, and
+    // a voxel at least 1e-9 wide (else its transform is singular).
+    double lo = h.bounds_min[a], hi = h.bounds_max[a];
+    if (std::abs(lo) > 1e12 || std::abs(hi) > 1e12) return Error{"bounds reach past 1e12 world units"};
+    if ((hi - lo) / std::ldexp(1.0, static_cast<int>(h.depth)) < 1e-9) {
+      return Error{"bounds give voxels narrower than 1e-9 world units"};
+    }
   }
   if (words.size() >= 0xFFFFFFF0u) return Error{"node buffer too large"};
   std::vector<std::uint32_t> starts;

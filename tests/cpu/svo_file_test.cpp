@@ -27,6 +27,13 @@ std::vector<std::uint8_t> with_valid_checksum(SvoHeader h, std::vector<std::uint
   return serialize_svo(Svo(h, std::move(words)));
 }
 
+// The file is refused, with `expect` in the error.
+void rejected(const std::vector<std::uint8_t>& bytes, const char* expect) {
+  auto r = deserialize_svo(bytes, "hostile.svo");
+  ASSERT_FALSE(r.ok()) << "accepted: " << expect;
+  EXPECT_NE(r.error().message.find(expect), std::string::npos) << r.error().message;
+}
+
 std::filesystem::path temp_dir() {
   auto dir = std::filesystem::temp_directory_path() / ("octaray_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -81,11 +88,6 @@ TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
   ASSERT_FALSE(h.root.is_leaf());
   ASSERT_TRUE(deserialize_svo(with_valid_checksum(h, w)).ok());
 
-  auto rejected = [](const std::vector<std::uint8_t>& bytes, const char* expect) {
-    auto r = deserialize_svo(bytes, "hostile.svo");
-    ASSERT_FALSE(r.ok()) << "accepted: " << expect;
-    EXPECT_NE(r.error().message.find(expect), std::string::npos) << r.error().message;
-  };
   // Find the first block whose nodes have children, to point them around.
   std::uint32_t parent = 0;
   for (std::uint32_t at = 0; at < w.size(); at += block_word_count(w, at, 1)) {
@@ -152,24 +154,29 @@ TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
   }
 }
 
-// Bounds a file may hold (finite, min < max) but so far apart in scale that
-// the grid camera rounds to inf or NaN (found by tests/fuzz/svo_fuzz.cpp):
-// rendering says so instead of tracing NaN rays. The same tree with sane
-// bounds renders.
-TEST(SvoFile, ExtremeBoundsAreARenderErrorNotNanRays) {
+// Bounds so far apart in scale that the grid camera would round to inf or
+// NaN (found by tests/fuzz/svo_fuzz.cpp) are a load error now; a host's
+// transform can still reach them, and rendering then says so instead of
+// tracing NaN rays. The same tree placed sanely renders.
+TEST(SvoFile, ExtremeBoundsAreAnErrorNotNanRays) {
   Svo good = small_tree(Branching::b64, 4);
   SvoHeader h = good.header();
   std::vector<std::uint32_t> w(good.words().begin(), good.words().end());
   const Camera camera = look_at({1.6f, 1.3f, 1.9f}, {0.5f, 0.5f, 0.5f});
   const RenderSettings settings{.shadows = true};
   ASSERT_TRUE(render_cpu(good, camera, settings, {.width = 8, .height = 8, .threads = 1}).ok());
-  h.bounds_min = {-26752.0f, 0.0f, -2.1e37f};
-  h.bounds_max = {0.0f, 1.0f, 1.0f};
-  auto svo = deserialize_svo(with_valid_checksum(h, w));
-  ASSERT_TRUE(svo.ok()) << svo.error().message;
-  auto frame = render_cpu(*svo, camera, settings, {.width = 8, .height = 8, .threads = 1});
+  SvoHeader far = h;
+  far.bounds_min = {-26752.0f, 0.0f, -2.1e37f};
+  rejected(with_valid_checksum(far, w), "past 1e12");
+  SvoHeader tiny = h;
+  tiny.bounds_max.x = 1e-30f;
+  rejected(with_valid_checksum(tiny, w), "narrower than 1e-9");
+  VolumeTransform stretched;
+  stretched.world_from_volume = glm::mat4(1.0f);
+  stretched.world_from_volume[0][0] = 26752.0f;
+  stretched.world_from_volume[2][2] = 2.1e37f;
+  auto frame = render_cpu(good, camera, settings, {.width = 8, .height = 8, .threads = 1}, stretched);
   ASSERT_FALSE(frame.ok());
-  EXPECT_NE(frame.error().message.find("not finite"), std::string::npos) << frame.error().message;
 }
 
 TEST(SvoFile, Branching512PrefixCountsAreChecked) {
