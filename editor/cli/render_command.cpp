@@ -86,6 +86,15 @@ Result<editor::SceneFile> base_scene(const RenderOptions& opt) {
 
 // The scene with the options over it (errors: bad option values).
 Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile scene) {
+  // Options that do nothing here are said to, not silently dropped.
+  if (!opt.path.empty() && (opt.camera_pos || opt.camera_target || opt.fov)) {
+    std::fprintf(stderr, "octaray render: warning: --camera-pos, --camera-target and --fov are ignored: a --path sets "
+                         "the camera of every frame\n");
+  }
+  if (!scene.svo.empty() && (opt.depth || opt.branching || !opt.params.empty())) {
+    std::fprintf(stderr, "octaray render: warning: --depth, --branching and --param are ignored: %s is built already\n",
+                 scene.svo.string().c_str());
+  }
   if (opt.solid) {
     if (scene.mesh.empty()) return Error{"--solid applies to meshes (.gltf, .glb)"};
     scene.solid_fill = true;
