@@ -14,6 +14,11 @@
 
 namespace octaray {
 
+// The checks every CPU frame makes before it allocates: threads 0..1024,
+// and a colour and hit buffer that fit in the machine's physical memory (a
+// 16384 x 16384 frame takes about 12 GiB).
+Status check_cpu_frame(const CpuRenderDesc& desc);
+
 // What one pixel cast.
 struct PixelCounts {
   std::uint64_t rays = 0, primary = 0, iterations = 0;

@@ -3,6 +3,7 @@
 // ray, so the image is the same for any thread count.
 #include <chrono>
 #include <cmath>
+#include <unistd.h>
 
 #include "cpu_pixels.hpp"
 #include "frame_params.hpp"
@@ -48,11 +49,24 @@ Status check_settings(const RenderSettings& s) {
   return {};
 }
 
+Status check_cpu_frame(const CpuRenderDesc& desc) {
+  if (desc.threads < 0 || desc.threads > 1024) return Error{"threads must be 0..1024 (got " + std::to_string(desc.threads) + ")"};
+  std::uint64_t pixels = static_cast<std::uint64_t>(std::max(desc.width, 0)) * static_cast<std::uint64_t>(std::max(desc.height, 0));
+  std::uint64_t bytes = pixels * (sizeof(glm::vec3) + sizeof(PixelHit));
+  long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  std::uint64_t physical = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
+  if (physical > 0 && bytes > physical) {
+    return Error{"a " + std::to_string(desc.width) + "x" + std::to_string(desc.height) + " CPU frame needs " +
+                 std::to_string(bytes >> 20) + " MiB, more than this machine's " + std::to_string(physical >> 20) + " MiB"};
+  }
+  return {};
+}
+
 Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSettings& settings,
                             const CpuRenderDesc& desc, const VolumeTransform& transform) {
   auto setup = make_frame_setup(svo.header(), camera, settings, desc.width, desc.height, transform);
   if (!setup) return setup.error();
-  if (desc.threads < 0) return Error{"threads must be >= 0"};
+  if (Status s = check_cpu_frame(desc); !s) return s.error();
   auto start = std::chrono::steady_clock::now();
 
   CpuFrame frame;

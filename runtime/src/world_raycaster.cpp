@@ -7,7 +7,7 @@ namespace octaray {
 
 Result<CpuFrame> render_cpu(const World& world, const Camera& camera, const RenderSettings& settings,
                             const CpuRenderDesc& desc) {
-  if (desc.threads < 0) return Error{"threads must be >= 0"};
+  if (Status s = check_cpu_frame(desc); !s) return s.error();
   auto start = std::chrono::steady_clock::now();
   WorldDraw draw;
   if (Status s = make_world_draw(world, camera, settings, desc.width, desc.height, draw); !s) return s.error();

@@ -309,6 +309,11 @@ TEST(Raycaster, ThreadCountDoesNotChangeAPixel) {
   }
   EXPECT_EQ(one->stats.total_iterations, many->stats.total_iterations);
   EXPECT_EQ(one->stats.rays_cast, many->stats.rays_cast);
+  for (int threads : {-1, 1025, 1000000}) {
+    auto bad = render_cpu(*svo, Camera{}, settings, {.width = 8, .height = 8, .threads = threads});
+    ASSERT_FALSE(bad.ok()) << threads;
+    EXPECT_NE(bad.error().message.find("threads must be 0..1024"), std::string::npos) << bad.error().message;
+  }
 }
 
 TEST(Raycaster, LodCutsIterationsAndStaysClose) {

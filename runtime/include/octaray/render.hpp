@@ -98,7 +98,7 @@ struct FrameStats {
 struct CpuRenderDesc {
   int width = 1280;
   int height = 720;
-  int threads = 0;  // 0 = all cores; the image is the same for any count
+  int threads = 0;  // 0..1024, 0 = all cores; the image is the same for any count
 };
 
 // A finished CPU frame: linear RGB per pixel, row 0 at the top.
