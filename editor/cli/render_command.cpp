@@ -2,6 +2,7 @@
 // a glTF mesh -> a PNG/EXR image, with optional per-pixel hit data (--aov)
 // and frame statistics (--stats-json). Command-line options override the
 // scene file.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -45,8 +46,13 @@ struct RenderOptions {
   int frames = 0;                                 // frames along the path
 };
 
+// A file name ending, in any case (SCENE.JSON, tree.SVO).
 bool ends_with(const std::string& s, std::string_view suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
+  }
+  return true;
 }
 
 Result<glm::vec3> parse_vec3(const std::string& option, const std::string& text) {

@@ -43,6 +43,7 @@ std::string value_problem(const ParamDesc& desc, glm::vec3 value) {
   const int components = desc.type == ParamType::color ? 3 : 1;
   for (int i = 0; i < components; ++i) {
     std::ostringstream out;
+    out.precision(10);  // whole numbers up to 2^24 print in full (seed 16777217, not 1.67772e+07)
     if (!std::isfinite(value[i])) {
       out << "is not a finite number";
       return out.str();
