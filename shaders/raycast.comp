@@ -344,7 +344,10 @@ PixelCounts raycast_pixel(ivec2 px) {
   }
   imageStore(color_image, ivec2(px.x, frame.image.y - 1 - px.y), vec4(o.color, 1.0f));
 #if OCTARAY_WRITE_HITS
-  hits[q] = HitRecord(o.hit.cell, o.hit.hit ? o.hit.level : -1, o.hit.t, o.hit.payload, o.hit.iterations, o.hit.face + 1);
+  // The bound range stops at the storage block limit (read_hits() then refuses the frame).
+  if (q < uint(hits.length())) {
+    hits[q] = HitRecord(o.hit.cell, o.hit.hit ? o.hit.level : -1, o.hit.t, o.hit.payload, o.hit.iterations, o.hit.face + 1);
+  }
 #endif
   if (rp.flags.z != 0) {
     history_out[q] = HistoryRecord(uvec4(floatBitsToUint(o.point), o.hit.hit ? o.hit.payload : 0u),

@@ -88,8 +88,11 @@ void main() {
     imageStore(color_image, ivec2(px.x, frame.image.y - 1 - px.y), vec4(o.color, 1.0f));
 #if OCTARAY_WRITE_HITS
     int instance = o.draw >= 0 ? int(instances[o.draw].nodes.z) : 0;
-    hits[px.y * frame.image.x + px.x] = HitRecord(o.hit.cell, o.draw >= 0 ? o.hit.level : -1, o.hit.t, o.hit.payload,
-                                                  o.hit.iterations, o.hit.face + 1 + 4 * instance);
+    uint q = uint(px.y * frame.image.x + px.x);
+    if (q < uint(hits.length())) {  // the bound range stops at the storage block limit
+      hits[q] = HitRecord(o.hit.cell, o.draw >= 0 ? o.hit.level : -1, o.hit.t, o.hit.payload, o.hit.iterations,
+                          o.hit.face + 1 + 4 * instance);
+    }
 #endif
 #if OCTARAY_GPU_STATS
     atomicAdd(group_rays, uint(o.rays));

@@ -177,27 +177,31 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, s
 }
 
 // One frame on the GPU through a headless GL 4.5 context: the same shared
-// traversal as the CPU; colour, hits and counts are read back.
-Result<CpuFrame> render_gpu(const Svo& svo, const editor::SceneFile& scene) {
+// traversal as the CPU; colour and counts are read back, and the hits where
+// `hits_wanted` (--aov).
+Result<CpuFrame> render_gpu(const Svo& svo, const editor::SceneFile& scene, bool hits_wanted) {
   auto context = gl::HeadlessContext::create();
   if (!context) return context.error();
-  auto renderer = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
+  auto renderer = gl::Renderer::create({.write_hits = hits_wanted, .color_format = gl::ColorFormat::rgba32f});
   if (!renderer) return renderer.error();
   if (Status s = (*renderer)->upload(svo); !s) return s.error();
   Camera camera = editor::scene_camera(scene);
   // The first frame pays for shader compilation on some drivers; time the
   // second, cast in full (not reprojected from the first).
+  RenderSettings settings = scene.render;
+  settings.reprojection = false;  // each pass is cast in full: nothing to keep history for
   for (int pass = 0; pass < 2; ++pass) {
-    (*renderer)->invalidate_history();
-    if (Status s = (*renderer)->render(camera, scene.render, scene.width, scene.height); !s) return s.error();
+    if (Status s = (*renderer)->render(camera, settings, scene.width, scene.height); !s) return s.error();
   }
   CpuFrame frame{scene.width, scene.height, {}, {}, {}};
   auto color = (*renderer)->read_color();
-  auto hits = (*renderer)->read_hits();
   if (!color) return color.error();
-  if (!hits) return hits.error();
   frame.color = std::move(*color);
-  frame.hits = std::move(*hits);
+  if (hits_wanted) {
+    auto hits = (*renderer)->read_hits();
+    if (!hits) return hits.error();
+    frame.hits = std::move(*hits);
+  }
   gl::RendererStats stats = (*renderer)->stats();
   frame.stats = stats.frame;
   return frame;
@@ -207,7 +211,7 @@ Result<CpuFrame> render_gpu(const Svo& svo, const editor::SceneFile& scene) {
 // no GL 4.5 context can be made.
 Result<CpuFrame> render_frame(const Svo& svo, const editor::SceneFile& scene, const RenderOptions& opt, std::string& used) {
   if (opt.backend != "cpu") {
-    auto frame = render_gpu(svo, scene);
+    auto frame = render_gpu(svo, scene, !opt.aov.empty());
     if (frame || opt.backend == "gpu") {
       used = "gpu";
       return frame;

@@ -8,6 +8,7 @@
 #include "gl_test.hpp"
 #include "hit_compare.hpp"
 #include "octaray/builder.hpp"
+#include "octaray/world.hpp"
 #include "test_generators.hpp"
 
 namespace octaray::test {
@@ -85,10 +86,10 @@ TEST_P(PagedNodesTest, TreeSplitOverPagesRendersAsOnTheCpu) {
   ASSERT_TRUE(valid.ok());
   std::uint64_t bytes = valid->words().size() * 4;
   gl::RendererDesc desc;
-  desc.max_node_page_bytes = std::bit_floor(bytes / 3);  // 3 to 6 pages
+  desc.max_storage_block_bytes = std::bit_floor(bytes / 3);  // 3 to 6 pages
   auto renderer = make_renderer(desc);
   ASSERT_NE(renderer, nullptr);
-  std::uint64_t pages = (bytes + desc.max_node_page_bytes - 1) / desc.max_node_page_bytes;
+  std::uint64_t pages = (bytes + desc.max_storage_block_bytes - 1) / desc.max_storage_block_bytes;
   ASSERT_TRUE(renderer->upload(*valid).ok());
   EXPECT_EQ(renderer->stats().node_buffer_bytes, bytes);
 
@@ -114,7 +115,7 @@ TEST_P(PagedNodesTest, TreeSplitOverPagesRendersAsOnTheCpu) {
     ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
     compare_hits(*render_cpu(corrupt, camera, settings, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
   }
-  std::uint32_t split = static_cast<std::uint32_t>(desc.max_node_page_bytes / 4 + 5);
+  std::uint32_t split = static_cast<std::uint32_t>(desc.max_storage_block_bytes / 4 + 5);
   ASSERT_TRUE(renderer->update_range(*valid, 0, split).ok());
   ASSERT_TRUE(renderer->update_range(*valid, split, size - split).ok());
   for (const Camera& camera : random_cameras(19u, 2)) {
@@ -134,7 +135,7 @@ TEST_F(PagedNodesTest, TreeLargerThanEveryPageIsAnErrorNamingTheLimit) {
   auto svo = build(generator, build_desc(7));
   ASSERT_TRUE(svo.ok());
   gl::RendererDesc desc;
-  desc.max_node_page_bytes = 64;  // 8 pages of 64 bytes at most: far too small
+  desc.max_storage_block_bytes = 64;  // 8 pages of 64 bytes at most: far too small
   auto renderer = make_renderer(desc);
   ASSERT_NE(renderer, nullptr);
   Status st = renderer->upload(*svo);
@@ -145,6 +146,109 @@ TEST_F(PagedNodesTest, TreeLargerThanEveryPageIsAnErrorNamingTheLimit) {
 
 INSTANTIATE_TEST_SUITE_P(Branchings, PagedNodesTest, ::testing::Values(8, 64, 512),
                          [](const ::testing::TestParamInfo<int>& i) { return std::string("b").append(std::to_string(i.param)); });
+
+// Per-pixel buffers larger than one storage block (llvmpipe allows 128 MiB:
+// the reprojection history of a 2560x1440 frame) are never bound past the
+// limit: such a frame is cast whole, its hit records past the limit are not
+// written and read_hits() says so, and the image is the same as without the
+// limit. A world volume larger than the limit is not drawn.
+class StorageBlockLimitTest : public GlTest {};
+
+constexpr int k_limit_w = 48, k_limit_h = 40;
+constexpr std::uint64_t k_limit_pixels = static_cast<std::uint64_t>(k_limit_w) * k_limit_h;
+
+gl::RendererStats finished_stats(gl::Renderer& renderer) {
+  glFinish();
+  return renderer.stats();
+}
+
+TEST_F(StorageBlockLimitTest, FrameWhoseHistoryDoesNotFitIsCastWhole) {
+  BoxesGenerator generator(5u, 7, 12, 5);
+  auto svo = build(generator, build_desc(6));
+  ASSERT_TRUE(svo.ok());
+  gl::RendererDesc tight;
+  tight.max_storage_block_bytes = k_limit_pixels * 40;  // hit records (32 bytes a pixel) fit, history (48) does not
+  auto limited = make_renderer(tight), plain = make_renderer();
+  ASSERT_NE(limited, nullptr);
+  ASSERT_NE(plain, nullptr);
+  ASSERT_TRUE(limited->upload(*svo).ok());
+  ASSERT_TRUE(plain->upload(*svo).ok());
+  Camera camera = random_cameras(21u, 1)[0];
+  RenderSettings settings;  // reprojection on
+  std::vector<std::uint64_t> limited_rays, plain_rays;
+  for (int frame = 0; frame < 3; ++frame) {
+    ASSERT_TRUE(limited->render(camera, settings, k_limit_w, k_limit_h).ok());
+    ASSERT_TRUE(plain->render(camera, settings, k_limit_w, k_limit_h).ok());
+    limited_rays.push_back(finished_stats(*limited).frame.primary_rays);
+    plain_rays.push_back(finished_stats(*plain).frame.primary_rays);
+    EXPECT_EQ(*limited->read_color(), *plain->read_color()) << "frame " << frame;
+  }
+  std::printf("[ LIMIT    ] primary rays per frame, history refused: %llu %llu %llu; with history: %llu %llu %llu\n",
+              static_cast<unsigned long long>(limited_rays[0]), static_cast<unsigned long long>(limited_rays[1]),
+              static_cast<unsigned long long>(limited_rays[2]), static_cast<unsigned long long>(plain_rays[0]),
+              static_cast<unsigned long long>(plain_rays[1]), static_cast<unsigned long long>(plain_rays[2]));
+  EXPECT_GT(limited_rays[0], 0u);
+  EXPECT_EQ(limited_rays[1], limited_rays[0]);  // nothing was kept to reuse
+  EXPECT_EQ(limited_rays[2], limited_rays[0]);
+  EXPECT_EQ(plain_rays[1], 0u);  // a still view with history casts nothing
+  HitDiff diff;
+  compare_hits(*render_cpu(*svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *limited->read_hits(), diff);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+}
+
+TEST_F(StorageBlockLimitTest, HitRecordsPastTheLimitAreRefusedByReadHits) {
+  BoxesGenerator generator(5u, 7, 12, 5);
+  auto svo = build(generator, build_desc(6));
+  ASSERT_TRUE(svo.ok());
+  gl::RendererDesc tight;
+  tight.max_storage_block_bytes = k_limit_pixels * 32;  // a 48x40 frame's records exactly
+  auto limited = make_renderer(tight), plain = make_renderer();
+  ASSERT_NE(limited, nullptr);
+  ASSERT_NE(plain, nullptr);
+  ASSERT_TRUE(limited->upload(*svo).ok());
+  ASSERT_TRUE(plain->upload(*svo).ok());
+  Camera camera = random_cameras(22u, 1)[0];
+  RenderSettings settings;
+  settings.reprojection = false;
+  ASSERT_TRUE(limited->render(camera, settings, k_limit_w, k_limit_h + 1).ok());
+  ASSERT_TRUE(plain->render(camera, settings, k_limit_w, k_limit_h + 1).ok());
+  EXPECT_EQ(*limited->read_color(), *plain->read_color());
+  auto refused = limited->read_hits();
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("storage block limit"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("48x41"), std::string::npos) << refused.error().message;
+  // The largest frame that fits is read back in full.
+  ASSERT_TRUE(limited->render(camera, settings, k_limit_w, k_limit_h).ok());
+  auto hits = limited->read_hits();
+  ASSERT_TRUE(hits.ok()) << hits.error().message;
+  HitDiff diff;
+  compare_hits(*render_cpu(*svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *hits, diff);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+  EXPECT_EQ(diff.compared, k_limit_pixels);
+}
+
+TEST_F(StorageBlockLimitTest, WorldVolumeLargerThanTheLimitIsNotDrawn) {
+  BoxesGenerator generator(5u, 7, 12, 5);
+  auto svo = build(generator, build_desc(6));
+  ASSERT_TRUE(svo.ok());
+  std::uint64_t bytes = svo->words().size() * 4;
+  gl::RendererDesc tight;
+  tight.max_storage_block_bytes = bytes - 4;
+  auto renderer = make_renderer(tight);
+  ASSERT_NE(renderer, nullptr);
+  World world;
+  auto volume = world.add_volume(*svo);
+  ASSERT_TRUE(volume.ok());
+  ASSERT_TRUE(world.add_instance(*volume).ok());
+  ASSERT_TRUE(renderer->render(world, look_at({1.6f, 1.2f, 1.9f}, glm::vec3(0.5f)), {}, 32, 32).ok());
+  gl::RendererStats st = finished_stats(*renderer);
+  EXPECT_EQ(st.instances_too_large, 1u);
+  EXPECT_EQ(st.volumes_resident, 0u);
+  ASSERT_EQ(logged_errors().size(), 1u);
+  EXPECT_NE(logged_errors()[0].find("does not fit the GPU node buffer (limit " + std::to_string(bytes - 4)), std::string::npos)
+      << logged_errors()[0];
+  logged_errors().clear();
+}
 
 class UpdateTest : public GlTest {};
 

@@ -8,16 +8,6 @@
 #include "octaray/log.hpp"
 
 namespace octaray::gl {
-namespace {
-
-std::uint64_t max_words() {
-  GLint64 max_block = 0;
-  glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
-  return static_cast<std::uint64_t>(max_block) / 4;
-}
-
-}  // namespace
-
 bool NodePool::allocate(std::uint64_t words, std::uint64_t& first) {
   for (std::size_t i = 0; i < free_.size(); ++i) {
     if (free_[i].words < words) continue;
@@ -55,7 +45,7 @@ void NodePool::release(Slot& s) {
 bool NodePool::grow(std::uint64_t at_least) {
   std::uint64_t live = 0;
   for (const Slot& s : slots_) live += s.revision ? s.words : 0;
-  std::uint64_t limit = max_words();
+  std::uint64_t limit = max_words_;
   std::uint64_t wanted = std::max<std::uint64_t>({capacity_ * 2, (live + at_least) + (live + at_least) / 2, 1u << 16});
   wanted = std::min(wanted, limit);
   if (wanted < live + at_least) return false;
@@ -109,7 +99,7 @@ PoolFigures NodePool::prepare(const World& world, WorldDraw& draw, std::uint64_t
           s.refused = e.volume->revision;
           log(LogLevel::error, "world render: volume " + std::to_string(e.volume_index) + " (" +
                                    std::to_string(n * 4) + " bytes) does not fit the GPU node buffer (limit " +
-                                   std::to_string(max_words() * 4) + " bytes); it is not drawn");
+                                   std::to_string(max_words_ * 4) + " bytes); it is not drawn");
         } else {
           if (n > 0) {
             glNamedBufferSubData(buffer_.id(), static_cast<GLintptr>(first * 4), static_cast<GLsizeiptr>(n * 4), words.data());

@@ -32,6 +32,8 @@ class NodePool {
   // newer revision) are freed at once, so the pool holds no more than the
   // World does (plus volumes not drawn lately, freed after 120 frames).
   PoolFigures prepare(const World& world, WorldDraw& draw, std::uint64_t budget);
+  // The pool's buffer never exceeds this (the renderer's storage block limit).
+  void set_max_bytes(std::uint64_t bytes) { max_words_ = bytes / 4; }
   GLuint buffer() const { return buffer_.id(); }
   std::uint64_t bytes() const { return capacity_ * 4; }
 
@@ -51,6 +53,7 @@ class NodePool {
 
   GlObject buffer_;
   std::uint64_t capacity_ = 0;  // words
+  std::uint64_t max_words_ = 1;  // set_max_bytes()
   std::vector<Span> free_;      // sorted by first, coalesced
   std::vector<Slot> slots_;     // by volume handle index
   std::uint32_t world_ = 0;

@@ -18,6 +18,7 @@
 #include "gl/node_pool.hpp"
 #include "gl/reproject_params.hpp"
 #include "gl/shader_program.hpp"
+#include "octaray/log.hpp"
 #include "world_draw.hpp"
 
 namespace octaray::gl {
@@ -54,17 +55,23 @@ struct NodePaging {
   }
 };
 
-// Pages as large as the context allows (or desc.max_node_page_bytes), and
+// Pages of at most `bytes` (the storage block limit), and
 // OCTARAY_MAX_NODE_PAGES of them where the compute shaders may have that
 // many storage blocks beside the raycaster's own 8 (else one page); the word
 // count stays below 2^31.
-NodePaging node_paging(const RendererDesc& d) {
+// The largest storage buffer range a shader is given: the context's limit,
+// or desc.max_storage_block_bytes where smaller (at least one word).
+std::uint64_t storage_block_limit(const RendererDesc& d) {
   GLint64 max_block = 0;
-  GLint blocks = 0;
   glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
-  glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &blocks);
   std::uint64_t bytes = static_cast<std::uint64_t>(std::max<GLint64>(max_block, 4));
-  if (d.max_node_page_bytes > 0) bytes = std::min<std::uint64_t>(bytes, std::max<std::uint64_t>(d.max_node_page_bytes, 4));
+  if (d.max_storage_block_bytes > 0) bytes = std::min<std::uint64_t>(bytes, d.max_storage_block_bytes);
+  return std::max<std::uint64_t>(bytes, 4);
+}
+
+NodePaging node_paging(std::uint64_t bytes) {
+  GLint blocks = 0;
+  glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &blocks);
   NodePaging paging;
   paging.pages = blocks - 8 >= OCTARAY_MAX_NODE_PAGES ? OCTARAY_MAX_NODE_PAGES : 1;
   paging.page_log2 = std::min(static_cast<int>(std::bit_width(bytes / 4)) - 1, 28);
@@ -189,7 +196,8 @@ struct Renderer::Impl {
 
   Target own_target(int width, int height);
   void reserve_hits(std::uint64_t pixels);
-  void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
+  RenderSettings fit_history(const RenderSettings& settings, int width, int height);
+  void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& requested,
                const VolumeTransform& transform);
   void raycast_world(const Target& target, const World& world, const RenderSettings& settings);
   bool find_changes(const Target& target, const World& world, const RenderSettings& settings);
@@ -203,6 +211,7 @@ struct Renderer::Impl {
   GpuTimeline timeline;
   GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
            sampler = make_sampler();
+  std::uint64_t block_limit = 4;  // bytes of the largest storage buffer range bound (storage_block_limit)
   NodePaging paging;
   std::vector<GlObject> node_pages;  // the uploaded tree's words, paging.page_words() per buffer
   // Shaders that read paging.pages pages, made by the first upload that needs
@@ -219,6 +228,8 @@ struct Renderer::Impl {
   std::optional<SvoHeader> svo;   // of the uploaded tree
   std::uint64_t node_words = 0;   // words in node_pages
   std::uint64_t hit_capacity = 0;  // records the hit buffer holds
+  bool hits_complete = false;      // the latest frame's records all fit the block limit (else some were not written)
+  std::uint64_t history_refused = 0;  // pixels of the frame size last cast whole for want of history space (logged)
   Target own{};                   // the owned colour texture
   Target latest{};                // the latest frame's target
   std::optional<FrameSetup> setup;  // the latest frame's parameters
@@ -261,7 +272,10 @@ Target Renderer::Impl::own_target(int width, int height) {
   return own;
 }
 
+// Records for `pixels`, but never more than one storage block holds: the
+// pixels past it write none (raycast.comp checks the bound range).
 void Renderer::Impl::reserve_hits(std::uint64_t pixels) {
+  pixels = std::min<std::uint64_t>(pixels, block_limit / sizeof(HitRecord));
   if (pixels <= hit_capacity) return;
   hits = make_buffer();
   glNamedBufferStorage(hits.id(), static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)), nullptr, 0);
@@ -300,8 +314,25 @@ ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const 
   return rp;
 }
 
-void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, const RenderSettings& settings,
+// The settings a width x height frame runs with: reprojection off where its
+// history records would not fit one storage block (logged once per size).
+RenderSettings Renderer::Impl::fit_history(const RenderSettings& settings, int width, int height) {
+  std::uint64_t pixels = pixel_count(width, height), bytes = pixels * sizeof(HistoryRecord);
+  if (!settings.reprojection || bytes <= block_limit) return settings;
+  if (history_refused != pixels) {
+    log(LogLevel::warning, "render: reprojection is off for " + std::to_string(width) + "x" + std::to_string(height) +
+                               " frames: their history needs " + std::to_string(bytes) + " bytes, over the " +
+                               std::to_string(block_limit) + "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)");
+  }
+  history_refused = pixels;
+  RenderSettings fitted = settings;
+  fitted.reprojection = false;
+  return fitted;
+}
+
+void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, const RenderSettings& requested,
                              const VolumeTransform& transform) {
+  const RenderSettings settings = fit_history(requested, target.width, target.height);
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
   const shader::FrameParams& f = frame.params;
@@ -374,8 +405,9 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
 // The hit records and counters a pixel pass writes.
 void Renderer::Impl::bind_outputs(std::uint64_t pixels) {
   if (desc.write_hits) {
+    hits_complete = pixels <= hit_capacity;
     glBindBufferRange(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HITS, hits.id(), 0,
-                      static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)));
+                      static_cast<GLsizeiptr>(std::min(pixels, hit_capacity) * sizeof(HitRecord)));
   }
   if (desc.gpu_stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_STATS, timeline.counter_buffer());
 }
@@ -503,7 +535,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   if (!world) return world.error();
   auto impl = std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present), std::move(*beam),
                                      std::move(*splat_depth), std::move(*splat_pick), std::move(*world));
-  impl->paging = node_paging(desc);
+  impl->block_limit = storage_block_limit(desc);
+  impl->paging = node_paging(impl->block_limit);
+  impl->pool.set_max_bytes(impl->block_limit);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -666,6 +700,12 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
   if (!impl_->setup) return Error{"read_hits: nothing rendered yet"};
   if (!impl_->desc.write_hits) return Error{"read_hits: the renderer was created with write_hits = false"};
   int w = impl_->latest.width, h = impl_->latest.height;
+  if (!impl_->hits_complete) {
+    return Error{"read_hits: the hit records of a " + std::to_string(w) + "x" + std::to_string(h) + " frame need " +
+                 std::to_string(pixel_count(w, h) * sizeof(HitRecord)) + " bytes, over the " +
+                 std::to_string(impl_->block_limit) +
+                 "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes); the frame wrote none past it"};
+  }
   std::vector<HitRecord> records(pixel_count(w, h));
   glGetNamedBufferSubData(impl_->hits.id(), 0, static_cast<GLsizeiptr>(records.size() * sizeof(HitRecord)), records.data());
   std::vector<PixelHit> out(records.size());

@@ -71,9 +71,12 @@ struct RendererDesc {
                                                    // host's callback; HeadlessContext does this itself)
   std::uint64_t upload_budget_bytes = 32ull << 20;  // world renders: node bytes uploaded per frame at most
                                                    // (one volume always goes); 0 = no limit
-  std::uint64_t max_node_page_bytes = 0;           // upload(): a tree larger than one storage block is split
-                                                   // into pages of at most this (0 = the largest block the
-                                                   // context allows, GL_MAX_SHADER_STORAGE_BLOCK_SIZE)
+  std::uint64_t max_storage_block_bytes = 0;       // the largest storage buffer range a shader is given
+                                                   // (0 = GL_MAX_SHADER_STORAGE_BLOCK_SIZE): upload() splits
+                                                   // larger trees into pages, a world's node pool stops
+                                                   // there, a frame whose reprojection history would not
+                                                   // fit is cast whole, and hit records past it are not
+                                                   // written (read_hits() then says so)
 };
 
 // Figures of one finished GPU frame, from an earlier frame than the one just
@@ -167,7 +170,8 @@ class Renderer {
   Result<std::vector<glm::vec3>> read_color();
   // The latest frame's hits, identical in meaning to CpuFrame::hits (for a
   // world frame: PixelHit::instance names the instance hit). Waits
-  // for the GPU. Errors: no frame yet, write_hits off.
+  // for the GPU. Errors: no frame yet, write_hits off, a frame whose records
+  // exceed the storage block limit (max_storage_block_bytes).
   Result<std::vector<PixelHit>> read_hits();
 
   // Figures of the newest frame the GPU has finished; never waits.
