@@ -63,11 +63,20 @@ using Edits = std::vector<Edit>;
 
 // What one chunk build samples: the field through the chunk's window at its
 // coarsening (a coarse voxel takes the finest voxel at its centre), with
-// the edits on top, in order.
+// the edits on top, in order. Only the edits whose box meets the chunk's
+// are kept: a long session's thousands of edits cost a chunk nothing
+// unless they touch it.
 class ChunkGenerator : public Generator {
  public:
-  ChunkGenerator(const WorldField& field, const Edits& edits, glm::ivec3 origin, int coarsening, float voxel_size)
-      : field_(field), edits_(edits), origin_(origin), c_(coarsening), voxel_size_(voxel_size) {}
+  ChunkGenerator(const WorldField& field, const Edits& edits, glm::ivec3 origin, int edge_log2, int coarsening,
+                 float voxel_size)
+      : field_(field), origin_(origin), c_(coarsening), voxel_size_(voxel_size) {
+    // A voxel of margin: rounding must never drop an edit a sample meets.
+    glm::vec3 lo = (glm::vec3(origin) - 1.0f) * voxel_size, hi = (glm::vec3(origin + (1 << edge_log2)) + 1.0f) * voxel_size;
+    for (const Edit& e : edits) {
+      if (glm::all(glm::lessThanEqual(e.lo, hi)) && glm::all(glm::lessThanEqual(lo, e.hi))) edits_.push_back(e);
+    }
+  }
 
   Payload sample(glm::ivec3 v, int) const override {
     glm::ivec3 fine = origin_ + (v << c_) + (c_ > 0 ? 1 << (c_ - 1) : 0);
@@ -99,7 +108,7 @@ class ChunkGenerator : public Generator {
 
  private:
   const WorldField& field_;
-  const Edits& edits_;
+  Edits edits_;
   glm::ivec3 origin_;
   int c_;
   float voxel_size_;
@@ -235,7 +244,7 @@ void ChunkStreamer::Impl::work(std::stop_token stop) {
     }
     auto start = std::chrono::steady_clock::now();
     int c = desc.chunk_log2 - job.depth;
-    ChunkGenerator gen(*desc.field, *snapshot, job.key << desc.chunk_log2, c, desc.voxel_size);
+    ChunkGenerator gen(*desc.field, *snapshot, job.key << desc.chunk_log2, desc.chunk_log2, c, desc.voxel_size);
     BuildDesc b;
     b.depth = job.depth;
     b.branching = desc.branching;

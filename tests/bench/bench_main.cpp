@@ -1,4 +1,4 @@
-// Google Benchmark: builder and CPU raycaster timings (never asserted).
+// Google Benchmark: builder, CPU raycaster and streaming timings (never asserted).
 //   build/release/tests/bench/octaray_bench --benchmark_filter=Build
 #include <benchmark/benchmark.h>
 
@@ -8,7 +8,10 @@
 
 #include "octaray/builder.hpp"
 #include "octaray/procgen/scenes.hpp"
+#include "octaray/procgen/world_terrain.hpp"
 #include "octaray/render.hpp"
+#include "octaray/streaming.hpp"
+#include "octaray/world.hpp"
 
 namespace octaray {
 namespace {
@@ -70,6 +73,44 @@ BENCHMARK(BM_RenderCpu)
     ->ArgsProduct({{0, 1}, {8, 64, 512}, {0, 10}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// Arg: edits made far away first. One carve near the camera, then the
+// rebuild of the chunks it touches (a long editing session must not slow
+// the chunks its old edits never reached).
+void BM_StreamEdit(benchmark::State& state) {
+  procgen::WorldTerrainDesc terrain;
+  terrain.feature = 128.0;
+  terrain.height = 24.0;
+  StreamingDesc desc;
+  desc.field = std::shared_ptr<const WorldField>(std::move(*procgen::make_world_terrain(terrain)));
+  desc.chunk_log2 = 5;
+  desc.voxel_size = 1.0f / 32.0f;
+  desc.chunk_y_min = -1, desc.chunk_y_max = 1;
+  desc.near_radius = 1.5f, desc.ring_width = 1.0f, desc.far_radius = 3.0f;
+  desc.threads = 1;
+  World world;
+  auto streamer = std::move(*ChunkStreamer::create(world, desc));
+  const glm::vec3 camera{0.5f, 0.2f, 0.5f};
+  streamer->drain(camera);
+  Brush far;
+  far.half_extent = glm::vec3(0.05f);
+  for (std::int64_t i = 0; i < state.range(0); ++i) {
+    far.center = {100.0f + 0.01f * static_cast<float>(i), 0.0f, 100.0f};
+    (void)streamer->carve(far);
+  }
+  Brush near;
+  near.center = {0.9f, 0.0f, 0.6f};
+  near.half_extent = glm::vec3(0.3f);
+  std::uint64_t rebuilt = 0;
+  for (auto _ : state) {
+    std::uint64_t before = streamer->stats().rebuilt_for_edits;
+    (void)streamer->carve(near);
+    streamer->drain(camera);
+    rebuilt = streamer->stats().rebuilt_for_edits - before;
+  }
+  state.counters["chunks rebuilt"] = static_cast<double>(rebuilt);
+}
+BENCHMARK(BM_StreamEdit)->Arg(0)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace octaray
