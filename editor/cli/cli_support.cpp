@@ -7,6 +7,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include "scene_source.hpp"
+
 namespace octaray::cli {
 namespace {
 
@@ -46,9 +48,8 @@ Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<s
     std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
     if (!std::filesystem::is_directory(dir, ec)) return Error{what + ": directory " + dir.string() + " does not exist"};
     if (!o.extensions.empty()) {
-      std::string ext = p.extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      if (std::find(o.extensions.begin(), o.extensions.end(), ext) == o.extensions.end()) {
+      auto named = [&](const std::string& ext) { return editor::has_extension(p.filename().string(), ext); };
+      if (std::none_of(o.extensions.begin(), o.extensions.end(), named)) {
         std::string list;
         for (const std::string& e : o.extensions) list += (list.empty() ? "" : ", ") + e;
         return Error{what + ": the file name must end in " + list};

@@ -2,7 +2,6 @@
 // a glTF mesh -> a PNG/EXR image, with optional per-pixel hit data (--aov)
 // and frame statistics (--stats-json). Command-line options override the
 // scene file.
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -46,15 +45,6 @@ struct RenderOptions {
   int frames = 0;                                 // frames along the path
 };
 
-// A file name ending, in any case (SCENE.JSON, tree.SVO).
-bool ends_with(const std::string& s, std::string_view suffix) {
-  if (s.size() < suffix.size()) return false;
-  for (std::size_t i = 0; i < suffix.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
-  }
-  return true;
-}
-
 Result<glm::vec3> parse_vec3(const std::string& option, const std::string& text) {
   glm::vec3 v;
   char tail = 0;
@@ -72,11 +62,11 @@ constexpr glm::vec3 k_mesh_camera_position{1.55f, 1.15f, 1.85f};
 // the defaults around a built-in scene name, an .svo or a mesh path.
 Result<editor::SceneFile> base_scene(const RenderOptions& opt) {
   editor::SceneFile scene;
-  if (ends_with(opt.scene, ".json")) {
+  if (editor::has_extension(opt.scene, ".json")) {
     auto loaded = editor::load_scene_file(opt.scene);
     if (!loaded) return loaded.error();
     scene = std::move(*loaded);
-  } else if (ends_with(opt.scene, ".svo")) {
+  } else if (editor::has_extension(opt.scene, ".svo")) {
     scene.svo = opt.scene;
     scene.generator.clear();
   } else if (editor::is_mesh_path(opt.scene)) {

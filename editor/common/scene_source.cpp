@@ -142,13 +142,11 @@ std::string builtin_scene_names() {
   return out;
 }
 
-bool is_mesh_path(std::string_view spec) {
-  std::string name = lower(spec);
-  auto ends_with = [&](std::string_view suffix) {
-    return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  return ends_with(".gltf") || ends_with(".glb");
+bool has_extension(std::string_view path, std::string_view ext) {
+  return path.size() > ext.size() && lower(path.substr(path.size() - ext.size())) == ext;
 }
+
+bool is_mesh_path(std::string_view spec) { return has_extension(spec, ".gltf") || has_extension(spec, ".glb"); }
 
 Result<SceneSource> resolve_scene(std::string_view spec, const std::vector<std::string>& assignments,
                                   const SourceOptions& options) {

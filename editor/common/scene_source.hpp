@@ -37,6 +37,9 @@ struct SceneSource {
   std::unique_ptr<Generator> generator;   // never null on success
 };
 
+// True where `path` is a name followed by `ext` (".svo"; lower case), in
+// any letter case (tree.SVO).
+bool has_extension(std::string_view path, std::string_view ext);
 // True for paths the mesh loader reads (.gltf, .glb; any letter case).
 bool is_mesh_path(std::string_view spec);
 

@@ -14,7 +14,7 @@
 
 namespace octaray {
 
-// The checks every CPU frame makes before it allocates: threads 0..1024,
+// The checks every CPU frame makes before it allocates: threads 0..k_max_render_threads,
 // and a colour and hit buffer that fit in the machine's physical memory (a
 // 16384 x 16384 frame takes about 12 GiB).
 Status check_cpu_frame(const CpuRenderDesc& desc);

@@ -50,7 +50,9 @@ Status check_settings(const RenderSettings& s) {
 }
 
 Status check_cpu_frame(const CpuRenderDesc& desc) {
-  if (desc.threads < 0 || desc.threads > 1024) return Error{"threads must be 0..1024 (got " + std::to_string(desc.threads) + ")"};
+  if (desc.threads < 0 || desc.threads > k_max_render_threads) {
+    return Error{"threads must be 0.." + std::to_string(k_max_render_threads) + " (got " + std::to_string(desc.threads) + ")"};
+  }
   std::uint64_t pixels = static_cast<std::uint64_t>(std::max(desc.width, 0)) * static_cast<std::uint64_t>(std::max(desc.height, 0));
   std::uint64_t bytes = pixels * (sizeof(glm::vec3) + sizeof(PixelHit));
   long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);

@@ -95,10 +95,13 @@ struct FrameStats {
   double mrays_per_s = 0.0;            // rays_cast / wall time
 };
 
+// The most worker threads a CPU frame takes.
+inline constexpr int k_max_render_threads = 1024;
+
 struct CpuRenderDesc {
   int width = 1280;
   int height = 720;
-  int threads = 0;  // 0..1024, 0 = all cores; the image is the same for any count
+  int threads = 0;  // 0..k_max_render_threads, 0 = all cores; the image is the same for any count
 };
 
 // A finished CPU frame: linear RGB per pixel, row 0 at the top.
