@@ -356,8 +356,11 @@ void ChunkStreamer::Impl::take(Done& d) {
 // first (workers take the nearest).
 void ChunkStreamer::Impl::requeue() {
   jobs.clear();
+  // Keys past r chunks on any axis are beyond far_radius: a tall world
+  // (chunk_y_min..max wide) costs no more than a cube of them.
   int r = static_cast<int>(std::ceil(desc.far_radius)) + 1;
-  for (int y = desc.chunk_y_min; y < desc.chunk_y_max; ++y) {
+  int y_lo = std::max(desc.chunk_y_min, camera_key.y - r), y_hi = std::min(desc.chunk_y_max, camera_key.y + r + 1);
+  for (int y = y_lo; y < y_hi; ++y) {
     for (int z = camera_key.z - r; z <= camera_key.z + r; ++z) {
       for (int x = camera_key.x - r; x <= camera_key.x + r; ++x) {
         glm::ivec3 key{x, y, z};

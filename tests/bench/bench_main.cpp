@@ -74,10 +74,9 @@ BENCHMARK(BM_RenderCpu)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Arg: edits made far away first. One carve near the camera, then the
-// rebuild of the chunks it touches (a long editing session must not slow
-// the chunks its old edits never reached).
-void BM_StreamEdit(benchmark::State& state) {
+// A streaming setup over the small test terrain: 32^3-voxel chunks of one
+// world unit, `rows` chunk rows streamed vertically from -rows/2.
+StreamingDesc bench_stream_desc(int rows) {
   procgen::WorldTerrainDesc terrain;
   terrain.feature = 128.0;
   terrain.height = 24.0;
@@ -85,11 +84,30 @@ void BM_StreamEdit(benchmark::State& state) {
   desc.field = std::shared_ptr<const WorldField>(std::move(*procgen::make_world_terrain(terrain)));
   desc.chunk_log2 = 5;
   desc.voxel_size = 1.0f / 32.0f;
-  desc.chunk_y_min = -1, desc.chunk_y_max = 1;
+  desc.chunk_y_min = -rows / 2, desc.chunk_y_max = rows - rows / 2;
   desc.near_radius = 1.5f, desc.ring_width = 1.0f, desc.far_radius = 3.0f;
   desc.threads = 1;
+  return desc;
+}
+
+// Arg: chunk rows. One update() of a still camera once everything is built
+// (what a game pays per frame): only rows within far_radius are visited.
+void BM_StreamUpdate(benchmark::State& state) {
   World world;
-  auto streamer = std::move(*ChunkStreamer::create(world, desc));
+  auto streamer = std::move(*ChunkStreamer::create(world, bench_stream_desc(static_cast<int>(state.range(0)))));
+  const glm::vec3 camera{0.5f, 0.2f, 0.5f};
+  streamer->drain(camera);
+  for (auto _ : state) streamer->update(camera);
+  state.counters["resident"] = static_cast<double>(streamer->stats().resident);
+}
+BENCHMARK(BM_StreamUpdate)->Arg(3)->Arg(4096)->Unit(benchmark::kMicrosecond);
+
+// Arg: edits made far away first. One carve near the camera, then the
+// rebuild of the chunks it touches (a long editing session must not slow
+// the chunks its old edits never reached).
+void BM_StreamEdit(benchmark::State& state) {
+  World world;
+  auto streamer = std::move(*ChunkStreamer::create(world, bench_stream_desc(2)));
   const glm::vec3 camera{0.5f, 0.2f, 0.5f};
   streamer->drain(camera);
   Brush far;
