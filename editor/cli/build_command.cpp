@@ -23,6 +23,7 @@ struct BuildOptions {
   long branching = 8;
   bool dag = false;
   int threads = 0;
+  std::uint64_t max_memory_mib = 0;  // 0: the builder's default (3/4 of physical memory)
   bool json = false;
   bool solid = false;
   std::vector<std::string> params;
@@ -159,11 +160,15 @@ int run_build(const BuildOptions& opt) {
         .threads = opt.threads,
         .on_progress = [&bar](double fraction) { bar.update(fraction); },
         .cancel = cancel.flag(),
+        .max_bytes = opt.max_memory_mib << 20,
     };
     svo = build(*scene->generator, desc, &stats);
   }
   if (cancel.requested()) return fail(k_cmd, "cancelled", k_exit_cancelled);
-  if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
+  if (!svo) {
+    bool memory = svo.error().message.find("memory passed its limit") != std::string::npos;
+    return fail(k_cmd, svo.error().message + (memory ? " (--max-memory MIB sets it)" : ""), k_exit_error);
+  }
 
   if (Status saved = save_svo(*svo, output); !saved) return fail(k_cmd, saved.error().message, k_exit_error);
   std::uint64_t file_bytes = std::filesystem::file_size(output, ec);
@@ -192,6 +197,9 @@ Command add_build_command(CLI::App& app) {
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores, 1 = serial")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  sub->add_option("--max-memory", opt->max_memory_mib,
+                  "Stop with an error when the builder's memory passes this many MiB (default: 3/4 of physical memory)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   sub->add_flag("--json", opt->json, "Print the statistics as JSON");
   sub->add_flag("--solid", opt->solid, "Mesh: fill the inside of a closed mesh (an open one stays a surface)");
   sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);

@@ -26,13 +26,17 @@
 #include "octaray/builder.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cassert>
 #include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <optional>
+#include <string>
 
 #include <sys/resource.h>
+#include <unistd.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -91,6 +95,54 @@ class Progress {
   std::mutex mutex_;
   double reported_ = -1.0;
 };
+
+// The builder's memory against BuildDesc::max_bytes: each walker reports
+// the capacity of its word buffer and DAG table as they change, and the
+// walks stop once the sum passes the limit.
+class MemoryGauge {
+ public:
+  explicit MemoryGauge(std::uint64_t limit) : limit_(limit) {}
+
+  // Moves a share of the total from `share` to `now` bytes.
+  void update(std::uint64_t& share, std::uint64_t now) {
+    if (now == share) return;
+    std::uint64_t total = now > share ? bytes_.fetch_add(now - share) + (now - share) : bytes_.fetch_sub(share - now) - (share - now);
+    share = now;
+    if (total > limit_) over_.store(true, std::memory_order_relaxed);
+  }
+  // A share handed from one walker to another (a finished task's buffer)
+  // leaves the total here when its buffer is freed.
+  void release(std::uint64_t bytes) {
+    std::uint64_t share = bytes;
+    update(share, 0);
+  }
+  // A coming allocation of `bytes`: false (and over from now on) where it would pass the limit.
+  bool admits(std::uint64_t bytes) {
+    if (bytes_.load() + bytes > limit_) over_.store(true, std::memory_order_relaxed);
+    return !over();
+  }
+  bool over() const { return over_.load(std::memory_order_relaxed); }
+  std::uint64_t limit() const { return limit_; }
+
+ private:
+  std::uint64_t limit_;
+  std::atomic<std::uint64_t> bytes_{0};
+  std::atomic<bool> over_{false};
+};
+
+// BuildDesc::max_bytes, 0 read as three quarters of physical memory.
+std::uint64_t memory_limit(const BuildDesc& desc) {
+  if (desc.max_bytes > 0) return desc.max_bytes;
+  long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return UINT64_MAX;
+  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) / 4 * 3;
+}
+
+std::string mebibytes(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return text;
+}
 
 // Rewrites the child offsets of every block in `words` by `delta`.
 void relocate(std::span<std::uint32_t> words, std::uint32_t delta, int bits) {
@@ -184,10 +236,16 @@ class Walker {
     std::uint64_t samples = 0, classifies = 0, shared = 0, table_bytes = 0;
   };
 
-  Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, std::vector<std::uint32_t>& out)
+  Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, MemoryGauge& gauge,
+         std::vector<std::uint32_t>& out)
       : gen_(gen), depth_(desc.depth), bits_(bits_per_axis(desc.branching)),
         levels_(levels_for(desc.depth, desc.branching)), dag_(desc.dag), cancel_(desc.cancel), progress_(progress),
-        out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
+        gauge_(gauge), out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
+  // The word buffer outlives the walk (its share stays in the gauge until
+  // absorb() or the splice frees it); the DAG table does not.
+  ~Walker() { gauge_.update(share_, out_.capacity() * 4ull); }
+  Walker(const Walker&) = delete;
+  Walker& operator=(const Walker&) = delete;
 
   void set_split(Mode mode, int split_level, std::vector<Task>* tasks,
                  std::vector<Classification>* decisions) {
@@ -204,9 +262,10 @@ class Walker {
       if (progress_.unit_log2() == 0) progress_.add_cube(origin, 0);  // a tree of few levels
       return {gen_.sample(origin, depth_), OCTARAY_LEAF};
     }
-    // A relaxed load: cheap enough for every coarse node. After an overflow
-    // the build fails anyway, so the walk stops as for a cancel.
-    if (level + 2 < levels_ && (cancelled() || overflow_)) return {};
+    // Relaxed loads: cheap enough for every coarse node. After an overflow
+    // or past the memory limit the build fails anyway, so the walk stops as
+    // for a cancel.
+    if (level + 2 < levels_ && (cancelled() || overflow_ || gauge_.over())) return {};
     Classification c = classify(VoxelBox{origin, log2_size});
     if (c.coverage != Coverage::mixed) {
       if (mode_ != Mode::assemble) progress_.add_cube(origin, log2_size);  // the replay was counted when discovered
@@ -254,6 +313,8 @@ class Walker {
       moved.push_back({read, share(offset)});
       read += n;
     }
+    track();
+    gauge_.release(task.words.capacity() * 4ull);
     std::vector<std::uint32_t>().swap(task.words);
     Node root = task.root;
     if (!root.is_leaf() && !overflow_) root.child = remap(root.child);
@@ -334,6 +395,8 @@ class Walker {
     }
     relocate(task.words, base, bits_);
     out_.insert(out_.end(), task.words.begin(), task.words.end());
+    track();
+    gauge_.release(task.words.capacity() * 4ull);
     std::vector<std::uint32_t>().swap(task.words);  // keep peak memory near the output size
     Node root = task.root;
     if (!root.is_leaf()) root.child += base;
@@ -371,7 +434,14 @@ class Walker {
     Node node{average_payloads(solid, count), offset};
     if (dag_) node.child = share(offset);
     if (out_.size() > k_max_words) overflow_ = true;
+    track();
     return node;
+  }
+
+  // Reports the buffer and table capacity to the gauge when it changed.
+  void track() {
+    std::uint64_t now = out_.capacity() * 4ull + blocks_.bytes();
+    if (now != share_) gauge_.update(share_, now);
   }
 
   // DAG mode: the offset of the first copy of the block just written at
@@ -393,6 +463,8 @@ class Walker {
   bool dag_;
   const std::atomic<bool>* cancel_;
   Progress& progress_;
+  MemoryGauge& gauge_;
+  std::uint64_t share_ = 0;  // bytes reported to gauge_
   std::vector<std::uint32_t>& out_;
   std::vector<Node> stacks_;  // (levels + 1) x W: one stack per level
   Mode mode_ = Mode::full;
@@ -438,8 +510,9 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
   int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
   int split = threads > 1 || desc.dag ? split_level_for(bits, levels) : -1;
 
+  MemoryGauge gauge(memory_limit(desc));
   std::vector<std::uint32_t> words;
-  Walker top(generator, desc, progress, words);
+  Walker top(generator, desc, progress, gauge, words);
   std::uint64_t samples = 0, classifies = 0, shared = 0, peak_bytes = 0;
   std::atomic<bool> overflow = false;
   Node root;
@@ -459,12 +532,12 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
                                                            std::size_t{16} * static_cast<std::size_t>(threads))
                                  : tasks.size();
     tbb::task_arena arena(threads);
-    for (std::size_t first = 0; first < tasks.size() && !top.cancelled() && !overflow; first += batch) {
+    for (std::size_t first = 0; first < tasks.size() && !top.cancelled() && !overflow && !gauge.over(); first += batch) {
       std::size_t last = std::min(tasks.size(), first + batch);
       arena.execute([&] {
         tbb::parallel_for(first, last, [&](std::size_t i) {
           Walker::Task& task = tasks[i];
-          Walker walker(generator, desc, progress, task.words);
+          Walker walker(generator, desc, progress, gauge, task.words);
           task.root = walker.build(split, task.origin);
           task.samples = walker.samples(), task.classifies = walker.classifies();
           task.shared = walker.shared(), task.table_bytes = walker.table_bytes();
@@ -487,12 +560,13 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
     }
     std::size_t total = 0;
     for (const auto& task : tasks) total += task.words.size();
-    if (!top.cancelled() && !overflow && words.size() + total < k_max_words) {
-      // Room for the blocks above the split level too: at most W^l blocks at level l.
-      std::size_t above = 0;
-      for (int l = 0; l < split; ++l) {
-        above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
-      }
+    // Room for the blocks above the split level too: at most W^l blocks at level l.
+    std::size_t above = 0;
+    for (int l = 0; l < split; ++l) {
+      above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
+    }
+    if (!top.cancelled() && !overflow && words.size() + total < k_max_words &&
+        gauge.admits((words.size() + total + above) * 4ull)) {
       words.reserve(words.size() + total + above);
       top.set_split(Walker::Mode::assemble, split, &tasks, &decisions);
       root = top.build(0, glm::ivec3(0));
@@ -502,6 +576,11 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
   }
   samples += top.samples(), classifies += top.classifies(), shared += top.shared();
   if (top.cancelled()) return Error{"build cancelled"};
+  if (gauge.over()) {
+    return Error{"build stopped: the builder's memory passed its limit of " + mebibytes(gauge.limit()) +
+                 (desc.max_bytes > 0 ? "" : " (three quarters of physical memory)") +
+                 "; use a smaller depth" + (desc.dag ? "" : " or DAG mode")};
+  }
   if (overflow || words.size() >= k_max_words) {
     return Error{std::string("tree too large: more than 2^32 node words; use a smaller depth") +
                  (desc.dag ? "" : " or DAG mode")};

@@ -168,6 +168,9 @@ cli_expect(render_aov_over_image 2 "${cli}|render|sphere|--depth|4|-o|${work}/sa
 cli_expect(render_aov_not_exr 2 "${cli}|render|sphere|--depth|4|-o|${work}/ap.png|--aov|${work}/ap_aov.png"
            EXPECT "ap_aov.png: the file name must end in .exr" ABSENT ${work}/ap.png)
 cli_expect(render_output_folder_missing 2 "${cli}|render|sphere|--depth|4|-o|${work}/no/such/x.png" EXPECT "does not exist")
+# An absurd depth stops at the memory limit with an error, and writes nothing.
+cli_expect(build_memory_limit 1 "${cli}|build|sphere|--depth|20|--max-memory|16|-o|${work}/deep.svo"
+           EXPECT "memory passed its limit of 16.0 MiB.*--max-memory" ABSENT ${work}/deep.svo)
 cli_expect(build_over_mesh 2 "${cli}|build|${data}/cube.gltf|-o|${data}/cube.gltf" EXPECT "must end in .svo")
 cli_expect(render_fov_nan 2 "${cli}|render|sphere|--depth|4|--fov|nan|-o|${work}/fn.png" EXPECT "--fov: must be a number" ABSENT ${work}/fn.png)
 cli_expect(render_camera_on_target 2 "${cli}|render|sphere|--depth|4|--camera-pos|1,1,1|--camera-target|1,1,1|-o|${work}/ct.png"

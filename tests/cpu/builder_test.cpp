@@ -327,6 +327,39 @@ TEST(Builder, ProgressReachesOneAndCancelStops) {
   }
 }
 
+// The builder's memory is bounded: past BuildDesc::max_bytes the build
+// stops with an error naming the limit (serial, parallel, tree and DAG); a
+// limit above the build's peak changes nothing.
+TEST(Builder, MemoryLimitStopsTheBuildAndNamesIt) {
+  auto sphere = procgen::make_scene("sphere");
+  ASSERT_TRUE(sphere.ok());
+  for (bool dag : {false, true}) {
+    for (int threads : {1, 2}) {
+      BuildStats stats;
+      BuildDesc desc{.depth = 8, .dag = dag, .threads = threads};
+      auto full = build(**sphere, desc, &stats);
+      ASSERT_TRUE(full.ok());
+      std::printf("[ MEMORY   ] dag %d, %d threads: peak %llu bytes\n", dag, threads,
+                  static_cast<unsigned long long>(stats.peak_builder_bytes));
+      desc.max_bytes = stats.peak_builder_bytes / 4;
+      auto stopped = build(**sphere, desc);
+      ASSERT_FALSE(stopped.ok()) << "dag " << dag << " threads " << threads;
+      EXPECT_NE(stopped.error().message.find("memory passed its limit of"), std::string::npos) << stopped.error().message;
+      char limit[64];
+      std::snprintf(limit, sizeof limit, "limit of %.1f MiB", static_cast<double>(desc.max_bytes) / 1048576.0);
+      EXPECT_NE(stopped.error().message.find(limit), std::string::npos) << stopped.error().message;
+      desc.max_bytes = stats.peak_builder_bytes * 4;
+      auto within = build(**sphere, desc);
+      ASSERT_TRUE(within.ok()) << within.error().message;
+      EXPECT_TRUE(std::ranges::equal(within->words(), full->words()));
+    }
+  }
+  // An absurd depth ends at the limit instead of filling the machine.
+  auto deep = build(**sphere, {.depth = OCTARAY_MAX_DEPTH, .threads = 2, .max_bytes = 16ull << 20});
+  ASSERT_FALSE(deep.ok());
+  EXPECT_NE(deep.error().message.find("limit of 16.0 MiB"), std::string::npos) << deep.error().message;
+}
+
 TEST(Builder, RejectsBadDesc) {
   test::NoiseGenerator gen(1, 0.5f, 2);
   for (int depth : {0, -3, OCTARAY_MAX_DEPTH + 1, 1000}) {

@@ -26,6 +26,12 @@ struct BuildDesc {
   std::function<void(double fraction)> on_progress;
   // When set and it becomes true, build() stops soon and returns an Error.
   const std::atomic<bool>* cancel = nullptr;
+  // The builder's own memory (output, DAG table, worker buffers; what
+  // BuildStats::peak_builder_bytes counts): build() stops soon after it
+  // passes this and returns an Error naming the limit, rather than running
+  // the machine out of memory (a depth-20 surface). 0 = three quarters of
+  // physical memory; UINT64_MAX = no limit.
+  std::uint64_t max_bytes = 0;
 };
 
 // What a build did and made.
