@@ -1,22 +1,53 @@
 #include "octaray/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <unistd.h>
 
 namespace octaray {
+namespace {
+
+// The file a save replaces: a symlink's target (the link stays a link, and
+// the file it names gets the new bytes), else `path` itself.
+std::filesystem::path save_target(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_symlink(path, ec)) return path;
+  std::filesystem::path target = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : target;
+}
+
+// Flushes a file (or a folder's entries) to the disk; best effort.
+void sync_to_disk(const std::filesystem::path& path) {
+  int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
 
 std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
-  std::filesystem::path tmp = path;
-  tmp.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
+  std::filesystem::path tmp = save_target(path);
+  tmp.replace_filename(tmp.stem().string() + ".tmp" + std::to_string(::getpid()) + tmp.extension().string());
   return tmp;
 }
 
 Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path) {
+  std::filesystem::path target = save_target(path);
   std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (!ec) return {};
+  // A file replaced keeps its permissions (a private 0600 file stays private).
+  std::filesystem::file_status old = std::filesystem::status(target, ec);
+  if (!ec && std::filesystem::is_regular_file(old)) {
+    std::filesystem::permissions(tmp, old.permissions(), std::filesystem::perm_options::replace, ec);
+  }
+  sync_to_disk(tmp);  // the bytes reach the disk before the name does
+  std::filesystem::rename(tmp, target, ec);
+  if (!ec) {
+    sync_to_disk(target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path());
+    return {};
+  }
   std::error_code ignored;
   std::filesystem::remove(tmp, ignored);
   return Error{path.string() + ": cannot replace the file (" + ec.message() + ")"};

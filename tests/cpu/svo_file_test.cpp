@@ -226,5 +226,27 @@ TEST(SvoFile, SaveDoesNotClobberOnFailure) {
   std::filesystem::remove_all(dir);
 }
 
+// A save through a symlink replaces the file it names (the link stays a
+// link), and the replaced file keeps its permissions; no temporary is left.
+TEST(AtomicFile, SaveKeepsSymlinksAndPermissions) {
+  namespace fs = std::filesystem;
+  auto dir = temp_dir();
+  fs::path target = dir / "shared_target.json", link = dir / "link.json";
+  ASSERT_TRUE(write_file_atomic(target, "old\n").ok());
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
+  fs::create_symlink(target.filename(), link);
+  ASSERT_TRUE(write_file_atomic(link, "new\n").ok());
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(*read_file(target), "new\n");
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  ASSERT_TRUE(write_file_atomic(target, "again\n").ok());
+  EXPECT_EQ(*read_file(link), "again\n");
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string().find(".tmp") == std::string::npos ? 1 : 100;
+  EXPECT_EQ(files, 2u);  // the target and the link, no temporary
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace octaray

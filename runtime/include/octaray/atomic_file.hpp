@@ -12,10 +12,13 @@
 
 namespace octaray {
 
-// A temporary name beside `path` that keeps its extension ("a/b.png" ->
-// "a/b.tmp<pid>.png"), for writers that choose the format by extension.
+// A temporary name beside `path` (beside its target, for a symlink) that
+// keeps its extension ("a/b.png" -> "a/b.tmp<pid>.png"), for writers that
+// choose the format by extension.
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
-// Renames `tmp` over `path`; on failure removes `tmp` and names `path`.
+// Renames `tmp` over `path` (over the file a symlink names: the link stays)
+// after flushing it to disk, with the replaced file's permissions; on
+// failure removes `tmp` and names `path`.
 Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path);
 // Writes `bytes` to `path` through a temporary file and a rename.
 Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
