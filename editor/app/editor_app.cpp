@@ -127,8 +127,14 @@ std::string EditorApp::init() {
 
 int EditorApp::run() {
   double last = glfwGetTime();
-  while (!glfwWindowShouldClose(window_) && !ui_.quit) {
+  while (!ui_.quit) {
     glfwPollEvents();
+    if (glfwWindowShouldClose(window_)) {  // the window's close button: asks first when unsaved
+      glfwSetWindowShouldClose(window_, GLFW_FALSE);
+      if (scripted_) break;
+      request(*state_, ui_, UiState::Action::quit);
+      if (ui_.quit) break;
+    }
     double now = glfwGetTime();
     double dt = now - last;
     last = now;

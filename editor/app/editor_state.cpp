@@ -75,11 +75,33 @@ Status EditorState::set_document(SceneFile scene) {
   return {};
 }
 
+namespace {
+
+// What modified() compares: the scene's text without the camera pose.
+std::string content_of(SceneFile scene) {
+  scene.camera_position = {0.0f, 0.0f, 0.0f};
+  scene.camera_target = {0.0f, 0.0f, 1.0f};
+  try {
+    return scene_to_json(scene);
+  } catch (const std::exception&) {  // a path JSON cannot hold: never equal to a saved state
+    return {};
+  }
+}
+
+}  // namespace
+
+bool EditorState::modified() const {
+  std::string now = content_of(scene_);
+  return now.empty() || now != saved_content_;
+}
+
 Status EditorState::new_scene() {
-  scene_path_.clear();
   SceneFile fresh;
   fresh.generator = std::string(procgen::default_scene());
-  return set_document(std::move(fresh));
+  if (Status s = set_document(std::move(fresh)); !s) return s;
+  scene_path_.clear();
+  saved_content_ = content_of(scene_);
+  return {};
 }
 
 Status EditorState::open_scene(const std::filesystem::path& path) {
@@ -87,12 +109,14 @@ Status EditorState::open_scene(const std::filesystem::path& path) {
   if (!loaded) return loaded.error();
   if (Status s = set_document(std::move(*loaded)); !s) return Error{path.string() + ": " + s.error().message};
   scene_path_ = path;
+  saved_content_ = content_of(scene_);
   return {};
 }
 
 Status EditorState::save_scene(const std::filesystem::path& path) {
   if (Status s = save_scene_file(document(), path); !s) return s;
   scene_path_ = path;
+  saved_content_ = content_of(scene_);
   return {};
 }
 
@@ -101,6 +125,8 @@ Status EditorState::save_scene(const std::filesystem::path& path) {
 Status EditorState::set_generator(std::string_view name) {
   const procgen::SceneDesc* desc = procgen::find_scene(name);
   if (!desc) return Error{"unknown scene '" + std::string(name) + "' (known: " + builtin_scene_names() + ")"};
+  // Picking the generator already shown keeps its parameters.
+  if (scene_.generator == desc->name && scene_.svo.empty() && scene_.mesh.empty()) return {};
   scene_.generator = desc->name;
   scene_.svo.clear();
   scene_.mesh.clear();

@@ -81,6 +81,10 @@ class EditorState {
   Status open_scene(const std::filesystem::path& path);  // load_scene_file + set_document
   Status save_scene(const std::filesystem::path& path);  // document() to JSON
   const std::filesystem::path& scene_path() const { return scene_path_; }  // of the last open/save
+  // Whether the scene (generator, parameters, tree settings, render settings,
+  // bookmarks) differs from what was last opened, saved or made new; the
+  // camera's flight alone does not count.
+  bool modified() const;
 
   // ---- Scene (each change starts a background rebuild) --------------------
   Status set_generator(std::string_view name);         // a built-in scene; params reset to defaults
@@ -167,6 +171,7 @@ class EditorState {
   std::unique_ptr<gl::Renderer> renderer_;
   SceneFile scene_;
   std::filesystem::path scene_path_;
+  std::string saved_content_;  // content_of(scene_) at the last open, save or new
   std::shared_ptr<const Svo> svo_;
   BackgroundBuild builder_;
   BuildInfo built_;                // of the tree on screen and the last outcome

@@ -4,6 +4,8 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <filesystem>
+
 #include "panels.hpp"
 
 namespace octaray::editor {
@@ -37,7 +39,16 @@ void finish_dialog(EditorState& state, UiState& ui, UiState::PathDialog dialog) 
   }
 }
 
-// The modal path field.
+// Whether saving to `path` would replace a file other than the scene's own.
+bool replaces_another_file(const EditorState& state, UiState::PathDialog dialog, const std::string& path) {
+  if (dialog != UiState::PathDialog::save_as && dialog != UiState::PathDialog::screenshot) return false;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return false;
+  return dialog == UiState::PathDialog::screenshot || state.scene_path().empty() ||
+         !std::filesystem::equivalent(path, state.scene_path(), ec);
+}
+
+// The modal path field; saving over another file asks first.
 void draw_path_dialog(EditorState& state, UiState& ui) {
   UiState::PathDialog& which = ui.shown_dialog;
   if (ui.open_dialog != UiState::PathDialog::none) {
@@ -50,12 +61,28 @@ void draw_path_dialog(EditorState& state, UiState& ui) {
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   ImGui::SetNextItemWidth(420.0f);
   bool enter = ImGui::InputText("path", &ui.path_input, ImGuiInputTextFlags_EnterReturnsTrue);
-  if (enter || ImGui::Button("OK")) {
-    finish_dialog(state, ui, which);
-    ImGui::CloseCurrentPopup();
+  if (ImGui::IsItemEdited()) ui.confirm_replace = false;
+  bool close = false;
+  if (ui.confirm_replace) {
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.35f, 1.0f), "%s exists.", ui.path_input.c_str());
+    if (ImGui::Button("Replace it")) {
+      finish_dialog(state, ui, which);
+      close = true;
+    }
+  } else if (enter || ImGui::Button("OK")) {
+    if (replaces_another_file(state, which, ui.path_input)) {
+      ui.confirm_replace = true;
+    } else {
+      finish_dialog(state, ui, which);
+      close = true;
+    }
   }
   ImGui::SameLine();
-  if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  if (ImGui::Button("Cancel")) close = true;
+  if (close) {
+    ui.confirm_replace = false;
+    ImGui::CloseCurrentPopup();
+  }
   ImGui::EndPopup();
 }
 
@@ -63,7 +90,53 @@ std::string default_path(const EditorState& state, const char* fallback) {
   return state.scene_path().empty() ? fallback : state.scene_path().string();
 }
 
+void perform(EditorState& state, UiState& ui, UiState::Action action) {
+  switch (action) {
+    case UiState::Action::quit: ui.quit = true; break;
+    case UiState::Action::new_scene:
+      if (ui.report(state.new_scene())) ui.inform("new scene");
+      break;
+    case UiState::Action::open:
+      ui.path_input = default_path(state, "scene.json");
+      ui.open_dialog = UiState::PathDialog::open;
+      break;
+    case UiState::Action::none: break;
+  }
+}
+
+// "Discard changes" or "Cancel" for a pending Quit, New or Open.
+void draw_unsaved_dialog(EditorState& state, UiState& ui) {
+  const char* title = "Unsaved changes";
+  if (ui.open_confirm) {
+    ui.open_confirm = false;
+    ImGui::OpenPopup(title);
+  }
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::TextUnformatted("The scene has changes that are not saved.");
+  bool close = false;
+  if (ImGui::Button("Discard changes")) {
+    perform(state, ui, ui.pending);
+    close = true;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) close = true;
+  if (close) {
+    ui.pending = UiState::Action::none;
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndPopup();
+}
+
 }  // namespace
+
+void request(EditorState& state, UiState& ui, UiState::Action action) {
+  if (!state.modified()) {
+    perform(state, ui, action);
+    return;
+  }
+  ui.pending = action;
+  ui.open_confirm = true;
+}
 
 void open_mesh_dialog(const EditorState& state, UiState& ui) {
   ui.path_input = state.scene().mesh.empty() ? "model.glb" : state.scene().mesh.string();
@@ -73,13 +146,8 @@ void open_mesh_dialog(const EditorState& state, UiState& ui) {
 void draw_main_menu(EditorState& state, UiState& ui) {
   if (ImGui::BeginMainMenuBar()) {
     if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("New")) {
-        if (ui.report(state.new_scene())) ui.inform("new scene");
-      }
-      if (ImGui::MenuItem("Open...")) {
-        ui.path_input = default_path(state, "scene.json");
-        ui.open_dialog = UiState::PathDialog::open;
-      }
+      if (ImGui::MenuItem("New")) request(state, ui, UiState::Action::new_scene);
+      if (ImGui::MenuItem("Open...")) request(state, ui, UiState::Action::open);
       if (ImGui::MenuItem("Open glTF mesh...")) open_mesh_dialog(state, ui);
       if (ImGui::MenuItem("Save", "Ctrl+S", false, !state.scene_path().empty())) {
         std::string path = state.scene_path().string();
@@ -95,7 +163,7 @@ void draw_main_menu(EditorState& state, UiState& ui) {
         ui.open_dialog = UiState::PathDialog::screenshot;
       }
       ImGui::Separator();
-      if (ImGui::MenuItem("Quit", "Ctrl+Q")) ui.quit = true;
+      if (ImGui::MenuItem("Quit", "Ctrl+Q")) request(state, ui, UiState::Action::quit);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -113,6 +181,7 @@ void draw_main_menu(EditorState& state, UiState& ui) {
     ImGui::EndMainMenuBar();
   }
   draw_path_dialog(state, ui);
+  draw_unsaved_dialog(state, ui);
 }
 
 }  // namespace octaray::editor

@@ -22,7 +22,7 @@ void shortcuts(EditorState& state, UiState& ui) {
   const ImGuiIO& io = ImGui::GetIO();
   // ImGui 1.86 indexes keys by the backend's codes: GLFW's here.
   if (io.WantTextInput || !io.KeyCtrl) return;
-  if (ImGui::IsKeyPressed(GLFW_KEY_Q, false)) ui.quit = true;
+  if (ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request(state, ui, UiState::Action::quit);
   if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
     if (state.scene_path().empty()) {
       ui.path_input = "scene.json";
@@ -48,7 +48,8 @@ void InputMap::apply(GLFWwindow* window, EditorState& state, UiState& ui, double
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Right)) orbiting_ = false;
 
   CameraInput input;
-  if (!io.WantCaptureKeyboard) {
+  // Ctrl+S, Ctrl+Q and the like are shortcuts, not flight.
+  if (!io.WantCaptureKeyboard && !io.KeyCtrl && !io.KeySuper) {
     input.thrust = {key_axis(window, GLFW_KEY_D, GLFW_KEY_A), key_axis(window, GLFW_KEY_E, GLFW_KEY_Q),
                     key_axis(window, GLFW_KEY_W, GLFW_KEY_S)};
     input.boost = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||

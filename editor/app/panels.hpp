@@ -15,6 +15,11 @@ struct UiState {
   PathDialog open_dialog = PathDialog::none;  // set by the menu; the dialog opens next frame
   PathDialog shown_dialog = PathDialog::none;  // the dialog last opened
   std::string path_input;                     // the text field of the path dialog
+  bool confirm_replace = false;               // the save dialog asks before replacing another file
+  // Quit, New and Open ask first when the scene has unsaved changes.
+  enum class Action { none, quit, new_scene, open };
+  Action pending = Action::none;              // waiting for "Discard changes"
+  bool open_confirm = false;                  // the confirmation opens next frame
   std::string notice;                         // the latest message, shown in the menu bar
   bool notice_is_error = false;
   std::string screenshot_path;                // a requested screenshot, taken by the frame loop
@@ -28,6 +33,8 @@ struct UiState {
 };
 
 void draw_main_menu(EditorState& state, UiState& ui);
+// Quit, New or Open now, or (unsaved changes) once the user discards them.
+void request(EditorState& state, UiState& ui, UiState::Action action);
 // Opens the path dialog for a glTF mesh (File menu and Scene panel).
 void open_mesh_dialog(const EditorState& state, UiState& ui);
 void draw_scene_panel(EditorState& state, UiState& ui);

@@ -103,8 +103,9 @@ void draw_render_panel(EditorState& state, UiState& ui) {
     item_help("On: a short ray confirms each reused surface (near-exact). Off: a pixel whose reprojected node lies on "
               "its ray, with no hole or nearer surface around it, is reused without a ray");
   }
-  s.sun_color = glm::max(s.sun_color, glm::vec3(0.0f));
-  s.ambient = glm::max(s.ambient, glm::vec3(0.0f));
+  // The scene file's range (0..1000): what the panel sets can be saved.
+  s.sun_color = glm::clamp(s.sun_color, glm::vec3(0.0f), glm::vec3(1000.0f));
+  s.ambient = glm::clamp(s.ambient, glm::vec3(0.0f), glm::vec3(1000.0f));
   if (changed) ui.report(state.set_render_settings(s));
   if (ImGui::Button("Defaults")) ui.report(state.set_render_settings(SceneFile{}.render));
   shader_status(state);

@@ -42,8 +42,13 @@ class Reader {
     const Json& v = at(key);
     if (!v.is_number()) return Error{where(key) + "must be a number"};
     double d = v.get<double>();
-    if (!std::isfinite(d) || d < lo || d > hi) return Error{where(key) + "must be in " + num(lo) + ".." + num(hi)};
-    out = static_cast<float>(d);
+    // Checked as the float it becomes: a saved float (0.0001f is
+    // 9.99999975e-05) reads back within the bounds it was read within.
+    float f = static_cast<float>(d);
+    if (!std::isfinite(d) || f < static_cast<float>(lo) || f > static_cast<float>(hi)) {
+      return Error{where(key) + "must be in " + num(lo) + ".." + num(hi)};
+    }
+    out = f;
     return {};
   }
   Status integer(const char* key, int& out, long lo, long hi) const {
@@ -262,14 +267,29 @@ Result<SceneFile> load_scene_file(const std::filesystem::path& path) {
   return scene;
 }
 
-std::string scene_to_json(const SceneFile& scene) {
+namespace {
+
+// `file` as a scene saved in `folder` names it: relative to that folder
+// (as load_scene_file reads it), else absolute where no relative path exists.
+std::string path_from(const std::filesystem::path& file, const std::filesystem::path& folder) {
+  if (folder.empty()) return file.string();
+  std::error_code ec;
+  std::filesystem::path abs = std::filesystem::absolute(file, ec).lexically_normal();
+  std::filesystem::path base = std::filesystem::absolute(folder, ec).lexically_normal();
+  std::filesystem::path rel = abs.lexically_relative(base);
+  return rel.empty() ? abs.string() : rel.string();
+}
+
+}  // namespace
+
+std::string scene_to_json(const SceneFile& scene, const std::filesystem::path& folder) {
   Json root;
   root["octaray_scene"] = k_scene_file_version;
   Json generator;
   if (!scene.svo.empty()) {
-    generator["svo"] = scene.svo.string();
+    generator["svo"] = path_from(scene.svo, folder);
   } else if (!scene.mesh.empty()) {
-    generator["mesh"] = scene.mesh.string();
+    generator["mesh"] = path_from(scene.mesh, folder);
     generator["solid_fill"] = scene.solid_fill;
   } else {
     generator["name"] = scene.generator;
@@ -307,7 +327,18 @@ std::string scene_to_json(const SceneFile& scene) {
 }
 
 Status save_scene_file(const SceneFile& scene, const std::filesystem::path& path) {
-  return write_file_atomic(path, scene_to_json(scene));
+  std::string text;
+  try {
+    text = scene_to_json(scene, path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
+  } catch (const Json::exception& e) {  // a path that is not UTF-8: JSON cannot hold it
+    return Error{path.string() + ": not saved: " + e.what()};
+  }
+  // What is written must load again: a value past the format's bounds (a
+  // camera flown beyond 1e6) is refused here, before the old file is replaced.
+  if (auto again = parse_scene_json(text, path.string()); !again) {
+    return Error{"not saved (the file would not load): " + again.error().message};
+  }
+  return write_file_atomic(path, text);
 }
 
 }  // namespace octaray::editor

@@ -69,9 +69,15 @@ Camera scene_camera(const SceneFile& scene);
 Result<SceneFile> parse_scene_json(const std::string& text, const std::string& what);
 // Reads a scene file; relative `svo` and `mesh` paths are taken relative to the file.
 Result<SceneFile> load_scene_file(const std::filesystem::path& path);
-// The JSON text of a scene (every field written, so files document themselves).
-std::string scene_to_json(const SceneFile& scene);
-// Writes through a temporary file and a rename.
+// The JSON text of a scene (every field written, so files document
+// themselves); with `folder`, `svo` and `mesh` paths are written relative to
+// it (the folder of the file being saved). Throws nlohmann::json::exception
+// for a path that is not UTF-8.
+std::string scene_to_json(const SceneFile& scene, const std::filesystem::path& folder = {});
+// Writes through a temporary file and a rename, with `svo` and `mesh` paths
+// relative to the file's folder. Errors: a path that is not UTF-8, a scene
+// whose text would not load again (a value past the format's bounds); the
+// file is then left as it was.
 Status save_scene_file(const SceneFile& scene, const std::filesystem::path& path);
 
 }  // namespace octaray::editor

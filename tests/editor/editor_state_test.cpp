@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "editor_state.hpp"
+#include "octaray/atomic_file.hpp"
 #include "octaray/gl/headless_context.hpp"
 #include "octaray/image_io.hpp"
 
@@ -91,6 +92,33 @@ TEST(EditorState, ChangingAParameterRebuildsAndChangesTheFrame) {
   ASSERT_EQ(before.size(), after.size());
   // The box covers a good part of the view.
   EXPECT_GT(pixels_differing(before, after, 8), before.size() / 100);
+}
+
+// Quit, New and Open ask before discarding what modified() reports: the
+// scene's content, not the camera's flight.
+TEST(EditorState, ModifiedTracksTheSceneNotTheCamera) {
+  auto state = make_state();
+  ASSERT_TRUE(state);
+  ASSERT_TRUE(state->open_scene(data("csg6.json")));
+  EXPECT_FALSE(state->modified());
+  CameraInput forward;
+  forward.thrust = {0.0f, 0.0f, 1.0f};
+  state->update_camera(forward, 0.5);
+  EXPECT_FALSE(state->modified());
+  // Picking the generator already shown keeps its parameters (it reset them).
+  ASSERT_TRUE(state->set_param("box_color", {0.1f, 0.8f, 0.2f}));
+  EXPECT_TRUE(state->modified());
+  ASSERT_TRUE(state->set_generator("csg"));
+  EXPECT_EQ(state->scene().params.at("box_color"), glm::vec3(0.1f, 0.8f, 0.2f));
+  ASSERT_TRUE(state->save_scene(work("modified.json")));
+  EXPECT_FALSE(state->modified());
+  RenderSettings s = state->scene().render;
+  s.exposure *= 2.0f;
+  ASSERT_TRUE(state->set_render_settings(s));
+  EXPECT_TRUE(state->modified());
+  ASSERT_TRUE(state->new_scene());
+  EXPECT_FALSE(state->modified());
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
 }
 
 TEST(EditorState, RejectedValuesChangeNothing) {
@@ -307,6 +335,74 @@ TEST(EditorState, BookmarksLiveInTheSceneFile) {
   ASSERT_FALSE(on_target);
   EXPECT_NE(on_target.error().message.find("camera.target: must differ from position"), std::string::npos)
       << on_target.error().message;
+}
+
+// A scene's svo/mesh path is written relative to the file saved (as
+// load_scene_file reads it), wherever the scene was opened from.
+TEST(SceneFile, SavedPathsAreRelativeToTheSavedFile) {
+  fs::path models = work("rel/models"), scenes = work("rel/scenes");
+  fs::create_directories(models);
+  fs::create_directories(scenes);
+  SceneFile scene;
+  scene.svo = models / "tree.svo";
+  ASSERT_TRUE(save_scene_file(scene, scenes / "a.json"));
+  auto text = read_file(scenes / "a.json");
+  ASSERT_TRUE(text);
+  EXPECT_NE(text->find("\"svo\": \"../models/tree.svo\""), std::string::npos) << *text;
+  auto loaded = load_scene_file(scenes / "a.json");
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(fs::absolute(loaded->svo).lexically_normal(), fs::absolute(scene.svo).lexically_normal());
+  // Opened from one folder, saved into another: still the same file.
+  ASSERT_TRUE(save_scene_file(*loaded, work("rel/b.json")));
+  auto again = load_scene_file(work("rel/b.json"));
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(fs::absolute(again->svo).lexically_normal(), fs::absolute(scene.svo).lexically_normal());
+  EXPECT_NE(read_file(work("rel/b.json"))->find("\"svo\": \"models/tree.svo\""), std::string::npos);
+  SceneFile mesh;
+  mesh.mesh = models / "cube.gltf";
+  ASSERT_TRUE(save_scene_file(mesh, scenes / "m.json"));
+  EXPECT_EQ(fs::absolute(load_scene_file(scenes / "m.json")->mesh).lexically_normal(),
+            fs::absolute(mesh.mesh).lexically_normal());
+}
+
+// A save never writes a file that would not load, and leaves the old one.
+TEST(SceneFile, SaveRefusesWhatWouldNotLoad) {
+  fs::path path = work("refused.json");
+  SceneFile plain;
+  plain.generator = "sphere";
+  Status first = save_scene_file(plain, path);
+  ASSERT_TRUE(first) << first.error().message;
+  std::string before = *read_file(path);
+  SceneFile bright = plain;
+  bright.render.sun_color = {2000.0f, 1.0f, 1.0f};  // past the format's 0..1000
+  Status s = save_scene_file(bright, path);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("render.sun_color"), std::string::npos) << s.error().message;
+  SceneFile far = plain;
+  far.camera_position = {2.0e6f, 0.0f, 0.0f};  // flown past 1e6
+  s = save_scene_file(far, path);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("camera.position"), std::string::npos) << s.error().message;
+  SceneFile odd;
+  odd.svo = "bad\xff" "dir/tree.svo";  // not UTF-8: JSON cannot hold it
+  s = save_scene_file(odd, path);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("not saved"), std::string::npos) << s.error().message;
+  EXPECT_EQ(*read_file(path), before);
+}
+
+// Values at the bounds survive load, save, load (they are read as floats).
+TEST(SceneFile, BoundaryValuesRoundTrip) {
+  auto scene = parse_scene_json(R"({"octaray_scene": 1, "render": {"depth_tolerance": 0.0001},
+                                    "camera": {"near": 0, "far": 0.000001}})",
+                                "bounds");
+  ASSERT_TRUE(scene) << scene.error().message;
+  fs::path path = work("bounds.json");
+  ASSERT_TRUE(save_scene_file(*scene, path));
+  auto again = load_scene_file(path);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(again->render.depth_tolerance, scene->render.depth_tolerance);
+  EXPECT_EQ(again->far_plane, scene->far_plane);
 }
 
 TEST(EditorState, MouseLookKeepsTheHorizonLevel) {
