@@ -31,7 +31,9 @@
 #include <cassert>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <string>
 
@@ -490,9 +492,27 @@ int split_level_for(int bits, int levels) {
   return k < levels ? k : -1;
 }
 
+Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildStats* stats);
+
 }  // namespace
 
+// A generator (or progress callback) that throws ends the build with an
+// Error naming what it threw; nothing escapes to the caller or a worker.
 Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats* stats) {
+  try {
+    return build_tree(generator, desc, stats);
+  } catch (const std::bad_alloc&) {
+    return Error{"build: out of memory (use a smaller depth, DAG mode or a lower BuildDesc::max_bytes)"};
+  } catch (const std::exception& e) {
+    return Error{std::string("build: the generator or progress callback threw: ") + e.what()};
+  } catch (...) {
+    return Error{"build: the generator or progress callback threw a non-standard exception"};
+  }
+}
+
+namespace {
+
+Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildStats* stats) {
   if (desc.depth < 1 || desc.depth > OCTARAY_MAX_DEPTH) {
     return Error{"depth must be 1.." + std::to_string(OCTARAY_MAX_DEPTH) + " (got " +
                  std::to_string(desc.depth) + ")"};
@@ -616,4 +636,5 @@ Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats*
   return svo;
 }
 
+}  // namespace
 }  // namespace octaray

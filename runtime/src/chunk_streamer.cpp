@@ -338,6 +338,9 @@ void ChunkStreamer::Impl::take(Done& d) {
       if (v) (void)world.remove_volume(*v);
       resident.erase(job.key);
       st.resident_bytes -= old_bytes;
+      // Not built again until the camera enters another chunk, as for a failed build.
+      refused.insert(job.key);
+      st.refused += 1;
       return;
     }
     s.volume = *v, s.instance = *i;
@@ -440,7 +443,14 @@ Result<std::unique_ptr<ChunkStreamer>> ChunkStreamer::create(World& world, Strea
   if (desc.world_log2 <= desc.chunk_log2 || desc.world_log2 > 30) {
     return Error{"streaming: world_log2 must be in chunk_log2+1..30"};
   }
-  if (!(desc.voxel_size > 0.0f && std::isfinite(desc.voxel_size))) return Error{"streaming: voxel_size must be positive"};
+  // Chunk transforms the World accepts: voxels of at least 1e-9 and a world
+  // within 1e12 units (as validate_svo bounds a tree).
+  if (!(desc.voxel_size >= 1e-9f && std::ldexp(static_cast<double>(desc.voxel_size), desc.world_log2) <= 1e12)) {
+    return Error{"streaming: voxel_size must be at least 1e-9, and the world (voxel_size * 2^world_log2) at most 1e12"};
+  }
+  if (desc.branching != Branching::b8 && desc.branching != Branching::b64 && desc.branching != Branching::b512) {
+    return Error{"streaming: branching must be 8, 64 or 512"};
+  }
   if (desc.chunk_y_max <= desc.chunk_y_min) return Error{"streaming: chunk_y_max must exceed chunk_y_min"};
   if (!(desc.near_radius >= 0.0f && desc.ring_width > 0.0f && desc.far_radius >= desc.near_radius &&
         desc.far_radius <= 256.0f)) {
@@ -460,6 +470,10 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
   Impl& s = *impl_;
   if (!finite(camera_position)) return;
   s.camera_chunk = camera_position / std::ldexp(s.desc.voxel_size, s.desc.chunk_log2);
+  // A camera far outside the world streams what it would from just beyond
+  // its edge (nothing): chunk keys stay far from integer overflow.
+  float edge = std::ldexp(1.0f, s.desc.world_log2 - 1 - s.desc.chunk_log2) + s.desc.far_radius + 2.0f;
+  s.camera_chunk = glm::clamp(s.camera_chunk, glm::vec3(-edge), glm::vec3(edge));
   glm::ivec3 key = glm::ivec3(glm::floor(s.camera_chunk));
   if (key != s.camera_key) {
     s.refused.clear();

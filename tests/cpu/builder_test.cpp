@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "octaray/builder.hpp"
 #include "octaray/svo_file.hpp"
@@ -358,6 +359,32 @@ TEST(Builder, MemoryLimitStopsTheBuildAndNamesIt) {
   auto deep = build(**sphere, {.depth = OCTARAY_MAX_DEPTH, .threads = 2, .max_bytes = 16ull << 20});
   ASSERT_FALSE(deep.ok());
   EXPECT_NE(deep.error().message.find("limit of 16.0 MiB"), std::string::npos) << deep.error().message;
+}
+
+// A generator that throws (on a worker thread or the caller's) ends the
+// build with an Error naming it; so does a throwing progress callback.
+TEST(Builder, ThrowingGeneratorIsAnError) {
+  struct Throwing : Generator {
+    Payload sample(glm::ivec3 v, int) const override {
+      if (v.x == 37 && v.y == 11) throw std::runtime_error("field out of range at 37,11");
+      return v.y < 20 ? make_payload({0.5f, 0.5f, 0.5f}, {0.0f, 1.0f, 0.0f}, true) : k_empty;
+    }
+  } throwing;
+  for (bool dag : {false, true}) {
+    for (int threads : {1, 2}) {
+      auto r = build(throwing, {.depth = 6, .dag = dag, .threads = threads});
+      ASSERT_FALSE(r.ok()) << "dag " << dag << " threads " << threads;
+      EXPECT_NE(r.error().message.find("field out of range at 37,11"), std::string::npos) << r.error().message;
+    }
+  }
+  test::NoiseGenerator gen(1, 0.5f, 2);
+  BuildDesc desc{.depth = 6, .threads = 2};
+  desc.on_progress = [](double f) {
+    if (f > 0.5) throw std::logic_error("progress bar gone");
+  };
+  auto r = build(gen, desc);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("progress bar gone"), std::string::npos) << r.error().message;
 }
 
 TEST(Builder, RejectsBadDesc) {

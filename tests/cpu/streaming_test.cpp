@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 
 #include "octaray/procgen/world_terrain.hpp"
@@ -88,6 +89,18 @@ TEST(Streaming, BadDescriptionsAreErrors) {
   EXPECT_FALSE(ChunkStreamer::create(world, d));
   d = small_desc();
   d.threads = 0;
+  EXPECT_FALSE(ChunkStreamer::create(world, d));
+  // Chunk transforms the World would refuse (singular, or not finite), and
+  // a branching no build takes: each chunk failed, and was built again forever.
+  for (float voxel : {1e-12f, 1e38f}) {
+    d = small_desc();
+    d.voxel_size = voxel;
+    auto bad = ChunkStreamer::create(world, d);
+    ASSERT_FALSE(bad) << voxel;
+    EXPECT_NE(bad.error().message.find("voxel_size"), std::string::npos) << bad.error().message;
+  }
+  d = small_desc();
+  d.branching = static_cast<Branching>(7);
   EXPECT_FALSE(ChunkStreamer::create(world, d));
   d = small_desc();
   auto s = ChunkStreamer::create(world, d);
@@ -231,6 +244,47 @@ TEST(Streaming, ResidentMemoryStaysWithinTheBudget) {
   EXPECT_LE(st.peak_resident_bytes, d.memory_budget_bytes);
   EXPECT_GT(st.evicted + st.refused, 0u);  // the budget did bind
   EXPECT_GT(worst, d.memory_budget_bytes / 2);
+}
+
+// A camera anywhere (past the world, near the int range of chunk keys)
+// returns from update(): nothing is streamed out there.
+TEST(Streaming, CameraFarOutsideTheWorldStreamsNothing) {
+  World world;
+  StreamingDesc d = small_desc();
+  d.world_log2 = 30;
+  d.chunk_log2 = 4;
+  d.voxel_size = 1.0f / 16.0f;
+  d.far_radius = 126.0f;
+  d.near_radius = 1.0f;
+  d.ring_width = 1.0f;
+  d.chunk_y_min = 0, d.chunk_y_max = 1;
+  auto s = ChunkStreamer::create(world, d);
+  ASSERT_TRUE(s) << s.error().message;
+  for (glm::vec3 camera : {glm::vec3(2147483520.0f, 0.0f, 0.0f), glm::vec3(-1e30f, 0.0f, 3e38f)}) {
+    (*s)->drain(camera);
+    EXPECT_EQ((*s)->stats().resident, 0u) << camera.x;
+  }
+}
+
+// A field that throws fails its chunks (logged, not retried) instead of
+// ending the process from a worker thread.
+TEST(Streaming, ThrowingFieldFailsItsChunks) {
+  struct Throwing : WorldField {
+    Payload sample(glm::ivec3 v) const override {
+      if (v.y == 5) throw std::runtime_error("no data at y 5");
+      return v.y < 8 ? make_payload({0.4f, 0.5f, 0.3f}, {0.0f, 1.0f, 0.0f}, true) : k_empty;
+    }
+  };
+  World world;
+  StreamingDesc d = small_desc();
+  d.field = std::make_shared<Throwing>();
+  auto s = ChunkStreamer::create(world, d);
+  ASSERT_TRUE(s);
+  (*s)->drain({0.5f, 0.2f, 0.5f});
+  StreamingStats st = (*s)->stats();
+  std::printf("[ STREAM ] throwing field: %u resident, %llu refused\n", st.resident, static_cast<unsigned long long>(st.refused));
+  EXPECT_GT(st.refused, 0u);
+  EXPECT_GT(st.resident, 0u);  // the chunks that never sample y 5 (above and below) are kept
 }
 
 TEST(Streaming, EditsRebuildOnlyTheChunksTheyTouch) {

@@ -50,7 +50,9 @@ struct BuildStats {
 
 // Builds a tree of `generator` as `desc` says. The generator must outlive
 // the call. The output is the same byte for byte for every thread count.
-// Errors: bad depth, cancellation, a tree too large for 32-bit offsets.
+// Errors: bad depth, threads or branching, cancellation, the memory limit
+// (max_bytes), a tree too large for 32-bit offsets, and an exception thrown
+// by the generator or on_progress (the build stops; nothing escapes).
 Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats* stats = nullptr);
 
 }  // namespace octaray

@@ -87,7 +87,8 @@ struct StreamingStats {
 
 class ChunkStreamer {
  public:
-  // Starts the workers. Errors: no field, bad sizes or radii.
+  // Starts the workers. Errors: no field, bad sizes or radii, voxel_size
+  // below 1e-9 or a world wider than 1e12 units, a branching not 8/64/512.
   static Result<std::unique_ptr<ChunkStreamer>> create(World& world, StreamingDesc desc);
   ~ChunkStreamer();  // stops and joins the workers (builds in flight are cancelled)
   ChunkStreamer(const ChunkStreamer&) = delete;
