@@ -13,7 +13,11 @@ namespace {
 
 bool positive(float v) { return std::isfinite(v) && v > 0.0f; }
 
-glm::vec3 clamp_input(glm::vec3 v) { return glm::clamp(v, glm::vec3(-1.0f), glm::vec3(1.0f)); }
+// Inputs in -1..1; NaN reads as 0 (a glitched stick must not poison the state).
+glm::vec3 clamp_input(glm::vec3 v) {
+  for (int a = 0; a < 3; ++a) v[a] = std::isnan(v[a]) ? 0.0f : std::clamp(v[a], -1.0f, 1.0f);
+  return v;
+}
 
 // One axis-free exponential step of dv/dt = (F - c v) / m over h seconds:
 // returns the displacement and updates v. Exact for constant F.
@@ -56,6 +60,13 @@ Status check_fly_camera_desc(const FlyCameraDesc& d) {
   }
   if (!positive(d.boost) || !positive(d.radius)) return Error{"camera boost and radius must be positive"};
   if (!(d.step_hz >= 10.0f && d.step_hz <= 10000.0f)) return Error{"camera step_hz must be in 10..10000"};
+  // Top speeds (force over damping) that floats hold: each setting finite
+  // is not enough (thrust 1e38 x boost 1e38).
+  double top_speed = static_cast<double>(d.thrust) * d.boost / d.linear_damping;
+  double top_spin = static_cast<double>(d.torque) / d.angular_damping;
+  if (!(top_speed <= 1e12) || !(top_spin <= 1e12)) {
+    return Error{"camera top speed (thrust x boost / damping) and spin (torque / angular damping) must be at most 1e12"};
+  }
   return {};
 }
 
@@ -115,7 +126,12 @@ void FlyCamera::step(const CameraInput& input, double h, const Svo* volume, cons
 glm::vec3 FlyCamera::move_colliding(glm::vec3 from, glm::vec3 to, const Svo& volume, const VolumeTransform& transform) {
   if (sphere_touches_solid(volume, transform, from, desc_.radius)) return to;  // already inside: let it escape
   glm::vec3 delta = to - from;
-  int parts = std::clamp(static_cast<int>(std::ceil(glm::length(delta) / (0.5f * desc_.radius))), 1, 256);
+  // Sub-steps of half the radius, at most 256: a faster move is cut to
+  // what they test (128 radii per step), so nothing thin is passed through.
+  constexpr int k_max_parts = 256;
+  float reach = 0.5f * desc_.radius * static_cast<float>(k_max_parts), length = glm::length(delta);
+  if (length > reach) delta *= reach / length;
+  int parts = std::clamp(static_cast<int>(std::ceil(std::min(length, reach) / (0.5f * desc_.radius))), 1, k_max_parts);
   glm::vec3 p = from;
   for (int i = 0; i < parts; ++i) {
     for (int a = 0; a < 3; ++a) {

@@ -101,6 +101,32 @@ TEST(FlyCamera, CollisionNeverEntersASolidVoxel) {
   EXPECT_GT(cam.position().z * 128.0f, 25.0f);
 }
 
+// Far faster than the sub-steps cover (20000 N against a one-voxel wall):
+// the move is cut to what they test, so the wall still stops it.
+TEST(FlyCamera, CollisionHoldsAtAnySpeed) {
+  test::BoxesGenerator wall(1, 1, 0, 1);
+  wall.boxes.push_back({{0, 0, 64}, {127, 127, 64}, 5});  // one voxel thick at z = 64 of 128^3
+  auto svo = build(wall, {.depth = 7});
+  ASSERT_TRUE(svo.ok());
+  FlyCameraDesc desc{.thrust = 20000.0f, .collide = true, .radius = 1.0f / 512.0f};
+  FlyCamera cam(desc, look_at({0.5f, 0.5f, 0.05f}, {0.5f, 0.5f, 1.0f}));
+  for (int frame = 0; frame < 100; ++frame) {
+    cam.update({.thrust = {0.0f, 0.0f, 1.0f}}, 1.0 / 60.0, &*svo);
+    ASSERT_LT(cam.position().z, 64.0f / 128.0f) << "frame " << frame << ": through the wall";
+  }
+  EXPECT_GT(cam.position().z, 60.0f / 128.0f);  // it did fly up to the wall
+}
+
+// A NaN input (a glitched stick) counts as 0 and leaves nothing behind.
+TEST(FlyCamera, NanInputReadsAsZero) {
+  FlyCamera cam;
+  cam.update({.thrust = {std::nanf(""), 0.0f, 1.0f}, .torque = {0.0f, std::nanf(""), 0.0f}}, 0.1);
+  cam.update({.thrust = {0.0f, 0.0f, 1.0f}, .torque = {0.0f, 1.0f, 0.0f}}, 0.1);
+  EXPECT_TRUE(std::isfinite(cam.position().x) && std::isfinite(cam.position().z)) << cam.position().x;
+  EXPECT_TRUE(std::isfinite(cam.orientation().w));
+  EXPECT_NE(cam.orientation(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));  // it still turns
+}
+
 // Settings that would stall or explode the integrator never reach it: the
 // constructor falls back to the defaults, set_desc() refuses and keeps them.
 TEST(FlyCamera, BadSettingsAreRefused) {
@@ -118,6 +144,9 @@ TEST(FlyCamera, BadSettingsAreRefused) {
   }
   bad = FlyCameraDesc{};
   bad.step_hz = 1e9f;
+  EXPECT_FALSE(cam.set_desc(bad).ok());
+  bad = FlyCameraDesc{};
+  bad.thrust = 1e38f, bad.boost = 1e38f;  // each finite, the top speed is not
   EXPECT_FALSE(cam.set_desc(bad).ok());
   EXPECT_EQ(cam.desc().step_hz, FlyCameraDesc{}.step_hz);
 }

@@ -18,7 +18,7 @@
 
 namespace octaray {
 
-// What the player asks for this frame; components in -1..1 (clamped).
+// What the player asks for this frame; components in -1..1 (clamped; NaN reads as 0).
 struct CameraInput {
   glm::vec3 thrust{0.0f};  // camera axes: x right, y up, z forward
   glm::vec3 torque{0.0f};  // x pitch up, y yaw left, z roll left
@@ -50,7 +50,8 @@ class FlyCamera {
 
   // Advances by `dt` seconds of wall time with `input` held, in whole fixed
   // steps (the remainder carries over). With desc().collide and a tree, the
-  // collision sphere never enters a solid voxel of `volume`.
+  // collision sphere never enters a solid voxel of `volume` (each step then
+  // moves at most 128 radii: faster flight is slowed to that).
   void update(const CameraInput& input, double dt, const Svo* volume = nullptr, const VolumeTransform& transform = {});
 
   // The pose to render: interpolated between the last two steps.
