@@ -60,7 +60,7 @@ Camera camera_at(const CameraPath& path, double t) {
   const std::vector<CameraKey>& k = path.keys;
   if (k.empty()) return Camera{};
   if (k.size() == 1) return look_at(k[0].position, k[0].target, k[0].fov_y_degrees);
-  t = std::clamp(t, 0.0, path.duration);
+  t = std::isnan(t) ? 0.0 : std::clamp(t, 0.0, path.duration);
   std::size_t i = 0;
   while (i + 2 < k.size() && t > k[i + 1].time) ++i;
   auto at = [&](std::ptrdiff_t j) -> const CameraKey& {

@@ -31,6 +31,9 @@ Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, 
   }
   if (Status s = check_settings(settings); !s) return s.error();
   if (!finite(camera.position)) return Error{"camera position is not finite"};
+  glm::vec4 q(camera.orientation.x, camera.orientation.y, camera.orientation.z, camera.orientation.w);
+  float q_len = glm::length(q);
+  if (!std::isfinite(q_len) || q_len < 1e-6f) return Error{"camera orientation is not a finite, non-zero quaternion"};
   if (!(camera.fov_y_degrees > 0.5f && camera.fov_y_degrees < 179.0f)) return Error{"camera fov must be in (0.5, 179) degrees"};
   if (!(camera.near_plane >= 0.0f && camera.far_plane > camera.near_plane && std::isfinite(camera.far_plane))) {
     return Error{"camera near/far planes must satisfy 0 <= near < far < inf"};

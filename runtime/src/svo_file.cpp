@@ -188,6 +188,8 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string&
 }
 
 Status save_svo(const Svo& svo, const std::filesystem::path& path) {
+  // Only what load_svo() takes back (an empty Svo{} has depth 0).
+  if (Status s = validate_svo(svo.header(), svo.words()); !s) return Error{path.string() + ": not saved: " + s.error().message};
   std::vector<std::uint8_t> bytes = serialize_svo(svo);
   return write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }

@@ -51,8 +51,19 @@ Status check_transform(const VolumeTransform& t, const char* what) {
       if (!std::isfinite(m[c][r])) return Error{std::string(what) + ": the transform is not finite"};
     }
   }
-  float det = glm::determinant(glm::mat3(m));
-  if (!std::isfinite(det) || std::abs(det) < 1e-30f) return Error{std::string(what) + ": the transform is singular"};
+  // Within 1e12, as validate_svo bounds a tree: a volume 1e38 away passed
+  // here and then failed every frame that drew the world.
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 3; ++r) {
+      if (std::abs(m[c][r]) > 1e12f) return Error{std::string(what) + ": transform entries must be within 1e12"};
+    }
+  }
+  if (std::abs(m[0][3]) > 1e-6f || std::abs(m[1][3]) > 1e-6f || std::abs(m[2][3]) > 1e-6f || std::abs(m[3][3] - 1.0f) > 1e-6f) {
+    return Error{std::string(what) + ": the transform must be affine (last row 0 0 0 1)"};
+  }
+  double det = glm::determinant(glm::dmat3(glm::mat3(m)));
+  if (!(std::abs(det) >= 1e-30)) return Error{std::string(what) + ": the transform is singular"};
+  if (!(std::abs(det) <= 1e30)) return Error{std::string(what) + ": the transform's scale is too large"};
   return {};
 }
 

@@ -31,6 +31,7 @@ TEST(CameraPath, PassesThroughEveryKey) {
   }
   EXPECT_FLOAT_EQ(camera_at(p, 0.5).fov_y_degrees, 50.0f);  // linear between keys
   EXPECT_LT(glm::distance(camera_at(p, -1.0).position, p.keys[0].position), 1e-6f);  // clamped
+  EXPECT_LT(glm::distance(camera_at(p, std::nan("")).position, p.keys[0].position), 1e-6f);  // NaN: the start
 }
 
 TEST(CameraPath, MovesSmoothly) {

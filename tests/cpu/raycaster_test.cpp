@@ -314,6 +314,15 @@ TEST(Raycaster, ThreadCountDoesNotChangeAPixel) {
     ASSERT_FALSE(bad.ok()) << threads;
     EXPECT_NE(bad.error().message.find("threads must be 0..1024"), std::string::npos) << bad.error().message;
   }
+  // A NaN or zero orientation is named as such (it was reported as "the
+  // camera in the volume's grid is not finite").
+  for (glm::quat q : {glm::quat(std::nanf(""), 0.0f, 0.0f, 0.0f), glm::quat(0.0f, 0.0f, 0.0f, 0.0f)}) {
+    Camera c;
+    c.orientation = q;
+    auto bad = render_cpu(*svo, c, settings, {.width = 8, .height = 8, .threads = 1});
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find("camera orientation"), std::string::npos) << bad.error().message;
+  }
 }
 
 TEST(Raycaster, LodCutsIterationsAndStaysClose) {

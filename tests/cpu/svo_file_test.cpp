@@ -222,6 +222,10 @@ TEST(SvoFile, SaveDoesNotClobberOnFailure) {
   auto before = std::filesystem::file_size(path);
   // Saving into a missing directory fails without touching anything.
   EXPECT_FALSE(save_svo(small_tree(), dir / "missing" / "x.svo").ok());
+  // Nor is a tree written that load_svo would refuse (an empty Svo has depth 0).
+  Status empty = save_svo(Svo{}, path);
+  ASSERT_FALSE(empty.ok());
+  EXPECT_NE(empty.error().message.find("not saved"), std::string::npos) << empty.error().message;
   EXPECT_EQ(std::filesystem::file_size(path), before);
   std::filesystem::remove_all(dir);
 }

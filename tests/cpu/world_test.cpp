@@ -143,6 +143,19 @@ TEST(WorldHandles, BadInputIsRejected) {
   nan[3][0] = std::nanf("");
   EXPECT_FALSE(world.add_instance(*v, {nan}));
   EXPECT_FALSE(world.add_instance(*v, {glm::mat4(0.0f)}));
+  // Finite but unrenderable: a volume 1e38 away failed every world frame;
+  // a scale whose determinant overflows was called singular; projective.
+  auto refused = [&](glm::mat4 m, const char* says) {
+    auto r = world.add_instance(*v, {m});
+    ASSERT_FALSE(r) << says;
+    EXPECT_NE(r.error().message.find(says), std::string::npos) << r.error().message;
+  };
+  refused(glm::translate(glm::mat4(1.0f), {1e38f, 0.0f, 0.0f}), "within 1e12");
+  refused(glm::scale(glm::mat4(1.0f), glm::vec3(1e11f)), "scale is too large");
+  glm::mat4 projective(1.0f);
+  projective[2][3] = -1.0f;
+  refused(projective, "affine");
+  EXPECT_TRUE(world.add_instance(*v, {glm::scale(glm::translate(glm::mat4(1.0f), {1e6f, 0.0f, 0.0f}), glm::vec3(1e3f))}));
   auto a = world.add_instance(*v);
   ASSERT_TRUE(a);
   EXPECT_FALSE(world.set_transform(*a, {nan}));

@@ -16,10 +16,10 @@
 //   }
 //
 // "fov" defaults to 50 degrees; "time" (seconds) is optional on every key:
-// the first key is at 0 and the last at the duration unless they say so,
-// and keys without a time are spread evenly between the timed keys around
-// them. Times must increase. Unknown keys and bad values are errors naming
-// them.
+// the first key is at 0 and the last at the duration (a time given there
+// must say so), and keys without a time are spread evenly between the timed
+// keys around them. Times must increase. Unknown keys and bad values are
+// errors naming them.
 #pragma once
 
 #include <filesystem>
@@ -47,7 +47,7 @@ struct CameraPath {
 // fov in 1..170, times from 0 increasing to `duration`.
 Status check_camera_path(const CameraPath& path);
 
-// The pose at time t (clamped to [0, duration]). A path that
+// The pose at time t (clamped to [0, duration]; NaN reads as 0). A path that
 // check_camera_path() would reject for having fewer than 2 keys gives its
 // one key's pose, or with no key a default Camera.
 Camera camera_at(const CameraPath& path, double t);

@@ -19,7 +19,8 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo);
 Result<Svo> deserialize_svo(std::span<const std::uint8_t> bytes, const std::string& what = "buffer");
 
 // Writes a tree to `path` through a temporary file and a rename, so an
-// existing file is never left half-written.
+// existing file is never left half-written. Errors: a tree validate_svo()
+// refuses (load_svo would), an unwritable path.
 Status save_svo(const Svo& svo, const std::filesystem::path& path);
 // Reads and validates a tree; the Error names the file and the fault.
 Result<Svo> load_svo(const std::filesystem::path& path);

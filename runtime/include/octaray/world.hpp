@@ -111,10 +111,11 @@ class World {
   Result<const VolumeSource*> source(VolumeHandle volume) const;
   Result<std::uint64_t> revision(VolumeHandle volume) const;
 
-  // Adds an instance of `volume`. Errors: bad handle, a singular transform.
+  // Adds an instance of `volume`. Errors: bad handle, a transform that is not
+  // finite, not affine, singular, or has entries beyond 1e12.
   Result<InstanceHandle> add_instance(VolumeHandle volume, const VolumeTransform& transform = {});
   Status remove_instance(InstanceHandle instance);
-  // Errors: bad handle, a non-finite or singular transform.
+  // Errors: bad handle, a transform add_instance() refuses.
   Status set_transform(InstanceHandle instance, const VolumeTransform& transform);
   Status set_visible(InstanceHandle instance, bool visible);
   Result<Instance> instance(InstanceHandle instance) const;
