@@ -1,6 +1,7 @@
 #include "background_build.hpp"
 
 #include <chrono>
+#include <exception>
 
 #include "octaray/svo_file.hpp"
 
@@ -77,12 +78,20 @@ void BackgroundBuild::run(std::stop_token stop) {
     cancel_ = false;
     progress_ = 0.0;
     lock.unlock();
-    BuildOutcome outcome = execute(job, id);
+    BuildOutcome outcome;
+    try {
+      outcome = execute(job, id);
+    } catch (const std::exception& e) {  // out of memory loading a file: an error, not the editor's end
+      outcome.id = id;
+      outcome.label = build_label(job);
+      outcome.error = e.what();
+    }
     lock.lock();
     bool superseded = queued_.has_value() || (cancel_ && !user_cancelled_);
     if (!superseded) {
-      outcome.cancelled = user_cancelled_ && !outcome.svo;
-      if (outcome.cancelled) outcome.error = "cancelled";
+      // Cancel wins even over a load that finished (an .svo or mesh load cannot stop midway).
+      outcome.cancelled = user_cancelled_;
+      if (outcome.cancelled) outcome.svo.reset(), outcome.error = "cancelled";
       finished_ = std::move(outcome);
     }
     running_id_ = 0;

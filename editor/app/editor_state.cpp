@@ -363,8 +363,9 @@ void EditorState::poll(double frame_ms) {
 
 Status EditorState::render_viewport(int framebuffer_width, int framebuffer_height) {
   if (!svo_) return {};
-  int w = std::max(1, static_cast<int>(std::lround(framebuffer_width * resolution_scale_)));
-  int h = std::max(1, static_cast<int>(std::lround(framebuffer_height * resolution_scale_)));
+  // The renderer's largest image (16384): a wide window at resolution 2 stays within it.
+  int w = std::clamp(static_cast<int>(std::lround(framebuffer_width * resolution_scale_)), 1, 16384);
+  int h = std::clamp(static_cast<int>(std::lround(framebuffer_height * resolution_scale_)), 1, 16384);
   if (Status s = renderer_->render(camera(), scene_.render, w, h); !s) return s;
   stats_.viewport_width = w;
   stats_.viewport_height = h;

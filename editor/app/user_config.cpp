@@ -2,6 +2,9 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <string>
+
+#include "octaray/atomic_file.hpp"
 
 namespace octaray::editor {
 
@@ -30,8 +33,8 @@ std::optional<WindowSize> load_window_size(const std::filesystem::path& dir) {
 
 void save_window_size(const std::filesystem::path& dir, WindowSize size) {
   if (dir.empty()) return;
-  std::ofstream f(dir / "window.txt", std::ios::trunc);
-  f << size.width << " " << size.height << "\n";
+  // Through a temporary file: a crash mid-write never leaves a broken config.
+  (void)write_file_atomic(dir / "window.txt", std::to_string(size.width) + " " + std::to_string(size.height) + "\n");
 }
 
 }  // namespace octaray::editor

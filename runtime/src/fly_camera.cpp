@@ -157,11 +157,15 @@ Camera FlyCamera::camera() const {
 }
 
 void OrbitCamera::drag(float dx, float dy, float speed) {
+  if (!std::isfinite(dx * speed) || !std::isfinite(dy * speed)) return;  // NaN or inf input: no move
   yaw_degrees -= dx * speed;
   pitch_degrees = std::clamp(pitch_degrees + dy * speed, -89.0f, 89.0f);
 }
 
-void OrbitCamera::zoom(float steps) { distance = std::clamp(distance * std::pow(0.9f, steps), 1e-3f, 1e4f); }
+void OrbitCamera::zoom(float steps) {
+  if (!std::isfinite(steps)) return;
+  distance = std::clamp(distance * std::pow(0.9f, std::clamp(steps, -1000.0f, 1000.0f)), 1e-3f, 1e4f);
+}
 
 Camera OrbitCamera::camera() const {
   float yaw = glm::radians(yaw_degrees), pitch = glm::radians(pitch_degrees);

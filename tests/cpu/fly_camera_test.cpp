@@ -160,6 +160,12 @@ TEST(OrbitCamera, LooksAtItsTargetFromItsDistance) {
   EXPECT_GT(glm::dot(camera_forward(c), glm::normalize(orbit.target - c.position)), 0.9999f);
   orbit.drag(0.0f, 1e6f);
   EXPECT_LE(orbit.pitch_degrees, 89.0f);
+  // NaN or infinite input is ignored (it made the camera NaN).
+  OrbitCamera before = orbit;
+  orbit.drag(std::nanf(""), 1.0f);
+  orbit.zoom(std::nanf(""));
+  orbit.zoom(INFINITY);
+  EXPECT_EQ(orbit.camera().position, before.camera().position);
 }
 
 }  // namespace

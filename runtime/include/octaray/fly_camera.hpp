@@ -92,7 +92,8 @@ struct OrbitCamera {
   float pitch_degrees = 25.0f;  // above the horizon, clamped to +-89
   float fov_y_degrees = 50.0f;
 
-  // Drags by pixels (degrees per pixel `speed`) and zooms by scroll steps.
+  // Drags by pixels (degrees per pixel `speed`) and zooms by scroll steps;
+  // NaN or infinite input is ignored.
   void drag(float dx_pixels, float dy_pixels, float speed = 0.3f);
   void zoom(float steps);
   Camera camera() const;
