@@ -152,10 +152,28 @@ INSTANTIATE_TEST_SUITE_P(Branchings, PagedNodesTest, ::testing::Values(8, 64, 51
 // limit: such a frame is cast whole, its hit records past the limit are not
 // written and read_hits() says so, and the image is the same as without the
 // limit. A world volume larger than the limit is not drawn.
-class StorageBlockLimitTest : public GlTest {};
-
 constexpr int k_limit_w = 48, k_limit_h = 40;
 constexpr std::uint64_t k_limit_pixels = static_cast<std::uint64_t>(k_limit_w) * k_limit_h;
+
+class StorageBlockLimitTest : public GlTest {
+ protected:
+  // One tree on two renderers: one with storage blocks of `limit` bytes, one without a limit.
+  void make_pair(std::uint64_t limit) {
+    BoxesGenerator generator(5u, 7, 12, 5);
+    auto built = build(generator, build_desc(6));
+    ASSERT_TRUE(built.ok());
+    svo = std::move(*built);
+    gl::RendererDesc tight;
+    tight.max_storage_block_bytes = limit;
+    limited = make_renderer(tight), plain = make_renderer();
+    ASSERT_NE(limited, nullptr);
+    ASSERT_NE(plain, nullptr);
+    ASSERT_TRUE(limited->upload(svo).ok());
+    ASSERT_TRUE(plain->upload(svo).ok());
+  }
+  Svo svo;
+  std::unique_ptr<gl::Renderer> limited, plain;
+};
 
 gl::RendererStats finished_stats(gl::Renderer& renderer) {
   glFinish();
@@ -163,16 +181,8 @@ gl::RendererStats finished_stats(gl::Renderer& renderer) {
 }
 
 TEST_F(StorageBlockLimitTest, FrameWhoseHistoryDoesNotFitIsCastWhole) {
-  BoxesGenerator generator(5u, 7, 12, 5);
-  auto svo = build(generator, build_desc(6));
-  ASSERT_TRUE(svo.ok());
-  gl::RendererDesc tight;
-  tight.max_storage_block_bytes = k_limit_pixels * 40;  // hit records (32 bytes a pixel) fit, history (48) does not
-  auto limited = make_renderer(tight), plain = make_renderer();
-  ASSERT_NE(limited, nullptr);
-  ASSERT_NE(plain, nullptr);
-  ASSERT_TRUE(limited->upload(*svo).ok());
-  ASSERT_TRUE(plain->upload(*svo).ok());
+  make_pair(k_limit_pixels * 40);  // hit records (32 bytes a pixel) fit, history (48) does not
+  ASSERT_FALSE(HasFatalFailure());
   Camera camera = random_cameras(21u, 1)[0];
   RenderSettings settings;  // reprojection on
   std::vector<std::uint64_t> limited_rays, plain_rays;
@@ -192,21 +202,13 @@ TEST_F(StorageBlockLimitTest, FrameWhoseHistoryDoesNotFitIsCastWhole) {
   EXPECT_EQ(limited_rays[2], limited_rays[0]);
   EXPECT_EQ(plain_rays[1], 0u);  // a still view with history casts nothing
   HitDiff diff;
-  compare_hits(*render_cpu(*svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *limited->read_hits(), diff);
+  compare_hits(*render_cpu(svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *limited->read_hits(), diff);
   EXPECT_EQ(diff.differing, 0u) << diff.first;
 }
 
 TEST_F(StorageBlockLimitTest, HitRecordsPastTheLimitAreRefusedByReadHits) {
-  BoxesGenerator generator(5u, 7, 12, 5);
-  auto svo = build(generator, build_desc(6));
-  ASSERT_TRUE(svo.ok());
-  gl::RendererDesc tight;
-  tight.max_storage_block_bytes = k_limit_pixels * 32;  // a 48x40 frame's records exactly
-  auto limited = make_renderer(tight), plain = make_renderer();
-  ASSERT_NE(limited, nullptr);
-  ASSERT_NE(plain, nullptr);
-  ASSERT_TRUE(limited->upload(*svo).ok());
-  ASSERT_TRUE(plain->upload(*svo).ok());
+  make_pair(k_limit_pixels * 32);  // a 48x40 frame's records exactly
+  ASSERT_FALSE(HasFatalFailure());
   Camera camera = random_cameras(22u, 1)[0];
   RenderSettings settings;
   settings.reprojection = false;
@@ -222,22 +224,22 @@ TEST_F(StorageBlockLimitTest, HitRecordsPastTheLimitAreRefusedByReadHits) {
   auto hits = limited->read_hits();
   ASSERT_TRUE(hits.ok()) << hits.error().message;
   HitDiff diff;
-  compare_hits(*render_cpu(*svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *hits, diff);
+  compare_hits(*render_cpu(svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *hits, diff);
   EXPECT_EQ(diff.differing, 0u) << diff.first;
   EXPECT_EQ(diff.compared, k_limit_pixels);
 }
 
 TEST_F(StorageBlockLimitTest, WorldVolumeLargerThanTheLimitIsNotDrawn) {
   BoxesGenerator generator(5u, 7, 12, 5);
-  auto svo = build(generator, build_desc(6));
-  ASSERT_TRUE(svo.ok());
-  std::uint64_t bytes = svo->words().size() * 4;
+  auto tree = build(generator, build_desc(6));
+  ASSERT_TRUE(tree.ok());
+  std::uint64_t bytes = tree->words().size() * 4;
   gl::RendererDesc tight;
   tight.max_storage_block_bytes = bytes - 4;
   auto renderer = make_renderer(tight);
   ASSERT_NE(renderer, nullptr);
   World world;
-  auto volume = world.add_volume(*svo);
+  auto volume = world.add_volume(*tree);
   ASSERT_TRUE(volume.ok());
   ASSERT_TRUE(world.add_instance(*volume).ok());
   ASSERT_TRUE(renderer->render(world, look_at({1.6f, 1.2f, 1.9f}, glm::vec3(0.5f)), {}, 32, 32).ok());
