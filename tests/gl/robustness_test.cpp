@@ -227,6 +227,15 @@ TEST_F(StorageBlockLimitTest, HitRecordsPastTheLimitAreRefusedByReadHits) {
   compare_hits(*render_cpu(svo, camera, settings, {.width = k_limit_w, .height = k_limit_h}), *hits, diff);
   EXPECT_EQ(diff.differing, 0u) << diff.first;
   EXPECT_EQ(diff.compared, k_limit_pixels);
+  // A limit below one record: no empty buffer (a GL error), just no records.
+  gl::RendererDesc tiny;
+  tiny.max_storage_block_bytes = 16;
+  auto small = make_renderer(tiny);
+  ASSERT_NE(small, nullptr);
+  BoxesGenerator nothing(1u, 4, 0, 1);
+  ASSERT_TRUE(small->upload(*build(nothing, build_desc(4))).ok());  // a root-only tree: no words
+  ASSERT_TRUE(small->render(camera, settings, 8, 8).ok());
+  EXPECT_FALSE(small->read_hits().ok());
 }
 
 TEST_F(StorageBlockLimitTest, WorldVolumeLargerThanTheLimitIsNotDrawn) {

@@ -275,7 +275,7 @@ Target Renderer::Impl::own_target(int width, int height) {
 // Records for `pixels`, but never more than one storage block holds: the
 // pixels past it write none (raycast.comp checks the bound range).
 void Renderer::Impl::reserve_hits(std::uint64_t pixels) {
-  pixels = std::min<std::uint64_t>(pixels, block_limit / sizeof(HitRecord));
+  pixels = std::max<std::uint64_t>(std::min<std::uint64_t>(pixels, block_limit / sizeof(HitRecord)), 1);  // a buffer is never empty
   if (pixels <= hit_capacity) return;
   hits = make_buffer();
   glNamedBufferStorage(hits.id(), static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)), nullptr, 0);
