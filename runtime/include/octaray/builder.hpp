@@ -23,7 +23,7 @@ struct BuildDesc {
   int threads = 0;                       // worker threads, 0..k_max_build_threads; 0 = all cores, 1 = serial
   // Called with the fraction (0..1) of the Morton range done; from any
   // worker thread, never two at once. May be empty.
-  std::function<void(double fraction)> on_progress;
+  std::function<void(double fraction)> on_progress{};
   // When set and it becomes true, build() stops soon and returns an Error.
   const std::atomic<bool>* cancel = nullptr;
   // The builder's own memory (output, DAG table, worker buffers; what
@@ -38,8 +38,8 @@ struct BuildDesc {
 struct BuildStats {
   std::uint64_t nodes = 0;                  // nodes in the tree, root included
   std::uint64_t bytes = 0;                  // node buffer bytes
-  std::vector<std::uint64_t> leaves_per_level;  // solid leaves, level 0 = root
-  std::vector<std::uint64_t> nodes_per_level;
+  std::vector<std::uint64_t> leaves_per_level{};  // solid leaves, level 0 = root
+  std::vector<std::uint64_t> nodes_per_level{};
   std::uint64_t sample_calls = 0;           // Generator::sample() calls
   std::uint64_t classify_calls = 0;         // Generator::classify() calls
   std::uint64_t shared_blocks = 0;          // child blocks removed by DAG sharing

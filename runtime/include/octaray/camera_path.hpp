@@ -39,7 +39,7 @@ struct CameraKey {
 };
 
 struct CameraPath {
-  std::vector<CameraKey> keys;  // times increasing, the first at 0
+  std::vector<CameraKey> keys{};  // times increasing, the first at 0
   double duration = 1.0;        // seconds; the last key's time
 };
 

@@ -43,10 +43,10 @@ namespace octaray {
 
 // How to read a glTF file and place it in the volume (the unit cube).
 struct MeshDesc {
-  std::filesystem::path path;                   // .gltf or .glb; external buffers and images are found next to it
+  std::filesystem::path path{};                   // .gltf or .glb; external buffers and images are found next to it
   int scene = -1;                               // scene index; -1 = the file's default scene (else scene 0)
   bool solid_fill = false;                      // fill closed meshes; a mesh with holes stays a surface (warning)
-  std::optional<glm::mat4> transform;           // world -> volume space; empty = fit the scene (below)
+  std::optional<glm::mat4> transform{};           // world -> volume space; empty = fit the scene (below)
   float margin = 0.02f;                         // fit: free space on each side, in unit-cube units, 0 <= margin < 0.5
   std::uint32_t max_triangles = 1u << 24;       // a scene with more triangles is an Error (memory guard)
   std::uint32_t max_texture_pixels = 1u << 26;  // a larger image is an Error (memory guard)

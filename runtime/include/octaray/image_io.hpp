@@ -15,7 +15,7 @@ namespace octaray {
 // An RGB image, row 0 at the top.
 struct Image {
   int width = 0, height = 0;
-  std::vector<glm::vec3> rgb;  // linear 0..1 (PNGs are decoded from sRGB)
+  std::vector<glm::vec3> rgb{};  // linear 0..1 (PNGs are decoded from sRGB)
 };
 
 // Writes linear RGB by extension: .png as 8-bit sRGB (clamped), .exr as

@@ -107,9 +107,9 @@ struct CpuRenderDesc {
 // A finished CPU frame: linear RGB per pixel, row 0 at the top.
 struct CpuFrame {
   int width = 0, height = 0;
-  std::vector<glm::vec3> color;
-  std::vector<PixelHit> hits;
-  FrameStats stats;
+  std::vector<glm::vec3> color{};
+  std::vector<PixelHit> hits{};
+  FrameStats stats{};
 };
 
 // Renders `svo` seen by `camera`. Errors: bad size, bad settings or camera.

@@ -57,7 +57,7 @@ struct Brush {
 };
 
 struct StreamingDesc {
-  std::shared_ptr<const WorldField> field;
+  std::shared_ptr<const WorldField> field{};
   int chunk_log2 = 6;               // finest voxels per chunk edge: 2^chunk_log2 (3..10)
   float voxel_size = 1.0f / 64.0f;  // world units per finest voxel
   int world_log2 = 20;              // the world spans [-2^(w-1), 2^(w-1)) finest voxels per axis
@@ -115,8 +115,8 @@ class ChunkStreamer {
     glm::ivec3 key{0};     // chunk coordinates
     int depth = 0;         // levels it was built with (chunk_log2 - coarsening)
     std::uint64_t bytes = 0;
-    VolumeHandle volume;   // null for an empty chunk
-    InstanceHandle instance;
+    VolumeHandle volume{};   // null for an empty chunk
+    InstanceHandle instance{};
   };
   std::vector<Chunk> resident_chunks() const;
   StreamingStats stats() const;

@@ -37,7 +37,7 @@ struct SvoHeader {
   Branching branching = Branching::b8;
   std::uint32_t depth = 0;       // the grid has 2^depth voxels per axis
   std::uint32_t levels = 0;      // tree levels below the root
-  Node root;                     // the root node (not in the word array)
+  Node root{};                     // the root node (not in the word array)
   std::uint32_t node_count = 0;  // nodes in the tree, root included
   glm::vec3 bounds_min{0.0f};    // world box of the volume (unit cube default)
   glm::vec3 bounds_max{1.0f};

@@ -49,16 +49,16 @@ struct InstanceHandle {
 
 // What a volume was built from, so it can be rebuilt (edits, other depths).
 struct VolumeSource {
-  std::string description;                     // for tools: a scene name, a file, a chunk key
-  std::shared_ptr<const Generator> generator;  // null for a tree loaded from a file
+  std::string description{};                     // for tools: a scene name, a file, a chunk key
+  std::shared_ptr<const Generator> generator{};  // null for a tree loaded from a file
   int depth = 0;                               // the build's depth and branching
   Branching branching = Branching::b8;
 };
 
 // An instance component: which volume, where, and whether it is drawn.
 struct Instance {
-  VolumeHandle volume;
-  VolumeTransform transform;
+  VolumeHandle volume{};
+  VolumeTransform transform{};
   bool visible = true;
 };
 

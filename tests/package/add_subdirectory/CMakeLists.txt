@@ -25,3 +25,9 @@ endforeach()
 
 add_executable(package_consumer ${CMAKE_CURRENT_SOURCE_DIR}/../find_package/main.cpp)
 target_link_libraries(package_consumer PRIVATE octaray::core octaray::procgen octaray::gl octaray::import)
+# A strict consumer: the public headers and the designated initialisers the
+# README shows compile without a warning (GCC warns of members with no
+# default initialiser that a designated list leaves out).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(package_consumer PRIVATE -Wall -Wextra -Werror)
+endif()

@@ -8,3 +8,9 @@ message(STATUS "octaray ${octaray_VERSION} from ${octaray_DIR}")
 
 add_executable(package_consumer main.cpp)
 target_link_libraries(package_consumer PRIVATE octaray::core octaray::procgen octaray::gl octaray::import)
+# A strict consumer: the public headers and the designated initialisers the
+# README shows compile without a warning (GCC warns of members with no
+# default initialiser that a designated list leaves out).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(package_consumer PRIVATE -Wall -Wextra -Werror)
+endif()

@@ -13,6 +13,7 @@
 #include <octaray/image_io.hpp>
 #include <octaray/procgen/scenes.hpp>
 #include <octaray/render.hpp>
+#include <octaray/world.hpp>
 
 namespace {
 
@@ -36,6 +37,12 @@ int main(int argc, char** argv) {
   if (!scene) return fail(scene.error());
   auto svo = octaray::build(**scene, {.depth = 6});
   if (!svo) return fail(svo.error());
+  octaray::World world;  // the README's designated initialisers, as a game writes them
+  auto volume = world.add_volume(*svo, {.description = "sphere"});
+  if (!volume) return fail(volume.error());
+  if (auto instance = world.add_instance(*volume, {.world_from_volume = glm::mat4(1.0f)}); !instance) {
+    return fail(instance.error());
+  }
 
   const octaray::Camera camera = octaray::look_at({1.6f, 1.2f, 1.9f}, {0.5f, 0.5f, 0.5f}, 45.0f);
   auto frame = octaray::render_cpu(*svo, camera, {}, {.width = k_size, .height = k_size});

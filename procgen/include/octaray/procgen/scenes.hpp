@@ -23,12 +23,12 @@ enum class ParamType { real, integer, boolean, color };
 
 // One knob of a scene. Scalars use value.x; colours use all three (0..1).
 struct ParamDesc {
-  std::string name;        // identifier, e.g. "radius"
+  std::string name{};        // identifier, e.g. "radius"
   ParamType type = ParamType::real;
   float min = 0.0f;        // inclusive range of each component
   float max = 1.0f;
   glm::vec3 default_value{0.0f};
-  std::string help;        // one line for tooltips and --help
+  std::string help{};        // one line for tooltips and --help
 };
 
 // Parameter values by name. Missing names take their defaults.
@@ -36,9 +36,9 @@ using Params = std::map<std::string, glm::vec3, std::less<>>;
 
 // A built-in scene: its name, a line of help and its parameters.
 struct SceneDesc {
-  std::string name;
-  std::string help;
-  std::vector<ParamDesc> params;
+  std::string name{};
+  std::string help{};
+  std::vector<ParamDesc> params{};
 };
 
 // The built-in scenes: sphere, menger, terrain, mandelbulb, csg.

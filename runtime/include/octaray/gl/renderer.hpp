@@ -84,7 +84,7 @@ struct RendererDesc {
 struct RendererStats {
   bool valid = false;                  // false until the GPU has finished a frame
   std::uint64_t frame_index = 0;       // which render() call (1 = the first) the figures describe
-  FrameStats frame;                    // rays_cast (primary + shadow), primary rays, recast fraction,
+  FrameStats frame{};                    // rays_cast (primary + shadow), primary rays, recast fraction,
                                        // total/mean iterations, beam steps (0 when gpu_stats is off);
                                        // wall_ms = beam + reprojection + raycast ms; Mrays/s over it
   double raycast_ms = 0.0;             // GPU time of the raycast pass (0 when gpu_timers is off)
