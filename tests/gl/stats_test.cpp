@@ -118,6 +118,15 @@ TEST_F(StatsTest, RendersIntoAHostTexture) {
   EXPECT_FALSE(renderer->render_to_texture(bad, camera_, {}).ok());
   glDeleteTextures(1, &bad);
   glDeleteTextures(1, &texture);
+  // The host deleted the frame's texture: read_color and present say so
+  // (they read a dead name, with a GL error).
+  auto gone = renderer->read_color();
+  ASSERT_FALSE(gone.ok());
+  EXPECT_NE(gone.error().message.find("was deleted"), std::string::npos) << gone.error().message;
+  DrawTarget target(24, 20);
+  Status shown = renderer->present(0, 0, 24, 20);
+  ASSERT_FALSE(shown.ok());
+  EXPECT_NE(shown.error().message.find("was deleted"), std::string::npos) << shown.error().message;
 }
 
 }  // namespace

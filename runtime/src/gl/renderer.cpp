@@ -112,6 +112,23 @@ Result<Target> host_target(GLuint texture) {
   return Target{texture, static_cast<GLenum>(format), width, height};
 }
 
+// Whether the latest frame's texture still holds it: a host may delete or
+// reallocate a texture it rendered into (reading it then read garbage, with
+// a GL error).
+Status check_latest(const Target& t, const char* what) {
+  if (!t.texture) return Error{std::string(what) + ": nothing rendered yet"};
+  if (!glIsTexture(t.texture)) {
+    return Error{std::string(what) + ": texture " + std::to_string(t.texture) + " of the latest frame was deleted"};
+  }
+  GLint width = 0, height = 0;
+  glGetTextureLevelParameteriv(t.texture, 0, GL_TEXTURE_WIDTH, &width);
+  glGetTextureLevelParameteriv(t.texture, 0, GL_TEXTURE_HEIGHT, &height);
+  if (width != t.width || height != t.height) {
+    return Error{std::string(what) + ": texture " + std::to_string(t.texture) + " changed size since the latest frame"};
+  }
+  return {};
+}
+
 // The instance handle index a world frame's hit record names.
 std::uint32_t record_instance(const HitRecord& r) { return static_cast<std::uint32_t>(r.face) >> 2; }
 
@@ -650,7 +667,7 @@ Status Renderer::render_to_texture(std::uint32_t texture, const World& world, co
 }
 
 Status Renderer::present(int x, int y, int width, int height) {
-  if (!impl_->latest.texture) return Error{"present: nothing rendered yet"};
+  if (Status s = check_latest(impl_->latest, "present"); !s) return s;
   if (width < 1 || height < 1) return Error{"present: empty viewport"};
   // A headless context has no default framebuffer: say so instead of a GL error.
   GLenum complete = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
@@ -678,7 +695,7 @@ int Renderer::height() const { return impl_->latest.height; }
 
 Result<std::vector<glm::vec3>> Renderer::read_color() {
   const Target& t = impl_->latest;
-  if (!t.texture) return Error{"read_color: nothing rendered yet"};
+  if (Status s = check_latest(t, "read_color"); !s) return s.error();
   std::vector<float> rgba(pixel_count(t.width, t.height) * 4);
   {
     ScopedGlState saved(k_pack_state);
