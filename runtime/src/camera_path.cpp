@@ -1,5 +1,6 @@
 #include "octaray/camera_path.hpp"
 
+#include "finite.hpp"
 #include "octaray/atomic_file.hpp"
 
 #include <algorithm>
@@ -12,8 +13,6 @@ namespace octaray {
 namespace {
 
 using Json = nlohmann::json;
-
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Uniform Catmull-Rom through p1 (u = 0) and p2 (u = 1).
 // Written in offsets from p1, so a held pose (equal keys) gives p1 exactly

@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "finite.hpp"
 #include "octaray/builder.hpp"
 #include "octaray/log.hpp"
 
@@ -138,8 +139,6 @@ struct ChunkState {
   VolumeHandle volume;
   InstanceHandle instance;
 };
-
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Chunk edges of slack before a chunk that moved out of its ring (or out of
 // the far radius) is rebuilt coarser (or evicted): a camera weaving across

@@ -1,5 +1,6 @@
 #include "octaray/fly_camera.hpp"
 
+#include "finite.hpp"
 #include "octaray/log.hpp"
 
 #include <algorithm>
@@ -174,6 +175,7 @@ Camera OrbitCamera::camera() const {
 }
 
 bool sphere_touches_solid(const Svo& volume, const VolumeTransform& transform, glm::vec3 center, float radius) {
+  if (!(radius >= 0.0f) || !finite(center)) return false;  // r * r would make a negative radius positive
   glm::mat4 grid_from_world = glm::inverse(world_from_grid(volume.header(), transform));
   glm::vec3 c(grid_from_world * glm::vec4(center, 1.0f));
   float scale = std::cbrt(std::abs(glm::determinant(glm::mat3(grid_from_world))));

@@ -5,10 +5,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include "finite.hpp"
+
 namespace octaray {
 namespace {
-
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 glm::vec4 v4(glm::vec3 v, float w) { return {v.x, v.y, v.z, w}; }
 

@@ -99,6 +99,11 @@ TEST(FlyCamera, CollisionNeverEntersASolidVoxel) {
   // It did reach the obstacles rather than stopping early.
   EXPECT_LT(cam.position().z * 128.0f, 40.0f);
   EXPECT_GT(cam.position().z * 128.0f, 25.0f);
+  // Inside the slab: touching for a real radius, not for a negative or NaN one.
+  glm::vec3 in_slab(0.5f, 0.5f, 44.0f / 128.0f);
+  EXPECT_TRUE(sphere_touches_solid(*svo, {}, in_slab, 0.01f));
+  EXPECT_FALSE(sphere_touches_solid(*svo, {}, in_slab, -0.01f));
+  EXPECT_FALSE(sphere_touches_solid(*svo, {}, in_slab, std::nanf("")));
 }
 
 // Far faster than the sub-steps cover (20000 N against a one-voxel wall):

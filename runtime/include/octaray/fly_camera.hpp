@@ -100,7 +100,8 @@ struct OrbitCamera {
 };
 
 // True when a sphere (world centre and radius) overlaps a solid voxel of
-// `volume` placed by `transform`. Exact on the tree's leaves.
+// `volume` placed by `transform`. Exact on the tree's leaves. A negative or
+// NaN radius, or a centre that is not finite, touches nothing.
 bool sphere_touches_solid(const Svo& volume, const VolumeTransform& transform, glm::vec3 center, float radius);
 
 }  // namespace octaray
