@@ -144,11 +144,10 @@ Status make_world_draw(const World& world, const Camera& camera, const RenderSet
     out.entries.push_back(out.unsorted_entries[k]);
     out.culls.push_back(out.unsorted_culls[k]);
   }
-  bin_world_draw(out, width, height);
-  return {};
+  return bin_world_draw(out, width, height);
 }
 
-void bin_world_draw(WorldDraw& draw, int width, int height) {
+Status bin_world_draw(WorldDraw& draw, int width, int height) {
   constexpr int t = OCTARAY_WORLD_TILE;
   int tiles_x = (width + t - 1) / t, tiles_y = (height + t - 1) / t;
   std::size_t n_tiles = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
@@ -160,7 +159,13 @@ void bin_world_draw(WorldDraw& draw, int width, int height) {
   };
   // Counts, then absolute offsets (the lists follow the n_tiles + 1 offsets).
   draw.cursor.assign(n_tiles, 0u);
-  for (const shader::InstanceParams& p : draw.params) for_tiles(p.rect, [&](std::size_t k) { draw.cursor[k] += 1; });
+  std::uint64_t total = n_tiles + 1;
+  for (const shader::InstanceParams& p : draw.params) for_tiles(p.rect, [&](std::size_t k) { draw.cursor[k] += 1, ++total; });
+  // 32-bit offsets, and a buffer the shader can index with int.
+  if (total > 0x7FFFFFFFull) {
+    draw.tiles.clear();
+    return Error{"the instances cover " + std::to_string(total) + " screen-tile entries (at most 2^31): draw fewer or smaller instances"};
+  }
   draw.tiles.resize(n_tiles + 1);
   std::uint32_t at = static_cast<std::uint32_t>(n_tiles + 1);
   for (std::size_t k = 0; k < n_tiles; ++k) {
@@ -173,6 +178,7 @@ void bin_world_draw(WorldDraw& draw, int width, int height) {
   for (std::uint32_t i = 0; i < draw.params.size(); ++i) {
     for_tiles(draw.params[i].rect, [&](std::size_t k) { draw.tiles[draw.cursor[k]++] = i; });
   }
+  return {};
 }
 
 }  // namespace octaray

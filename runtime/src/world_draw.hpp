@@ -31,8 +31,9 @@ struct WorldDraw {
 };
 
 // Bins the draw list into the tile lists (again after a NodePool dropped
-// entries, and with them their cull records).
-void bin_world_draw(WorldDraw& draw, int width, int height);
+// entries, and with them their cull records). Errors: more than 2^31
+// entries (the lists are then empty).
+Status bin_world_draw(WorldDraw& draw, int width, int height);
 
 // Errors name the bad size, camera field or setting.
 Status make_world_draw(const World& world, const Camera& camera, const RenderSettings& settings, int width,

@@ -261,6 +261,34 @@ TEST_F(StorageBlockLimitTest, WorldVolumeLargerThanTheLimitIsNotDrawn) {
   logged_errors().clear();
 }
 
+// A world frame's instance buffers obey the limit too: too many instances
+// for one block is an error naming the buffer, not a block past the limit.
+TEST_F(StorageBlockLimitTest, WorldInstanceBuffersPastTheLimitAreAnError) {
+  BoxesGenerator solid(1u, 4, 0, 1);
+  solid.boxes.push_back({{0, 0, 0}, {15, 15, 15}, 3});
+  auto tree = build(solid, build_desc(4));
+  ASSERT_TRUE(tree.ok());
+  ASSERT_TRUE(tree->words().empty());  // a root-only tree: the node pool holds nothing
+  World world;
+  auto volume = world.add_volume(*tree);
+  ASSERT_TRUE(volume.ok());
+  for (int i = 0; i < 100; ++i) {
+    glm::mat4 m = glm::scale(glm::translate(glm::mat4(1.0f), {0.01f * static_cast<float>(i), 0.0f, 0.0f}), glm::vec3(0.2f));
+    ASSERT_TRUE(world.add_instance(*volume, {m}).ok());
+  }
+  gl::RendererDesc tight;
+  tight.max_storage_block_bytes = 8192;
+  auto limited = make_renderer(tight), plain = make_renderer();
+  ASSERT_NE(limited, nullptr);
+  ASSERT_NE(plain, nullptr);
+  Camera camera = look_at({1.2f, 0.8f, 1.5f}, {0.5f, 0.1f, 0.1f});
+  ASSERT_TRUE(plain->render(world, camera, {}, 64, 64).ok());
+  Status refused = limited->render(world, camera, {}, 64, 64);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("instance parameters"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("storage block limit"), std::string::npos) << refused.error().message;
+}
+
 class UpdateTest : public GlTest {};
 
 TEST_F(UpdateTest, UpdateRangeReplacesTheChangedWords) {

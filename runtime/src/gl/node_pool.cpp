@@ -123,7 +123,7 @@ PoolFigures NodePool::prepare(const World& world, WorldDraw& draw, std::uint64_t
     draw.params.resize(kept);
     draw.entries.resize(kept);
     draw.culls.resize(kept);
-    bin_world_draw(draw, draw.world.params.image.x, draw.world.params.image.y);
+    (void)bin_world_draw(draw, draw.world.params.image.x, draw.world.params.image.y);  // fewer entries than binned before
   }
   // Volumes not drawn for 120 frames (removed, hidden) give their words back.
   for (Slot& s : slots_) {

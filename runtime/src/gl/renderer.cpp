@@ -216,7 +216,7 @@ struct Renderer::Impl {
   RenderSettings fit_history(const RenderSettings& settings, int width, int height);
   void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& requested,
                const VolumeTransform& transform);
-  void raycast_world(const Target& target, const World& world, const RenderSettings& settings);
+  Status raycast_world(const Target& target, const World& world, const RenderSettings& settings);
   bool find_changes(const Target& target, const World& world, const RenderSettings& settings);
   void bind_outputs(std::uint64_t pixels);
   void dispatch_pixels(const ShaderProgram& program, const Target& target);
@@ -470,8 +470,23 @@ bool Renderer::Impl::find_changes(const Target& target, const World& world, cons
   return !(settings.shadows && !changed.empty());  // shadow rays test every instance
 }
 
-void Renderer::Impl::raycast_world(const Target& target, const World& world, const RenderSettings& settings) {
+Status Renderer::Impl::raycast_world(const Target& target, const World& world, const RenderSettings& settings) {
   pool_figures = pool.prepare(world, draw, desc.upload_budget_bytes);
+  // The frame's instance buffers, like the node pool, within one storage block each.
+  std::size_t n_drawn = std::max<std::size_t>(draw.params.size(), 1);
+  const std::pair<const char*, std::uint64_t> buffers[] = {
+      {"instance parameters", n_drawn * sizeof(shader::InstanceParams)},
+      {"instance bounds", n_drawn * sizeof(shader::InstanceCull)},
+      {"screen-tile lists", draw.tiles.size() * 4ull}};
+  for (const auto& [what, bytes] : buffers) {
+    if (bytes > block_limit) {
+      previous_world.valid = false;
+      return Error{std::string("the world's ") + what + " need " + std::to_string(bytes) + " bytes, over the " +
+                   std::to_string(block_limit) +
+                   "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes): draw fewer "
+                   "instances or a smaller image"};
+    }
+  }
   bool keep = find_changes(target, world, settings);
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
@@ -519,6 +534,7 @@ void Renderer::Impl::raycast_world(const Target& target, const World& world, con
   pw.frame = draw.world.params;
   pw.settings = settings;
   pw.shown.swap(shown);
+  return {};
 }
 
 std::uint64_t Renderer::Impl::frame_bytes() const {
@@ -651,7 +667,9 @@ Status Renderer::render(const World& world, const Camera& camera, const RenderSe
   if (Status s = make_world_draw(world, camera, settings, width, height, impl_->draw); !s) {
     return Error{"render: " + s.error().message};
   }
-  impl_->raycast_world(impl_->own_target(width, height), world, settings);
+  if (Status s = impl_->raycast_world(impl_->own_target(width, height), world, settings); !s) {
+    return Error{"render: " + s.error().message};
+  }
   return {};
 }
 
@@ -662,7 +680,7 @@ Status Renderer::render_to_texture(std::uint32_t texture, const World& world, co
   if (Status s = make_world_draw(world, camera, settings, target->width, target->height, impl_->draw); !s) {
     return Error{"render_to_texture: " + s.error().message};
   }
-  impl_->raycast_world(*target, world, settings);
+  if (Status s = impl_->raycast_world(*target, world, settings); !s) return Error{"render_to_texture: " + s.error().message};
   return {};
 }
 
