@@ -135,6 +135,13 @@ Status EditorState::set_generator(std::string_view name) {
   return {};
 }
 
+void EditorState::reset_params() {
+  const procgen::SceneDesc* desc = procgen::find_scene(scene_.generator);
+  if (!desc || !scene_.svo.empty() || !scene_.mesh.empty()) return;
+  scene_.params = procgen::default_params(*desc);
+  rebuild();
+}
+
 Status EditorState::set_mesh(const std::filesystem::path& path, bool solid_fill) {
   if (!is_mesh_path(path.string())) return Error{path.string() + ": not a .gltf or .glb file"};
   std::error_code ec;

@@ -87,7 +87,9 @@ class EditorState {
   bool modified() const;
 
   // ---- Scene (each change starts a background rebuild) --------------------
-  Status set_generator(std::string_view name);         // a built-in scene; params reset to defaults
+  Status set_generator(std::string_view name);         // another built-in scene, with default params (the
+                                                        // one shown keeps its params)
+  void reset_params();                                  // the shown built-in's params to their defaults
   // A glTF mesh (.gltf/.glb) to voxelise; the camera frames the unit cube.
   // The file is read by the background build (its errors reach build_info()).
   Status set_mesh(const std::filesystem::path& path, bool solid_fill);

@@ -54,6 +54,7 @@ void draw_path_dialog(EditorState& state, UiState& ui) {
   if (ui.open_dialog != UiState::PathDialog::none) {
     which = ui.open_dialog;
     ui.open_dialog = UiState::PathDialog::none;
+    ui.confirm_replace = false;  // a dialog closed from outside may have left it set
     ImGui::OpenPopup(dialog_title(which));
   }
   if (which == UiState::PathDialog::none) return;

@@ -81,7 +81,7 @@ void generator_widgets(EditorState& state, UiState& ui) {
     item_help(p.help);
     if (changed) ui.report(state.set_param(p.name, value));
   }
-  if (ImGui::Button("Defaults")) ui.report(state.set_generator(current->name));
+  if (ImGui::Button("Defaults")) state.reset_params();
 }
 
 void build_widgets(EditorState& state, UiState& ui) {

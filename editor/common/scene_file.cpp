@@ -269,15 +269,20 @@ Result<SceneFile> load_scene_file(const std::filesystem::path& path) {
 
 namespace {
 
-// `file` as a scene saved in `folder` names it: relative to that folder
-// (as load_scene_file reads it), else absolute where no relative path exists.
+// `file` as a scene saved in `folder` names it. An absolute path stays as it
+// is; a relative one (to the working folder) is written relative to `folder`
+// through both folders' real paths (symlinks resolved, so ".." climbs where
+// the loader's will), and absolute where that does not name the same file.
 std::string path_from(const std::filesystem::path& file, const std::filesystem::path& folder) {
-  if (folder.empty()) return file.string();
+  if (folder.empty() || file.is_absolute()) return file.string();
   std::error_code ec;
-  std::filesystem::path abs = std::filesystem::absolute(file, ec).lexically_normal();
-  std::filesystem::path base = std::filesystem::absolute(folder, ec).lexically_normal();
-  std::filesystem::path rel = abs.lexically_relative(base);
-  return rel.empty() ? abs.string() : rel.string();
+  std::filesystem::path abs = std::filesystem::absolute(file, ec);
+  if (ec) return file.string();
+  std::filesystem::path rel = std::filesystem::relative(abs, folder, ec);
+  if (ec || rel.empty()) return abs.lexically_normal().string();
+  std::error_code missing;
+  bool same = !std::filesystem::exists(abs, missing) || std::filesystem::equivalent(folder / rel, abs, ec);
+  return same && !ec ? rel.string() : abs.lexically_normal().string();
 }
 
 }  // namespace

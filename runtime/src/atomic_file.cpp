@@ -29,8 +29,10 @@ void sync_to_disk(const std::filesystem::path& path) {
 }  // namespace
 
 std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
+  // Beside the file replaced (a rename cannot cross file systems), named for
+  // `path` (a writer that picks its format by extension sees the one asked for).
   std::filesystem::path tmp = save_target(path);
-  tmp.replace_filename(tmp.stem().string() + ".tmp" + std::to_string(::getpid()) + tmp.extension().string());
+  tmp.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
   return tmp;
 }
 

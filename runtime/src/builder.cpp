@@ -110,7 +110,7 @@ class MemoryGauge {
     if (now == share) return;
     std::uint64_t total = now > share ? bytes_.fetch_add(now - share) + (now - share) : bytes_.fetch_sub(share - now) - (share - now);
     share = now;
-    if (total > limit_) over_.store(true, std::memory_order_relaxed);
+    note(total);
   }
   // A share handed from one walker to another (a finished task's buffer)
   // leaves the total here when its buffer is freed.
@@ -120,15 +120,25 @@ class MemoryGauge {
   }
   // A coming allocation of `bytes`: false (and over from now on) where it would pass the limit.
   bool admits(std::uint64_t bytes) {
-    if (bytes_.load() + bytes > limit_) over_.store(true, std::memory_order_relaxed);
+    note(bytes_.load() + bytes);
     return !over();
   }
   bool over() const { return over_.load(std::memory_order_relaxed); }
   std::uint64_t limit() const { return limit_; }
+  // The largest total seen (what BuildStats::peak_builder_bytes reports, so
+  // a limit of a build's reported peak lets it through).
+  std::uint64_t peak() const { return peak_.load(); }
 
  private:
+  void note(std::uint64_t total) {
+    std::uint64_t seen = peak_.load(std::memory_order_relaxed);
+    while (total > seen && !peak_.compare_exchange_weak(seen, total, std::memory_order_relaxed)) {
+    }
+    if (total > limit_) over_.store(true, std::memory_order_relaxed);
+  }
+
   std::uint64_t limit_;
-  std::atomic<std::uint64_t> bytes_{0};
+  std::atomic<std::uint64_t> bytes_{0}, peak_{0};
   std::atomic<bool> over_{false};
 };
 
@@ -585,9 +595,10 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
     for (int l = 0; l < split; ++l) {
       above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
     }
+    std::size_t wanted = words.size() + total + above;  // reserve() allocates only past the capacity
     if (!top.cancelled() && !overflow && words.size() + total < k_max_words &&
-        gauge.admits((words.size() + total + above) * 4ull)) {
-      words.reserve(words.size() + total + above);
+        gauge.admits(wanted > words.capacity() ? wanted * 4ull : 0)) {
+      words.reserve(wanted);
       top.set_split(Walker::Mode::assemble, split, &tasks, &decisions);
       root = top.build(0, glm::ivec3(0));
       if (top.overflowed()) overflow = true;
@@ -630,7 +641,7 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
     stats->classify_calls = classifies;
     stats->shared_blocks = shared;
     stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    stats->peak_builder_bytes = peak_bytes;
+    stats->peak_builder_bytes = std::max(peak_bytes, gauge.peak());
     stats->peak_rss_bytes = peak_rss_bytes();
   }
   return svo;

@@ -72,8 +72,12 @@ class ChunkGenerator : public Generator {
   ChunkGenerator(const WorldField& field, const Edits& edits, glm::ivec3 origin, int edge_log2, int coarsening,
                  float voxel_size)
       : field_(field), origin_(origin), c_(coarsening), voxel_size_(voxel_size) {
-    // A voxel of margin: rounding must never drop an edit a sample meets.
-    glm::vec3 lo = (glm::vec3(origin) - 1.0f) * voxel_size, hi = (glm::vec3(origin + (1 << edge_log2)) + 1.0f) * voxel_size;
+    // A margin of a voxel, and of float rounding far from the origin (a
+    // sample's position there rounds by up to 2^-23 of its coordinates):
+    // an edit a sample meets is never dropped.
+    glm::vec3 far_corner = glm::max(glm::abs(glm::vec3(origin)), glm::abs(glm::vec3(origin + (1 << edge_log2))));
+    float margin = 1.0f + std::max({far_corner.x, far_corner.y, far_corner.z}) * 0x1p-20f;
+    glm::vec3 lo = (glm::vec3(origin) - margin) * voxel_size, hi = (glm::vec3(origin + (1 << edge_log2)) + margin) * voxel_size;
     for (const Edit& e : edits) {
       if (glm::all(glm::lessThanEqual(e.lo, hi)) && glm::all(glm::lessThanEqual(lo, e.hi))) edits_.push_back(e);
     }
@@ -442,10 +446,13 @@ Result<std::unique_ptr<ChunkStreamer>> ChunkStreamer::create(World& world, Strea
   if (desc.world_log2 <= desc.chunk_log2 || desc.world_log2 > 30) {
     return Error{"streaming: world_log2 must be in chunk_log2+1..30"};
   }
-  // Chunk transforms the World accepts: voxels of at least 1e-9 and a world
+  // Chunk transforms the World accepts: voxels of at least 1e-9, chunks at
+  // most 1e9 wide (a scale whose determinant stays below 1e30) and a world
   // within 1e12 units (as validate_svo bounds a tree).
-  if (!(desc.voxel_size >= 1e-9f && std::ldexp(static_cast<double>(desc.voxel_size), desc.world_log2) <= 1e12)) {
-    return Error{"streaming: voxel_size must be at least 1e-9, and the world (voxel_size * 2^world_log2) at most 1e12"};
+  if (!(desc.voxel_size >= 1e-9f && std::ldexp(static_cast<double>(desc.voxel_size), desc.chunk_log2) <= 1e9 &&
+        std::ldexp(static_cast<double>(desc.voxel_size), desc.world_log2) <= 1e12)) {
+    return Error{"streaming: voxel_size must be at least 1e-9, a chunk (voxel_size * 2^chunk_log2) at most 1e9 and "
+                 "the world (voxel_size * 2^world_log2) at most 1e12"};
   }
   if (desc.branching != Branching::b8 && desc.branching != Branching::b64 && desc.branching != Branching::b512) {
     return Error{"streaming: branching must be 8, 64 or 512"};
@@ -470,9 +477,13 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
   if (!finite(camera_position)) return;
   s.camera_chunk = camera_position / std::ldexp(s.desc.voxel_size, s.desc.chunk_log2);
   // A camera far outside the world streams what it would from just beyond
-  // its edge (nothing): chunk keys stay far from integer overflow.
-  float edge = std::ldexp(1.0f, s.desc.world_log2 - 1 - s.desc.chunk_log2) + s.desc.far_radius + 2.0f;
-  s.camera_chunk = glm::clamp(s.camera_chunk, glm::vec3(-edge), glm::vec3(edge));
+  // its edge (nothing): chunk keys stay far from integer overflow. Rows are
+  // bounded by chunk_y_min..max, columns by world_log2.
+  float margin = s.desc.far_radius + 2.0f, edge = std::ldexp(1.0f, s.desc.world_log2 - 1 - s.desc.chunk_log2) + margin;
+  s.camera_chunk.x = std::clamp(s.camera_chunk.x, -edge, edge);
+  s.camera_chunk.z = std::clamp(s.camera_chunk.z, -edge, edge);
+  s.camera_chunk.y = std::clamp(s.camera_chunk.y, static_cast<float>(s.desc.chunk_y_min) - margin,
+                                static_cast<float>(s.desc.chunk_y_max) + margin);
   glm::ivec3 key = glm::ivec3(glm::floor(s.camera_chunk));
   if (key != s.camera_key) {
     s.refused.clear();

@@ -131,7 +131,10 @@ glm::vec3 FlyCamera::move_colliding(glm::vec3 from, glm::vec3 to, const Svo& vol
   // what they test (128 radii per step), so nothing thin is passed through.
   constexpr int k_max_parts = 256;
   float reach = 0.5f * desc_.radius * static_cast<float>(k_max_parts), length = glm::length(delta);
-  if (length > reach) delta *= reach / length;
+  if (length > reach) {  // slowed: the momentum too, so velocity() is the speed flown
+    delta *= reach / length;
+    momentum_ *= reach / length;
+  }
   int parts = std::clamp(static_cast<int>(std::ceil(std::min(length, reach) / (0.5f * desc_.radius))), 1, k_max_parts);
   glm::vec3 p = from;
   for (int i = 0; i < parts; ++i) {

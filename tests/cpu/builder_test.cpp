@@ -353,6 +353,14 @@ TEST(Builder, MemoryLimitStopsTheBuildAndNamesIt) {
       auto within = build(**sphere, desc);
       ASSERT_TRUE(within.ok()) << within.error().message;
       EXPECT_TRUE(std::ranges::equal(within->words(), full->words()));
+      // The reported peak is what the limit counts: a limit of exactly the peak
+      // passes. (Not for a parallel DAG build, whose workers' tables come and
+      // go in an order that varies from run to run.)
+      if (!(dag && threads > 1)) {
+        desc.max_bytes = stats.peak_builder_bytes;
+        auto exact = build(**sphere, desc);
+        EXPECT_TRUE(exact.ok()) << "dag " << dag << " threads " << threads << ": " << exact.error().message;
+      }
     }
   }
   // An absurd depth ends at the limit instead of filling the machine.

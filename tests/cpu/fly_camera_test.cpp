@@ -120,6 +120,10 @@ TEST(FlyCamera, CollisionHoldsAtAnySpeed) {
     ASSERT_LT(cam.position().z, 64.0f / 128.0f) << "frame " << frame << ": through the wall";
   }
   EXPECT_GT(cam.position().z, 60.0f / 128.0f);  // it did fly up to the wall
+  // Slowed to what a step tests: the velocity says so (128 radii per 1/120 s step at most).
+  FlyCamera fast(desc, look_at({0.5f, 0.5f, 0.05f}, {0.5f, 0.5f, 1.0f}));
+  for (int frame = 0; frame < 3; ++frame) fast.update({.thrust = {0.0f, 0.0f, 1.0f}}, 1.0 / 60.0, &*svo);
+  EXPECT_LE(glm::length(fast.velocity()), 128.0f * desc.radius * desc.step_hz * 1.001f);
 }
 
 // A NaN input (a glitched stick) counts as 0 and leaves nothing behind.

@@ -103,6 +103,9 @@ TEST(Streaming, BadDescriptionsAreErrors) {
   d.branching = static_cast<Branching>(7);
   EXPECT_FALSE(ChunkStreamer::create(world, d));
   d = small_desc();
+  d.chunk_log2 = 10, d.world_log2 = 16, d.voxel_size = 1.5e7f;  // chunks 1.5e10 wide: "scale is too large"
+  EXPECT_FALSE(ChunkStreamer::create(world, d));
+  d = small_desc();
   auto s = ChunkStreamer::create(world, d);
   ASSERT_TRUE(s);
   Brush b;
@@ -264,6 +267,18 @@ TEST(Streaming, CameraFarOutsideTheWorldStreamsNothing) {
     (*s)->drain(camera);
     EXPECT_EQ((*s)->stats().resident, 0u) << camera.x;
   }
+  // Rows are bounded by chunk_y_min..max, not by the world's width: a camera
+  // at row 50 of a world 32 chunks wide streams the rows around it.
+  World tall_world;
+  StreamingDesc tall = small_desc();
+  tall.world_log2 = 10;  // 32 chunks across
+  tall.chunk_y_min = 0, tall.chunk_y_max = 100;
+  auto t = ChunkStreamer::create(tall_world, tall);
+  ASSERT_TRUE(t) << t.error().message;
+  (*t)->drain({0.5f, 50.5f, 0.5f});
+  int highest = -1;
+  for (const ChunkStreamer::Chunk& c : (*t)->resident_chunks()) highest = std::max(highest, c.key.y);
+  EXPECT_GE(highest, 50);
 }
 
 // A field that throws fails its chunks (logged, not retried) instead of

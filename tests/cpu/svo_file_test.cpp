@@ -246,6 +246,15 @@ TEST(AtomicFile, SaveKeepsSymlinksAndPermissions) {
   ASSERT_TRUE(write_file_atomic(target, "again\n").ok());
   EXPECT_EQ(*read_file(link), "again\n");
   EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  // A writer that picks its format by extension sees the link's (out.png), in the target's folder.
+  fs::create_directories(dir / "real");
+  ASSERT_TRUE(write_file_atomic(dir / "real" / "data.bin", "x").ok());
+  fs::create_symlink(fs::path("real") / "data.bin", dir / "out.png");
+  fs::path tmp = temporary_path_for(dir / "out.png");
+  EXPECT_EQ(tmp.extension(), ".png");
+  EXPECT_TRUE(fs::equivalent(tmp.parent_path(), dir / "real")) << tmp;
+  fs::remove(dir / "out.png");
+  fs::remove_all(dir / "real");
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string().find(".tmp") == std::string::npos ? 1 : 100;
   EXPECT_EQ(files, 2u);  // the target and the link, no temporary

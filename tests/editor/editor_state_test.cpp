@@ -110,6 +110,10 @@ TEST(EditorState, ModifiedTracksTheSceneNotTheCamera) {
   EXPECT_TRUE(state->modified());
   ASSERT_TRUE(state->set_generator("csg"));
   EXPECT_EQ(state->scene().params.at("box_color"), glm::vec3(0.1f, 0.8f, 0.2f));
+  // The Scene panel's Defaults button.
+  state->reset_params();
+  EXPECT_NE(state->scene().params.at("box_color"), glm::vec3(0.1f, 0.8f, 0.2f));
+  ASSERT_TRUE(state->set_param("box_color", {0.1f, 0.8f, 0.2f}));
   ASSERT_TRUE(state->save_scene(work("modified.json")));
   EXPECT_FALSE(state->modified());
   RenderSettings s = state->scene().render;
@@ -344,12 +348,12 @@ TEST(SceneFile, SavedPathsAreRelativeToTheSavedFile) {
   fs::create_directories(models);
   fs::create_directories(scenes);
   SceneFile scene;
-  scene.svo = models / "tree.svo";
+  scene.svo = fs::relative(models / "tree.svo");  // as File > Open takes it: from the working folder
   ASSERT_TRUE(save_scene_file(scene, scenes / "a.json"));
   auto text = read_file(scenes / "a.json");
   ASSERT_TRUE(text);
   EXPECT_NE(text->find("\"svo\": \"../models/tree.svo\""), std::string::npos) << *text;
-  auto loaded = load_scene_file(scenes / "a.json");
+  auto loaded = load_scene_file(fs::relative(scenes / "a.json"));  // opened by a relative name
   ASSERT_TRUE(loaded) << loaded.error().message;
   EXPECT_EQ(fs::absolute(loaded->svo).lexically_normal(), fs::absolute(scene.svo).lexically_normal());
   // Opened from one folder, saved into another: still the same file.
@@ -359,10 +363,25 @@ TEST(SceneFile, SavedPathsAreRelativeToTheSavedFile) {
   EXPECT_EQ(fs::absolute(again->svo).lexically_normal(), fs::absolute(scene.svo).lexically_normal());
   EXPECT_NE(read_file(work("rel/b.json"))->find("\"svo\": \"models/tree.svo\""), std::string::npos);
   SceneFile mesh;
-  mesh.mesh = models / "cube.gltf";
+  mesh.mesh = fs::relative(models / "cube.gltf");
   ASSERT_TRUE(save_scene_file(mesh, scenes / "m.json"));
   EXPECT_EQ(fs::absolute(load_scene_file(scenes / "m.json")->mesh).lexically_normal(),
             fs::absolute(mesh.mesh).lexically_normal());
+  // Through a symlinked folder, ".." climbs the real path: the file is still found.
+  fs::path real = work("rel/real/deep");
+  fs::create_directories(real);
+  fs::remove(work("rel/linked"));
+  fs::create_directory_symlink(real, work("rel/linked"));
+  ASSERT_TRUE(write_file_atomic(models / "tree.svo", "not read here"));
+  ASSERT_TRUE(save_scene_file(scene, work("rel/linked/s.json")));
+  auto through = load_scene_file(work("rel/linked/s.json"));
+  ASSERT_TRUE(through) << through.error().message;
+  EXPECT_TRUE(fs::equivalent(through->svo, models / "tree.svo")) << through->svo;
+  // An absolute path is written as it is.
+  SceneFile fixed;
+  fixed.svo = fs::absolute(models / "tree.svo");
+  ASSERT_TRUE(save_scene_file(fixed, scenes / "abs.json"));
+  EXPECT_NE(read_file(scenes / "abs.json")->find(fixed.svo.string()), std::string::npos);
 }
 
 // A save never writes a file that would not load, and leaves the old one.

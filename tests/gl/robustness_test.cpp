@@ -287,6 +287,13 @@ TEST_F(StorageBlockLimitTest, WorldInstanceBuffersPastTheLimitAreAnError) {
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("instance parameters"), std::string::npos) << refused.error().message;
   EXPECT_NE(refused.error().message.find("storage block limit"), std::string::npos) << refused.error().message;
+  // After a world frame, a failed one: its hits cannot be decoded against the new draw list.
+  World one;
+  ASSERT_TRUE(one.add_instance(*one.add_volume(*tree)).ok());
+  ASSERT_TRUE(limited->render(one, camera, {}, 8, 8).ok());
+  EXPECT_TRUE(limited->read_hits().ok());
+  ASSERT_FALSE(limited->render(world, camera, {}, 8, 8).ok());
+  EXPECT_FALSE(limited->read_hits().ok());
 }
 
 class UpdateTest : public GlTest {};

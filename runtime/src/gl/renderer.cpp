@@ -260,6 +260,7 @@ struct Renderer::Impl {
   std::vector<InstanceShown> shown;     // this frame's, swapped into previous_world
   std::vector<glm::ivec4> changed;      // rectangles to cast again
   bool latest_is_world = false;
+  bool draw_stale = false;  // a world render failed after rewriting `draw`: read_hits cannot decode the latest frame
 };
 
 Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgram present_p, ShaderProgram beam_p,
@@ -664,12 +665,14 @@ Status Renderer::render_to_texture(std::uint32_t texture, const Camera& camera, 
 }
 
 Status Renderer::render(const World& world, const Camera& camera, const RenderSettings& settings, int width, int height) {
+  impl_->draw_stale = true;  // until the frame is drawn
   if (Status s = make_world_draw(world, camera, settings, width, height, impl_->draw); !s) {
     return Error{"render: " + s.error().message};
   }
   if (Status s = impl_->raycast_world(impl_->own_target(width, height), world, settings); !s) {
     return Error{"render: " + s.error().message};
   }
+  impl_->draw_stale = false;
   return {};
 }
 
@@ -677,10 +680,12 @@ Status Renderer::render_to_texture(std::uint32_t texture, const World& world, co
                                    const RenderSettings& settings) {
   auto target = host_target(texture);
   if (!target) return target.error();
+  impl_->draw_stale = true;  // until the frame is drawn
   if (Status s = make_world_draw(world, camera, settings, target->width, target->height, impl_->draw); !s) {
     return Error{"render_to_texture: " + s.error().message};
   }
   if (Status s = impl_->raycast_world(*target, world, settings); !s) return Error{"render_to_texture: " + s.error().message};
+  impl_->draw_stale = false;
   return {};
 }
 
@@ -734,6 +739,9 @@ Result<std::vector<glm::vec3>> Renderer::read_color() {
 Result<std::vector<PixelHit>> Renderer::read_hits() {
   if (!impl_->setup) return Error{"read_hits: nothing rendered yet"};
   if (!impl_->desc.write_hits) return Error{"read_hits: the renderer was created with write_hits = false"};
+  if (impl_->latest_is_world && impl_->draw_stale) {
+    return Error{"read_hits: the latest world render failed (its hits are not available)"};
+  }
   int w = impl_->latest.width, h = impl_->latest.height;
   if (!impl_->hits_complete) {
     return Error{"read_hits: the hit records of a " + std::to_string(w) + "x" + std::to_string(h) + " frame need " +

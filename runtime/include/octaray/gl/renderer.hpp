@@ -171,7 +171,8 @@ class Renderer {
   // The latest frame's hits, identical in meaning to CpuFrame::hits (for a
   // world frame: PixelHit::instance names the instance hit). Waits
   // for the GPU. Errors: no frame yet, write_hits off, a frame whose records
-  // exceed the storage block limit (max_storage_block_bytes).
+  // exceed the storage block limit (max_storage_block_bytes), a latest world
+  // render that failed.
   Result<std::vector<PixelHit>> read_hits();
 
   // Figures of the newest frame the GPU has finished; never waits.
