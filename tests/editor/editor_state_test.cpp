@@ -120,9 +120,9 @@ TEST(EditorState, ModifiedTracksTheSceneNotTheCamera) {
   s.exposure *= 2.0f;
   ASSERT_TRUE(state->set_render_settings(s));
   EXPECT_TRUE(state->modified());
-  ASSERT_TRUE(state->new_scene());
+  ASSERT_TRUE(state->new_scene());  // the default scene: a depth-10 build, not waited for
   EXPECT_FALSE(state->modified());
-  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  state->cancel_build();
 }
 
 TEST(EditorState, RejectedValuesChangeNothing) {
