@@ -38,11 +38,11 @@
 #include <string>
 
 #include <sys/resource.h>
-#include <unistd.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "octaray/morton.hpp"
+#include "physical_memory.hpp"
 
 namespace octaray {
 namespace {
@@ -145,9 +145,8 @@ class MemoryGauge {
 // BuildDesc::max_bytes, 0 read as three quarters of physical memory.
 std::uint64_t memory_limit(const BuildDesc& desc) {
   if (desc.max_bytes > 0) return desc.max_bytes;
-  long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return UINT64_MAX;
-  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) / 4 * 3;
+  std::uint64_t physical = physical_memory_bytes();
+  return physical > 0 ? physical / 4 * 3 : UINT64_MAX;
 }
 
 std::string mebibytes(std::uint64_t bytes) {

@@ -3,11 +3,11 @@
 // ray, so the image is the same for any thread count.
 #include <chrono>
 #include <cmath>
-#include <unistd.h>
 
 #include "cpu_pixels.hpp"
 #include "frame_params.hpp"
 #include "octaray/render.hpp"
+#include "physical_memory.hpp"
 
 namespace octaray {
 namespace {
@@ -55,8 +55,7 @@ Status check_cpu_frame(const CpuRenderDesc& desc) {
   }
   std::uint64_t pixels = static_cast<std::uint64_t>(std::max(desc.width, 0)) * static_cast<std::uint64_t>(std::max(desc.height, 0));
   std::uint64_t bytes = pixels * (sizeof(glm::vec3) + sizeof(PixelHit));
-  long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  std::uint64_t physical = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
+  std::uint64_t physical = physical_memory_bytes();
   if (physical > 0 && bytes > physical) {
     return Error{"a " + std::to_string(desc.width) + "x" + std::to_string(desc.height) + " CPU frame needs " +
                  std::to_string(bytes >> 20) + " MiB, more than this machine's " + std::to_string(physical >> 20) + " MiB"};
