@@ -191,6 +191,10 @@ struct ChunkStreamer::Impl {
   // chunk, so a budget that binds does not keep the workers building trees
   // only to refuse them.
   float budget_radius = 3.0e38f;
+  // What requeue() reads changed since it last ran (the camera, resident,
+  // refused or budget_radius); otherwise the queue already holds its result
+  // less the jobs workers took, and update() does not walk the keys again.
+  bool queue_stale = true;
   StreamingStats st;
   // Scratch kept between updates (update() allocates only for new chunks).
   std::vector<Job> jobs;
@@ -362,22 +366,36 @@ void ChunkStreamer::Impl::take(Done& d) {
 // first (workers take the nearest).
 void ChunkStreamer::Impl::requeue() {
   jobs.clear();
-  // Keys past r chunks on any axis are beyond far_radius: a tall world
-  // (chunk_y_min..max wide) costs no more than a cube of them.
-  int r = static_cast<int>(std::ceil(desc.far_radius)) + 1;
+  queue_stale = false;
+  // Only keys nearer than both far_radius and budget_radius are queued: the
+  // walk covers the disc of that radius in each row, not the cube around it
+  // (a tall world, chunk_y_min..max wide, costs no more than a cube either).
+  float radius = std::min(desc.far_radius, budget_radius);
+  int r = static_cast<int>(std::ceil(radius)) + 1;
   int y_lo = std::max(desc.chunk_y_min, camera_key.y - r), y_hi = std::min(desc.chunk_y_max, camera_key.y + r + 1);
+  auto axis_gap = [](float camera, int key) { return std::max(std::abs(camera - (static_cast<float>(key) + 0.5f)) - 0.5f, 0.0f); };
   for (int y = y_lo; y < y_hi; ++y) {
     for (int z = camera_key.z - r; z <= camera_key.z + r; ++z) {
-      for (int x = camera_key.x - r; x <= camera_key.x + r; ++x) {
+      float gy = axis_gap(camera_chunk.y, y), gz = axis_gap(camera_chunk.z, z);
+      float reach_sq = radius * radius - gy * gy - gz * gz;
+      if (!(reach_sq >= 0.0f)) continue;
+      // Keys of this row within `radius` on x, a key of slack each side
+      // (distance() below decides).
+      float reach = std::sqrt(reach_sq);
+      int x_lo = std::max(camera_key.x - r, static_cast<int>(std::floor(camera_chunk.x - reach)) - 2);
+      int x_hi = std::min(camera_key.x + r, static_cast<int>(std::floor(camera_chunk.x + reach)) + 2);
+      for (int x = x_lo; x <= x_hi; ++x) {
         glm::ivec3 key{x, y, z};
         int depth = 0;
-        if (!wanted(key, depth) || refused.count(key) || !(distance(key) < budget_radius)) continue;
-        std::uint64_t need = required_version(key);
+        if (!wanted(key, depth)) continue;
+        float d = distance(key);
+        if (!(d < budget_radius) || (!refused.empty() && refused.count(key))) continue;
+        std::uint64_t need = touched.empty() ? 0 : required_version(key);
         auto it = resident.find(key);
-        bool current_tree = it != resident.end() && current(it->second, depth, distance(key));
+        bool current_tree = it != resident.end() && current(it->second, depth, d);
         if (current_tree && it->second.edit_version >= need) continue;
         Job j;
-        j.key = key, j.depth = depth, j.distance = distance(key);
+        j.key = key, j.depth = depth, j.distance = d;
         j.for_edit = current_tree;
         jobs.push_back(j);
       }
@@ -475,6 +493,7 @@ Result<std::unique_ptr<ChunkStreamer>> ChunkStreamer::create(World& world, Strea
 void ChunkStreamer::update(glm::vec3 camera_position) {
   Impl& s = *impl_;
   if (!finite(camera_position)) return;
+  const glm::vec3 previous = s.camera_chunk;
   s.camera_chunk = camera_position / std::ldexp(s.desc.voxel_size, s.desc.chunk_log2);
   // A camera far outside the world streams what it would from just beyond
   // its edge (nothing): chunk keys stay far from integer overflow. Rows are
@@ -489,8 +508,12 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
     s.refused.clear();
     if (s.budget_radius < 1.0e30f) s.budget_radius += 1.0f;
   }
+  const bool moved = key != s.camera_key || s.camera_chunk != previous;
+  s.queue_stale = s.queue_stale || moved;
   s.camera_key = key;
-  for (auto& [k, c] : s.resident) c.distance = s.distance(k);
+  if (moved) {
+    for (auto& [k, c] : s.resident) c.distance = s.distance(k);
+  }
   s.finished.clear();
   {
     std::lock_guard lock(s.m);
@@ -498,13 +521,18 @@ void ChunkStreamer::update(glm::vec3 camera_position) {
   }
   std::sort(s.finished.begin(), s.finished.end(), [](const Done& a, const Done& b) { return a.job.distance < b.job.distance; });
   for (Done& d : s.finished) s.take(d);
+  s.queue_stale = s.queue_stale || !s.finished.empty();
   s.finished.clear();
   s.gone.clear();
-  for (const auto& [k, c] : s.resident) {
-    if (!s.in_world(k) || c.distance > s.desc.far_radius + k_hysteresis) s.gone.push_back(k);
+  // take() keeps only chunks within far_radius: a still camera evicts nothing.
+  if (moved) {
+    for (const auto& [k, c] : s.resident) {
+      if (!s.in_world(k) || c.distance > s.desc.far_radius + k_hysteresis) s.gone.push_back(k);
+    }
   }
   for (glm::ivec3 k : s.gone) s.evict(k);
-  s.requeue();
+  s.queue_stale = s.queue_stale || !s.gone.empty();
+  if (s.queue_stale) s.requeue();
 }
 
 void ChunkStreamer::drain(glm::vec3 camera_position) {

@@ -102,6 +102,26 @@ void BM_StreamUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_StreamUpdate)->Arg(3)->Arg(4096)->Unit(benchmark::kMicrosecond);
 
+// Arg: moving (0: a still camera, 1: a step of 1/100 chunk per update).
+// One update() once a far_radius of 48 chunks (about 29000 keys in 4 rows)
+// is built: a still camera must not walk the keys again, a moving one walks
+// only those within far_radius.
+void BM_StreamUpdateFar(benchmark::State& state) {
+  World world;
+  StreamingDesc desc = bench_stream_desc(4);
+  desc.far_radius = 48.0f;
+  desc.threads = 2;
+  auto streamer = std::move(*ChunkStreamer::create(world, desc));
+  glm::vec3 camera{0.5f, 0.2f, 0.5f};
+  streamer->drain(camera);
+  for (auto _ : state) {
+    if (state.range(0) != 0) camera.x += 0.01f;
+    streamer->update(camera);
+  }
+  state.counters["resident"] = static_cast<double>(streamer->stats().resident);
+}
+BENCHMARK(BM_StreamUpdateFar)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // Arg: edits made far away first. One carve near the camera, then the
 // rebuild of the chunks it touches (a long editing session must not slow
 // the chunks its old edits never reached).
