@@ -90,34 +90,39 @@ StreamingDesc bench_stream_desc(int rows) {
   return desc;
 }
 
-// Arg: chunk rows. One update() of a still camera once everything is built
+// A camera that moves by 1/100 chunk on each update and back on the next:
+// update() walks the keys every time, and nothing new is built.
+glm::vec3 swaying(glm::vec3 camera, std::int64_t update) {
+  return camera + glm::vec3(0.01f * static_cast<float>(update & 1), 0.0f, 0.0f);
+}
+
+// Arg: chunk rows. One update() of a moving camera once everything is built
 // (what a game pays per frame): only rows within far_radius are visited.
 void BM_StreamUpdate(benchmark::State& state) {
   World world;
   auto streamer = std::move(*ChunkStreamer::create(world, bench_stream_desc(static_cast<int>(state.range(0)))));
   const glm::vec3 camera{0.5f, 0.2f, 0.5f};
   streamer->drain(camera);
-  for (auto _ : state) streamer->update(camera);
+  std::int64_t n = 0;
+  for (auto _ : state) streamer->update(swaying(camera, ++n));
   state.counters["resident"] = static_cast<double>(streamer->stats().resident);
 }
 BENCHMARK(BM_StreamUpdate)->Arg(3)->Arg(4096)->Unit(benchmark::kMicrosecond);
 
-// Arg: moving (0: a still camera, 1: a step of 1/100 chunk per update).
-// One update() once a far_radius of 48 chunks (about 29000 keys in 4 rows)
-// is built: a still camera must not walk the keys again, a moving one walks
-// only those within far_radius.
+// Arg: moving (0: a still camera, 1: swaying()). One update() once a
+// far_radius of 48 chunks (about 29000 keys in 4 rows) is built: a still
+// camera must not walk the keys again, a moving one walks only those within
+// far_radius.
 void BM_StreamUpdateFar(benchmark::State& state) {
   World world;
   StreamingDesc desc = bench_stream_desc(4);
   desc.far_radius = 48.0f;
   desc.threads = 2;
   auto streamer = std::move(*ChunkStreamer::create(world, desc));
-  glm::vec3 camera{0.5f, 0.2f, 0.5f};
+  const glm::vec3 camera{0.5f, 0.2f, 0.5f};
   streamer->drain(camera);
-  for (auto _ : state) {
-    if (state.range(0) != 0) camera.x += 0.01f;
-    streamer->update(camera);
-  }
+  std::int64_t n = 0;
+  for (auto _ : state) streamer->update(state.range(0) != 0 ? swaying(camera, ++n) : camera);
   state.counters["resident"] = static_cast<double>(streamer->stats().resident);
 }
 BENCHMARK(BM_StreamUpdateFar)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
