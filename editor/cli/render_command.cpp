@@ -136,7 +136,6 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile 
 // (scene-file parameters first, then --param overrides) or the mesh.
 Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, std::string& label) {
   if (!scene.svo.empty()) {
-    if (!opt.params.empty()) return Error{"--param applies to generated scenes, not to " + scene.svo.string()};
     label = scene.svo.string();
     return load_svo(scene.svo);
   }
@@ -197,8 +196,9 @@ Result<CpuFrame> render_gpu(const Svo& svo, const editor::SceneFile& scene, bool
   return frame;
 }
 
-// The frame on the chosen backend; "auto" falls back to the CPU only where
-// no GL 4.5 context can be made.
+// The frame on the chosen backend; "auto" falls back to the CPU where the
+// GPU cannot give it (no GL 4.5 context, or the frame failed there: hit
+// records over the storage block limit for --aov).
 Result<CpuFrame> render_frame(const Svo& svo, const editor::SceneFile& scene, const RenderOptions& opt, std::string& used) {
   if (opt.backend != "cpu") {
     auto frame = render_gpu(svo, scene, !opt.aov.empty());
@@ -206,7 +206,7 @@ Result<CpuFrame> render_frame(const Svo& svo, const editor::SceneFile& scene, co
       used = "gpu";
       return frame;
     }
-    std::fprintf(stderr, "octaray render: no GPU backend (%s); using the CPU\n", frame.error().message.c_str());
+    std::fprintf(stderr, "octaray render: the GPU could not render this frame (%s); using the CPU\n", frame.error().message.c_str());
   }
   used = "cpu";
   return render_cpu(svo, editor::scene_camera(scene), scene.render,

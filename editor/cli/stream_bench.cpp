@@ -1,10 +1,12 @@
 // The streaming benchmark (protocol in the README's Benchmark section): a
-// camera flies at 6 world units (chunk edges) per second, 60 frames a
-// second, 1.5 units over the default world terrain, gently weaving; each
-// frame runs ChunkStreamer::update() and renders the World (GPU: render +
-// finish, so the frame time includes the GPU's; CPU: render_cpu). Reports
-// chunks built per second of flight, frame times (mean, 99th percentile,
-// worst), peak resident bytes against the budget, and the largest upload.
+// camera flies at 6 world units (chunk edges) per second of simulated time,
+// 60 frames a second, at height 1.5 over the default world terrain (mean
+// ground 0, relief +-1.5 units), gently weaving; each frame runs
+// ChunkStreamer::update() and renders the World (GPU: render + finish, so
+// the frame time includes the GPU's; CPU: render_cpu). The frames run back
+// to back. Reports chunks built per second of wall time, frame times (mean,
+// 99th percentile, worst), peak resident bytes against the budget, and the
+// largest upload.
 #include "stream_bench.hpp"
 
 #include <algorithm>
@@ -94,14 +96,14 @@ int run_stream_bench(const StreamBenchOptions& opt) {
     }
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count());
   }
-  double flight_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StreamingStats st = (*streamer)->stats();
   double mean = 0.0;
   for (double ms : frame_ms) mean += ms / static_cast<double>(frame_ms.size());
   double p99 = percentile(frame_ms, 0.99), worst = percentile(frame_ms, 1.0);
-  std::printf("chunks: %llu built in %.1f s of flight (%.1f per second; %.0f ms of worker time), %u resident (%u drawn), "
+  std::printf("chunks: %llu built in %.1f s of wall time (%.1f per second; %.0f ms of worker time), %u resident (%u drawn), "
               "%u building, %u queued at the end, %llu evicted, %llu refused\n",
-              static_cast<unsigned long long>(st.built), flight_s, static_cast<double>(st.built) / flight_s, st.build_ms,
+              static_cast<unsigned long long>(st.built), wall_s, static_cast<double>(st.built) / wall_s, st.build_ms,
               st.resident, st.drawn, st.building, st.queued, static_cast<unsigned long long>(st.evicted),
               static_cast<unsigned long long>(st.refused));
   std::printf("frame ms: mean %.2f, 99th percentile %.2f, worst %.2f; %.1f iterations per pixel (all instances traced)\n",
@@ -115,8 +117,9 @@ int run_stream_bench(const StreamBenchOptions& opt) {
   std::printf("\n");
   Json out{{"streaming",
             {{"backend", backend}, {"frames", opt.frames}, {"width", opt.width}, {"height", opt.height},
-             {"threads", opt.threads}, {"budget_bytes", desc.memory_budget_bytes}, {"flight_s", flight_s},
-             {"chunks_built", st.built}, {"chunks_per_s", static_cast<double>(st.built) / flight_s},
+             {"threads", opt.threads}, {"budget_bytes", desc.memory_budget_bytes},
+             {"wall_s", wall_s}, {"flight_s", static_cast<double>(opt.frames) / 60.0},
+             {"chunks_built", st.built}, {"chunks_per_s", static_cast<double>(st.built) / wall_s},
              {"build_ms", st.build_ms}, {"resident", st.resident}, {"drawn", st.drawn}, {"evicted", st.evicted},
              {"refused", st.refused}, {"frame_ms_mean", mean}, {"frame_ms_p99", p99}, {"frame_ms_worst", worst},
              {"iterations_per_pixel", iterations / static_cast<double>(opt.frames)},

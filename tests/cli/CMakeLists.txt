@@ -78,6 +78,10 @@ add_test(NAME cli.make_damaged_files COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -
                                              -DDIR=${work} -P ${CMAKE_CURRENT_SOURCE_DIR}/make_damaged_files.cmake)
 set_tests_properties(cli.make_damaged_files PROPERTIES LABELS cli FIXTURES_SETUP cli_damaged)
 cli_expect(info_valid 0 "${cli}|info|${work}/valid.svo" EXPECT "valid" FIXTURE cli_damaged)
+# Build options on a prebuilt tree are ignored with a warning, --param too.
+cli_expect(render_svo_ignores_param 0
+           "${cli}|render|${work}/valid.svo|-p|radius=0.1|--depth|5|--backend|cpu|--width|16|--height|16|-o|${work}/ignored.png"
+           EXPECT "--depth, --branching and --param are ignored" FIXTURE cli_damaged)
 cli_expect(info_missing nonzero "${cli}|info|${work}/does_not_exist.svo" EXPECT "does_not_exist.svo: cannot open")
 cli_expect(info_empty nonzero "${cli}|info|${work}/empty.svo" EXPECT "empty.svo: too short" FIXTURE cli_damaged)
 cli_expect(info_truncated nonzero "${cli}|info|${work}/truncated.svo" EXPECT "truncated.svo: .*does not match" FIXTURE cli_damaged)

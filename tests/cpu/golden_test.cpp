@@ -1,6 +1,6 @@
 // Golden images: every built-in scene in every render mode, 128x128, CPU.
 // Regenerate after an intended change of look with
-//   OCTARAY_UPDATE_GOLDEN=1 build/release/tests/octaray_cpu_tests --gtest_filter='Golden*'
+//   OCTARAY_UPDATE_GOLDEN=1 build/release/tests/octaray_cpu_tests --gtest_filter='*Golden*'
 // and review the PNGs in tests/golden/ before committing them.
 #include <gtest/gtest.h>
 
