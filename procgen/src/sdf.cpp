@@ -296,6 +296,26 @@ double Sdf::distance(glm::dvec3 p) const { return run_any(*code_, p).d; }
 int Sdf::material(glm::dvec3 p) const { return run_any(*code_, p).material; }
 
 Sdf unite(const Sdf& a, const Sdf& b) { return combination(SdfOp::unite, a, b, 0.0f); }
+Sdf unite(std::span<const Sdf> shapes) {
+  // Nothing: the half-space far below the volume.
+  if (shapes.empty()) return Sdf::plane({0.0f, 1.0f, 0.0f}, -1e30f);
+  std::size_t size = 0;
+  for (const Sdf& s : shapes) size += s.code()->instrs.size() + 1;
+  auto code = std::make_shared<SdfCode>();
+  code->instrs.reserve(size);
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    // The same program as the chain of pairwise unions (combination()).
+    const SdfCode& right = *shapes[i].code();
+    code->instrs.insert(code->instrs.end(), right.instrs.begin(), right.instrs.end());
+    if (i == 0) {
+      code->max_stack = right.max_stack;
+    } else {
+      code->instrs.push_back({SdfOp::unite, 0, {0.0}});
+      code->max_stack = std::max(code->max_stack, 1 + right.max_stack);
+    }
+  }
+  return Sdf(std::move(code));
+}
 Sdf subtract(const Sdf& a, const Sdf& b) { return combination(SdfOp::subtract, a, b, 0.0f); }
 Sdf intersect(const Sdf& a, const Sdf& b) { return combination(SdfOp::intersect, a, b, 0.0f); }
 Sdf smooth_unite(const Sdf& a, const Sdf& b, float k) {

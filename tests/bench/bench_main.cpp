@@ -8,6 +8,7 @@
 
 #include "octaray/builder.hpp"
 #include "octaray/procgen/scenes.hpp"
+#include "octaray/procgen/sdf.hpp"
 #include "octaray/procgen/world_terrain.hpp"
 #include "octaray/render.hpp"
 #include "octaray/streaming.hpp"
@@ -154,6 +155,25 @@ void BM_StreamEdit(benchmark::State& state) {
   state.counters["chunks rebuilt"] = static_cast<double>(rebuilt);
 }
 BENCHMARK(BM_StreamEdit)->Arg(0)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Arg: shapes. A union of that many balls, built by a loop of pairwise
+// unite() (0) or by unite(span) (1): the loop copies the program each time.
+void BM_SdfUnion(benchmark::State& state) {
+  std::vector<procgen::Sdf> balls;
+  for (std::int64_t i = 0; i < state.range(0); ++i) {
+    balls.push_back(procgen::Sdf::sphere(glm::vec3(0.001f * static_cast<float>(i)), 0.01f));
+  }
+  for (auto _ : state) {
+    procgen::Sdf shape = balls[0];
+    if (state.range(1) == 0) {
+      for (std::size_t i = 1; i < balls.size(); ++i) shape = procgen::unite(shape, balls[i]);
+    } else {
+      shape = procgen::unite(balls);
+    }
+    benchmark::DoNotOptimize(shape);
+  }
+}
+BENCHMARK(BM_SdfUnion)->ArgsProduct({{1000, 10000}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace octaray

@@ -13,6 +13,7 @@
 #include <vector>
 #include <glm/geometric.hpp>
 
+#include "octaray/builder.hpp"
 #include "octaray/payload.hpp"
 #include "octaray/procgen/scenes.hpp"
 #include "octaray/procgen/sdf.hpp"
@@ -428,6 +429,37 @@ TEST(ProcgenSdf, CombinatorsPickMaterialsAndStayLipschitz) {
         q = p + 0.05 * (glm::dvec3(u(rng), u(rng), u(rng)) - 0.5);
     EXPECT_LE(std::abs(blob.distance(p) - blob.distance(q)), glm::distance(p, q) * (1.0 + 1e-9));
   }
+}
+
+// The many-shape union is the chain of pairwise unions, value and material,
+// and the generator takes it the same; no shapes is empty everywhere.
+TEST(ProcgenSdf, UnionOfManyIsTheChainOfPairs) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<Sdf> shapes;
+  for (int i = 0; i < 300; ++i) {
+    const glm::vec3 c(u(rng), u(rng), u(rng));
+    const int material = i % 3;
+    shapes.push_back(i % 2 ? Sdf::sphere(c, 0.02f + 0.05f * u(rng), material)
+                           : subtract(Sdf::box(c, glm::vec3(0.04f), 0.01f, material), Sdf::sphere(c, 0.03f)));
+  }
+  Sdf chain = shapes[0];
+  for (std::size_t i = 1; i < shapes.size(); ++i) chain = unite(chain, shapes[i]);
+  const Sdf many = unite(shapes);
+  for (int i = 0; i < 2000; ++i) {
+    const glm::dvec3 p(u(rng), u(rng), u(rng));
+    ASSERT_EQ(many.distance(p), chain.distance(p));
+    ASSERT_EQ(many.material(p), chain.material(p));
+  }
+  EXPECT_EQ(unite(std::span<const Sdf>(shapes.data(), 1)).distance({0.3, 0.4, 0.5}), shapes[0].distance({0.3, 0.4, 0.5}));
+  const Sdf none = unite(std::span<const Sdf>{});
+  EXPECT_GT(none.distance(glm::dvec3(0.5)), 1e29);
+  auto gen = make_sdf_generator(none, {SdfMaterial{}});
+  ASSERT_TRUE(gen);
+  auto svo = build(**gen, {.depth = 4});
+  ASSERT_TRUE(svo);
+  EXPECT_EQ(svo->root().payload, k_empty);
+  EXPECT_TRUE(svo->words().empty());
 }
 
 TEST(ProcgenSdf, GeneratorChecksItsInput) {

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <utility>
 #include <vector>
 #include <glm/vec3.hpp>
@@ -66,6 +67,10 @@ class Sdf {
 
 // Union (min): the material of the nearer operand.
 Sdf unite(const Sdf& a, const Sdf& b);
+// The union of many shapes, the same as unite(unite(s0, s1), s2)... but
+// built in time linear in their total size: each pairwise unite() copies
+// its operands, so a loop of them is quadratic. No shapes: empty space.
+Sdf unite(std::span<const Sdf> shapes);
 // a with b carved out; the cut surface keeps a's material.
 Sdf subtract(const Sdf& a, const Sdf& b);
 // The part of a inside b; keeps a's material.
