@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <glm/matrix.hpp>
@@ -77,6 +78,13 @@ std::uint32_t take_slot(std::vector<Slot>& slots, std::vector<std::uint32_t>& fr
   }
   slots.emplace_back();
   return static_cast<std::uint32_t>(slots.size() - 1);
+}
+
+// A removed element's slot back on the free list, unless its generation is
+// spent: a slot taken 2^32 - 1 times is retired (never reused), so its
+// generation never wraps around to a value an old handle holds.
+void release_slot(std::vector<std::uint32_t>& free, std::uint32_t index, std::uint32_t generation) {
+  if (generation != std::numeric_limits<std::uint32_t>::max()) free.push_back(index);
 }
 
 }  // namespace
@@ -157,7 +165,7 @@ Status World::remove_volume(VolumeHandle volume) {
   s.alive = false;
   s.svo = Svo{};
   s.source = VolumeSource{};
-  free_volumes_.push_back(*i);
+  release_slot(free_volumes_, *i, s.generation);
   volume_count_ -= 1;
   return {};
 }
@@ -200,7 +208,7 @@ Status World::remove_instance(InstanceHandle instance) {
   InstanceSlot& s = instances_[*i];
   volumes_[s.instance.volume.index].instances -= 1;
   s.alive = false;
-  free_instances_.push_back(*i);
+  release_slot(free_instances_, *i, s.generation);
   instance_count_ -= 1;
   return {};
 }

@@ -34,7 +34,7 @@ namespace octaray {
 // A volume of one World. Default-constructed: names nothing (always an Error).
 struct VolumeHandle {
   std::uint32_t index = 0;
-  std::uint32_t generation = 0;  // 0: null; a slot's generation grows each time it is reused
+  std::uint32_t generation = 0;  // 0: null; grows each time its slot is reused (a slot is retired before it wraps)
   std::uint32_t world = 0;       // World::id() of the owner
   friend bool operator==(const VolumeHandle&, const VolumeHandle&) = default;
 };
