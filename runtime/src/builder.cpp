@@ -529,9 +529,7 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
   if (desc.threads < 0 || desc.threads > k_max_build_threads) {
     return Error{"threads must be 0.." + std::to_string(k_max_build_threads) + " (got " + std::to_string(desc.threads) + ")"};
   }
-  if (desc.branching != Branching::b8 && desc.branching != Branching::b64 && desc.branching != Branching::b512) {
-    return Error{"branching must be 8, 64 or 512 (got " + std::to_string(static_cast<int>(desc.branching)) + ")"};
-  }
+  if (auto b = branching_from_int(static_cast<long>(desc.branching)); !b) return b.error();
   auto start = std::chrono::steady_clock::now();
   int bits = bits_per_axis(desc.branching);
   int levels = levels_for(desc.depth, desc.branching);

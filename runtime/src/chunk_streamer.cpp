@@ -472,9 +472,7 @@ Result<std::unique_ptr<ChunkStreamer>> ChunkStreamer::create(World& world, Strea
     return Error{"streaming: voxel_size must be at least 1e-9, a chunk (voxel_size * 2^chunk_log2) at most 1e9 and "
                  "the world (voxel_size * 2^world_log2) at most 1e12"};
   }
-  if (desc.branching != Branching::b8 && desc.branching != Branching::b64 && desc.branching != Branching::b512) {
-    return Error{"streaming: branching must be 8, 64 or 512"};
-  }
+  if (auto b = branching_from_int(static_cast<long>(desc.branching)); !b) return Error{"streaming: " + b.error().message};
   if (desc.chunk_y_max <= desc.chunk_y_min) return Error{"streaming: chunk_y_max must exceed chunk_y_min"};
   if (!(desc.near_radius >= 0.0f && desc.ring_width > 0.0f && desc.far_radius >= desc.near_radius &&
         desc.far_radius <= 256.0f)) {
