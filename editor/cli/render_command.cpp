@@ -285,7 +285,8 @@ int run_path(const RenderOptions& opt, const CameraPath& path, const editor::Sce
     } else if (opt.backend == "gpu") {
       return fail(k_cmd, uploaded.error().message, k_exit_error);
     } else {
-      std::fprintf(stderr, "octaray render: no GPU backend; using the CPU (no reprojection)\n");
+      std::fprintf(stderr, "octaray render: no GPU backend (%s); using the CPU (no reprojection)\n",
+                   uploaded.error().message.c_str());
     }
   }
   Json frames = Json::array();

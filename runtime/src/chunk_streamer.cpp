@@ -377,11 +377,14 @@ void ChunkStreamer::Impl::requeue() {
   for (int y = y_lo; y < y_hi; ++y) {
     for (int z = camera_key.z - r; z <= camera_key.z + r; ++z) {
       float gy = axis_gap(camera_chunk.y, y), gz = axis_gap(camera_chunk.z, z);
-      float reach_sq = radius * radius - gy * gy - gz * gz;
-      if (!(reach_sq >= 0.0f)) continue;
-      // Keys of this row within `radius` on x, a key of slack each side
+      // The row's nearest key as distance() rounds it (every key of the row
+      // is at least that far): the row test is exact, whereas radius^2 -
+      // gy^2 - gz^2 may round below 0 for a key at exactly far_radius.
+      float row = glm::length(glm::vec3(0.0f, gy, gz));
+      if (!(row <= desc.far_radius) || !(row < budget_radius)) continue;
+      // Keys of this row within `radius` on x, two keys of slack each side
       // (distance() below decides).
-      float reach = std::sqrt(reach_sq);
+      float reach = std::sqrt(std::max(radius * radius - gy * gy - gz * gz, 0.0f));
       int x_lo = std::max(camera_key.x - r, static_cast<int>(std::floor(camera_chunk.x - reach)) - 2);
       int x_hi = std::min(camera_key.x + r, static_cast<int>(std::floor(camera_chunk.x + reach)) + 2);
       for (int x = x_lo; x <= x_hi; ++x) {

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <map>
+#include <set>
 #include <random>
 #include <stdexcept>
 #include <tuple>
@@ -172,6 +173,40 @@ TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
     EXPECT_GT(st.drawn, 10u);
   }
   EXPECT_TRUE(results[0] == results[1]) << "1 and 2 workers built different trees";
+}
+
+// A chunk at exactly far_radius (as distance() rounds it) is streamed:
+// here chunk (0,5,12) of a tall world, whose row a walk bounded by
+// far^2 - gy^2 - gz^2 skipped (that rounds below 0). Every resident chunk
+// is checked against the keys within far_radius, counted independently.
+TEST(Streaming, ChunkAtExactlyTheFarRadiusIsStreamed) {
+  struct Empty final : WorldField {
+    Payload sample(glm::ivec3) const override { return k_empty; }
+    Classification classify(glm::ivec3, int) const override { return {Coverage::empty, k_empty}; }
+  };
+  World world;
+  StreamingDesc desc;
+  desc.field = std::make_shared<Empty>();
+  desc.chunk_y_min = -13, desc.chunk_y_max = 14;
+  auto s = ChunkStreamer::create(world, desc);  // far_radius 12, one world unit per chunk edge
+  ASSERT_TRUE(s) << s.error().message;
+  const glm::vec3 camera(0.5f, 0.788998902f, 0.763119876f);
+  (*s)->drain(camera);
+  std::set<Key> resident;
+  for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) resident.insert({c.key.x, c.key.y, c.key.z});
+  std::set<Key> wanted;
+  for (int y = desc.chunk_y_min; y < desc.chunk_y_max; ++y) {
+    for (int z = -14; z <= 14; ++z) {
+      for (int x = -14; x <= 14; ++x) {
+        glm::vec3 d = glm::max(glm::abs(camera - (glm::vec3(x, y, z) + 0.5f)) - 0.5f, glm::vec3(0.0f));
+        if (glm::length(d) <= desc.far_radius) wanted.insert({x, y, z});
+      }
+    }
+  }
+  glm::vec3 edge = glm::max(glm::abs(camera - (glm::vec3(0, 5, 12) + 0.5f)) - 0.5f, glm::vec3(0.0f));
+  ASSERT_EQ(glm::length(edge), desc.far_radius);  // the case this test is about
+  EXPECT_EQ(resident.count({0, 5, 12}), 1u);
+  EXPECT_EQ(resident, wanted);
 }
 
 // A camera weaving across ring boundaries (and the far radius) does not
