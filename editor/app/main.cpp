@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", screenshot, "Scripted run: PNG of the last frame as the window showed it (UI included)");
   app.add_option("--shader-dir", options.shader_dir, "Read shaders from DIR and reload them when they change")
       ->check(CLI::ExistingDirectory);
-  app.add_option("--width", options.width, "Window width in pixels (default: the last size, else 1280)")
+  app.add_option("--width", options.width, "Window width in pixels (default: the last size, else 1280; scripted runs: 1280)")
       ->check(CLI::Range(64, 16384));
-  app.add_option("--height", options.height, "Window height in pixels (default: the last size, else 800)")
+  app.add_option("--height", options.height, "Window height in pixels (default: the last size, else 800; scripted runs: 800)")
       ->check(CLI::Range(64, 16384));
   app.add_option("--resolution-scale", options.resolution_scale, "Raycast size relative to the window (default 1)")
       ->check(CLI::Range(0.1f, 2.0f));
