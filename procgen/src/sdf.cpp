@@ -185,13 +185,17 @@ Sdf primitive(SdfOp op, int material, std::initializer_list<double> args) {
   return Sdf(std::move(code));
 }
 
+// `code` op `right`, in place: right's program, then the combinator.
+void append(SdfCode& code, SdfOp op, const SdfCode& right, float k) {
+  code.instrs.insert(code.instrs.end(), right.instrs.begin(), right.instrs.end());
+  code.instrs.push_back({op, 0, {static_cast<double>(k)}});
+  // The left value waits on the stack while right is evaluated.
+  code.max_stack = std::max(code.max_stack, 1 + right.max_stack);
+}
+
 Sdf combination(SdfOp op, const Sdf& a, const Sdf& b, float k) {
   auto code = std::make_shared<SdfCode>(*a.code());
-  const SdfCode& right = *b.code();
-  code->instrs.insert(code->instrs.end(), right.instrs.begin(), right.instrs.end());
-  code->instrs.push_back({op, 0, {static_cast<double>(k)}});
-  // a's value waits on the stack while b is evaluated.
-  code->max_stack = std::max(code->max_stack, 1 + right.max_stack);
+  append(*code, op, *b.code(), k);
   return Sdf(std::move(code));
 }
 
@@ -301,19 +305,10 @@ Sdf unite(std::span<const Sdf> shapes) {
   if (shapes.empty()) return Sdf::plane({0.0f, 1.0f, 0.0f}, -1e30f);
   std::size_t size = 0;
   for (const Sdf& s : shapes) size += s.code()->instrs.size() + 1;
-  auto code = std::make_shared<SdfCode>();
+  auto code = std::make_shared<SdfCode>(*shapes[0].code());
   code->instrs.reserve(size);
-  for (std::size_t i = 0; i < shapes.size(); ++i) {
-    // The same program as the chain of pairwise unions (combination()).
-    const SdfCode& right = *shapes[i].code();
-    code->instrs.insert(code->instrs.end(), right.instrs.begin(), right.instrs.end());
-    if (i == 0) {
-      code->max_stack = right.max_stack;
-    } else {
-      code->instrs.push_back({SdfOp::unite, 0, {0.0}});
-      code->max_stack = std::max(code->max_stack, 1 + right.max_stack);
-    }
-  }
+  // The chain of pairwise unions, appended in place rather than copied each time.
+  for (const Sdf& s : shapes.subspan(1)) append(*code, SdfOp::unite, *s.code(), 0.0f);
   return Sdf(std::move(code));
 }
 Sdf subtract(const Sdf& a, const Sdf& b) { return combination(SdfOp::subtract, a, b, 0.0f); }

@@ -40,6 +40,12 @@ StreamingDesc small_desc(int threads = 2) {
 
 using Key = std::tuple<int, int, int>;
 
+// How far chunk `key` is from a camera, in chunk edges (one world unit each
+// here): the distance to the chunk's box, as the streamer defines it.
+float chunk_distance(glm::vec3 camera, glm::ivec3 key) {
+  return glm::length(glm::max(glm::abs(camera - (glm::vec3(key) + 0.5f)) - 0.5f, glm::vec3(0.0f)));
+}
+
 // Every resident chunk's depth and words, by key.
 std::map<Key, std::pair<int, std::vector<std::uint32_t>>> snapshot(const ChunkStreamer& s, const World& w) {
   std::map<Key, std::pair<int, std::vector<std::uint32_t>>> out;
@@ -158,8 +164,7 @@ TEST(Streaming, DrainsToTheRingsAndIsTheSameForAnyThreadCount) {
         for (int x = -6; x <= 6; ++x) {
           glm::ivec3 key = glm::ivec3(glm::floor(cam_chunk)) + glm::ivec3(x, 0, z);
           key.y = y;
-          glm::vec3 d = glm::max(glm::abs(cam_chunk - (glm::vec3(key) + 0.5f)) - 0.5f, glm::vec3(0.0f));
-          float dist = glm::length(d);
+          float dist = chunk_distance(cam_chunk, key);
           if (dist > 4.0f) continue;
           wanted += 1;
           auto it = results[t - 1].find({key.x, key.y, key.z});
@@ -198,13 +203,11 @@ TEST(Streaming, ChunkAtExactlyTheFarRadiusIsStreamed) {
   for (int y = desc.chunk_y_min; y < desc.chunk_y_max; ++y) {
     for (int z = -14; z <= 14; ++z) {
       for (int x = -14; x <= 14; ++x) {
-        glm::vec3 d = glm::max(glm::abs(camera - (glm::vec3(x, y, z) + 0.5f)) - 0.5f, glm::vec3(0.0f));
-        if (glm::length(d) <= desc.far_radius) wanted.insert({x, y, z});
+        if (chunk_distance(camera, {x, y, z}) <= desc.far_radius) wanted.insert({x, y, z});
       }
     }
   }
-  glm::vec3 edge = glm::max(glm::abs(camera - (glm::vec3(0, 5, 12) + 0.5f)) - 0.5f, glm::vec3(0.0f));
-  ASSERT_EQ(glm::length(edge), desc.far_radius);  // the case this test is about
+  ASSERT_EQ(chunk_distance(camera, {0, 5, 12}), desc.far_radius);  // the case this test is about
   EXPECT_EQ(resident.count({0, 5, 12}), 1u);
   EXPECT_EQ(resident, wanted);
 }
@@ -231,8 +234,7 @@ TEST(Streaming, WeavingAcrossRingsDoesNotRebuild) {
   EXPECT_EQ(st.built, settled);
   // Every chunk is at its ring's depth or at most half a chunk's slack finer.
   for (const ChunkStreamer::Chunk& c : (*s)->resident_chunks()) {
-    glm::vec3 d = glm::max(glm::abs(a - (glm::vec3(c.key) + 0.5f)) - 0.5f, glm::vec3(0.0f));
-    float dist = glm::length(d);
+    float dist = chunk_distance(a, c.key);
     EXPECT_GE(c.depth, (*s)->depth_at(dist));
     EXPECT_LE(c.depth, (*s)->depth_at(std::max(0.0f, dist - 0.5f)));
   }
