@@ -7,6 +7,8 @@ add_library(octaray_core
   src/svo.cpp
   src/svo_file.cpp
   src/builder.cpp
+  src/child_blocks.cpp
+  src/rebranch.cpp
   src/camera.cpp
   src/camera_path.cpp
   src/frame_params.cpp

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 
+#include "octaray/builder.hpp"
 #include "octaray/svo_file.hpp"
 
 namespace octaray::editor {
@@ -14,6 +15,16 @@ std::string build_label(const BuildJob& job) {
                       std::to_string(static_cast<int>(job.branching));
   return job.dag ? label + " dag" : label;
 }
+
+namespace {
+
+// Jobs that make the same voxels: the same source and depth.
+bool same_voxels(const BuildJob& a, const BuildJob& b) {
+  return a.svo_file.empty() && b.svo_file.empty() && a.generator == b.generator && a.params == b.params &&
+         a.mesh_file == b.mesh_file && a.solid_fill == b.solid_fill && a.depth == b.depth;
+}
+
+}  // namespace
 
 BackgroundBuild::BackgroundBuild() : worker_([this](std::stop_token stop) { run(stop); }) {}
 
@@ -105,18 +116,35 @@ BuildOutcome BackgroundBuild::execute(const BuildJob& job, std::uint64_t id) {
   out.label = build_label(job);
   auto t0 = std::chrono::steady_clock::now();
   if (!job.svo_file.empty()) {
+    last_ = {};  // not kept alive beside the loaded tree
     auto svo = load_svo(job.svo_file);
-    if (svo) out.svo = std::move(*svo);
+    if (svo) out.svo = std::make_shared<const Svo>(std::move(*svo));
     else out.error = svo.error().message;
     out.stats.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (out.svo) out.stats.nodes = out.svo->node_count(), out.stats.bytes = out.svo->byte_size();
     progress_ = 1.0;
     return out;
   }
+  std::error_code ec;
+  auto written = job.mesh_file.empty() ? std::filesystem::file_time_type{}
+                                       : std::filesystem::last_write_time(job.mesh_file, ec);
+  if (last_.svo && same_voxels(last_.job, job) && !ec && last_.mesh_written == written) {
+    BuildStats stats;
+    auto svo = rebranch(*last_.svo, {.branching = job.branching, .dag = job.dag, .threads = job.threads, .cancel = &cancel_}, &stats);
+    if (!svo) {
+      out.error = svo.error().message;
+      return out;
+    }
+    out.svo = std::make_shared<const Svo>(std::move(*svo));
+    out.stats = stats;
+    out.rebranched = true;
+    out.mesh = last_.mesh;
+    last_ = {job, written, out.svo, out.mesh};
+    progress_ = 1.0;
+    return out;
+  }
   std::shared_ptr<const Generator> generator;
   if (!job.mesh_file.empty()) {
-    std::error_code ec;
-    auto written = std::filesystem::last_write_time(job.mesh_file, ec);
     if (!mesh_cache_.generator || mesh_cache_.path != job.mesh_file || mesh_cache_.solid_fill != job.solid_fill ||
         ec || mesh_cache_.written != written) {
       mesh_cache_ = {};
@@ -140,8 +168,12 @@ BuildOutcome BackgroundBuild::execute(const BuildJob& job, std::uint64_t id) {
   BuildDesc desc{.depth = job.depth, .branching = job.branching, .dag = job.dag, .threads = job.threads,
                  .on_progress = [this](double f) { progress_ = f; }, .cancel = &cancel_};
   auto svo = build(*generator, desc, &out.stats);
-  if (svo) out.svo = std::move(*svo);
-  else out.error = svo.error().message;
+  if (!svo) {
+    out.error = svo.error().message;
+    return out;
+  }
+  out.svo = std::make_shared<const Svo>(std::move(*svo));
+  last_ = {job, written, out.svo, out.mesh};
   return out;
 }
 

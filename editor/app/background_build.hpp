@@ -1,7 +1,8 @@
 // octaray-editor: builds trees on a worker thread while the UI keeps
 // drawing the previous one. The newest request wins: start() cancels the
 // build in progress (through BuildDesc::cancel) and queues itself, so
-// dragging a slider never piles up builds.
+// dragging a slider never piles up builds. A new branching or DAG mode for
+// the same scene rebranches the last tree instead of sampling it again.
 #pragma once
 
 #include <atomic>
@@ -38,10 +39,11 @@ struct BuildJob {
 // The end of one job.
 struct BuildOutcome {
   std::uint64_t id = 0;       // what start() returned
-  std::optional<Svo> svo;     // the tree, or empty with `error` set
+  std::shared_ptr<const Svo> svo;  // the tree, or null with `error` set
   std::string error;          // why there is no tree ("cancelled" after cancel())
   bool cancelled = false;     // stopped by cancel()
   BuildStats stats;           // of a built tree (zero for a loaded .svo but wall_ms)
+  bool rebranched = false;    // the last tree of the same voxels, rebranched (no sampling)
   std::string label;          // "sphere 128^3 b8", or the .svo path
   std::optional<MeshStats> mesh;  // what the mesh loader found (mesh jobs)
 };
@@ -91,6 +93,15 @@ class BackgroundBuild {
     std::shared_ptr<const MeshGenerator> generator;
   };
   LoadedMesh mesh_cache_;
+  // The last tree built or rebranched (worker thread only), and its job: a
+  // job that differs from it only in branching or DAG mode rebranches it.
+  struct LastTree {
+    BuildJob job;
+    std::filesystem::file_time_type mesh_written{};
+    std::shared_ptr<const Svo> svo;
+    std::optional<MeshStats> mesh;
+  };
+  LastTree last_;
   std::atomic<bool> cancel_{false};
   std::atomic<double> progress_{0.0};
   std::jthread worker_;                // last: starts after the members above exist

@@ -230,7 +230,7 @@ void EditorState::take_build() {
     if (!outcome->cancelled) log(LogLevel::error, "build " + outcome->label + ": " + outcome->error);
     return;
   }
-  auto svo = std::make_shared<const Svo>(std::move(*outcome->svo));
+  std::shared_ptr<const Svo> svo = std::move(outcome->svo);
   if (Status s = renderer_->upload(*svo); !s) {
     built_.error = s.error().message;
     return;
@@ -239,6 +239,7 @@ void EditorState::take_build() {
   built_.error.clear();
   built_.label = outcome->label;
   built_.stats = outcome->stats;
+  built_.rebranched = outcome->rebranched;
   built_.mesh = outcome->mesh;
   ++built_.builds_done;
 }

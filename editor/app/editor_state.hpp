@@ -48,6 +48,7 @@ struct BuildInfo {
   std::string label;            // of the tree on screen, e.g. "sphere 128^3 b8"
   std::string error;            // why the last build gave no tree ("" if it did)
   BuildStats stats;             // of the tree on screen
+  bool rebranched = false;      // it is the previous tree at a new branching or DAG mode (no sampling)
   std::optional<MeshStats> mesh;  // of the tree on screen, when it came from a mesh
   int builds_done = 0;          // trees uploaded so far
 };

@@ -61,7 +61,8 @@ void gpu_figures(const EditorStats& stats) {
 void tree_figures(const BuildInfo& info) {
   ImGui::Text("tree      %s", info.label.empty() ? "-" : info.label.c_str());
   ImGui::Text("nodes     %llu (%.2f MiB)", static_cast<unsigned long long>(info.stats.nodes), mib(info.stats.bytes));
-  ImGui::Text("build     %.1f ms, builder peak %.1f MiB", info.stats.wall_ms, mib(info.stats.peak_builder_bytes));
+  ImGui::Text("%s %.1f ms, builder peak %.1f MiB", info.rebranched ? "rebranch " : "build    ", info.stats.wall_ms,
+              mib(info.stats.peak_builder_bytes));
   if (info.stats.shared_blocks > 0) {
     ImGui::Text("DAG       %llu child blocks shared", static_cast<unsigned long long>(info.stats.shared_blocks));
   }

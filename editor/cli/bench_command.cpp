@@ -301,17 +301,22 @@ int run_bench(const BenchOptions& opt) {
                 mesh ? (", loaded in " + fixed(load_ms, 0) + " ms").c_str() : "");
     Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"dag", bs.dag}, {"load_ms", load_ms}, {"builds", Json::array()},
                     {"renders", Json::array()}};
-    Table builds{{"branching", "build ms", "builder peak", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
+    Table builds{{"branching", "made by", "ms", "peak heap", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
     Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
     std::optional<Svo> b8;
     for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
+      // The generator builds branching 8; 64 and 512 are rebranched from
+      // it (the bytes a build would write, without sampling again).
       BuildStats stats;
-      auto svo = build(*source->generator, {.depth = bs.depth, .branching = b, .dag = bs.dag}, &stats);
+      bool built = b == Branching::b8;
+      auto svo = built ? build(*source->generator, {.depth = bs.depth, .branching = b, .dag = bs.dag}, &stats)
+                       : rebranch(*b8, {.branching = b, .dag = bs.dag}, &stats);
       if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
-      builds.rows.push_back({std::to_string(static_cast<int>(b)), fixed(stats.wall_ms, 0), human_bytes(stats.peak_builder_bytes),
-                             human_bytes(stats.peak_rss_bytes), std::to_string(stats.nodes), human_bytes(stats.bytes),
-                             std::to_string(stats.shared_blocks)});
-      scene_json["builds"].push_back({{"branching", static_cast<int>(b)}, {"wall_ms", stats.wall_ms},
+      const char* made_by = built ? "build" : "rebranch b8";
+      builds.rows.push_back({std::to_string(static_cast<int>(b)), made_by, fixed(stats.wall_ms, 0),
+                             human_bytes(stats.peak_builder_bytes), human_bytes(stats.peak_rss_bytes),
+                             std::to_string(stats.nodes), human_bytes(stats.bytes), std::to_string(stats.shared_blocks)});
+      scene_json["builds"].push_back({{"branching", static_cast<int>(b)}, {"made_by", made_by}, {"wall_ms", stats.wall_ms},
                                       {"peak_builder_bytes", stats.peak_builder_bytes}, {"peak_rss_bytes", stats.peak_rss_bytes},
                                       {"nodes", stats.nodes}, {"bytes", stats.bytes}, {"shared_blocks", stats.shared_blocks}});
       bool gpu_ok = gpu.renderer != nullptr;
@@ -339,7 +344,7 @@ int run_bench(const BenchOptions& opt) {
           }
         }
       }
-      if (b == Branching::b8) b8 = std::move(*svo);
+      if (built) b8 = std::move(*svo);
     }
     builds.print(stdout);
     std::printf("\n");

@@ -1,9 +1,11 @@
 // `octaray build`: scene -> .svo file, with a progress bar, Ctrl-C cancel and
 // build statistics (a table, or JSON with --json).
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +21,7 @@ namespace {
 struct BuildOptions {
   std::string scene{procgen::default_scene()};
   std::string output;
-  int depth = 10;
+  std::optional<int> depth;  // default 10
   long branching = 8;
   bool dag = false;
   int threads = 0;
@@ -66,8 +68,8 @@ std::string bytes_per_leaf(const BuildStats& stats) {
   return leaves == 0 ? "-" : fixed(static_cast<double>(stats.bytes) / static_cast<double>(leaves), 2);
 }
 
-Json stats_json(const editor::SceneSource& scene, const BuildOptions& opt, const Svo& svo, const BuildStats& stats,
-                std::uint64_t file_bytes) {
+// The "scene" object of --json: the generator and its parameters, or the mesh.
+Json source_json(const editor::SceneSource& scene, const BuildOptions& opt) {
   Json source = {{"name", scene.name}};
   if (scene.mesh) {
     source["mesh"] = {{"path", opt.scene}, {"triangles", scene.mesh->triangles}, {"primitives", scene.mesh->primitives},
@@ -80,6 +82,10 @@ Json stats_json(const editor::SceneSource& scene, const BuildOptions& opt, const
     }
     source["params"] = params;
   }
+  return source;
+}
+
+Json stats_json(Json source, const BuildOptions& opt, const Svo& svo, const BuildStats& stats, std::uint64_t file_bytes) {
   std::uint64_t leaves = total(stats.leaves_per_level);
   return Json{
       {"scene", source},
@@ -102,12 +108,13 @@ Json stats_json(const editor::SceneSource& scene, const BuildOptions& opt, const
   };
 }
 
-void print_stats(const editor::SceneSource& scene, const BuildOptions& opt, const Svo& svo, const BuildStats& stats,
-                 std::uint64_t file_bytes) {
+// `scene`: what the tree was made from; `load`: how long reading it took.
+void print_stats(const std::string& scene, const std::string& load, const BuildOptions& opt, const Svo& svo,
+                 const BuildStats& stats, std::uint64_t file_bytes) {
   std::uint64_t grid = 1ull << svo.depth();
   print_fields(stdout, {
-      {"scene", scene.name + "  " + params_text(scene)},
-      {"load", scene.mesh ? fixed(scene.mesh->load_ms, 1) + " ms (parse, decode, bin triangles)" : "-"},
+      {"scene", scene},
+      {"load", load},
       {"grid", std::to_string(grid) + "^3 voxels (depth " + std::to_string(svo.depth()) + ")"},
       {"branching", branching_text(svo.branching())},
       {"levels", std::to_string(svo.levels()) + " below the root"},
@@ -135,16 +142,54 @@ void print_stats(const editor::SceneSource& scene, const BuildOptions& opt, cons
   table.print(stdout);
 }
 
+// Saves the tree and prints what was made (a table, or JSON).
+int save_and_report(const BuildOptions& opt, const Svo& svo, const BuildStats& stats, Json source, const std::string& scene,
+                    const std::string& load) {
+  std::filesystem::path output(opt.output);
+  if (Status saved = save_svo(svo, output); !saved) return fail("build", saved.error().message, k_exit_error);
+  std::error_code ec;
+  std::uint64_t file_bytes = std::filesystem::file_size(output, ec);
+  if (ec) file_bytes = 0;
+  if (opt.json) {
+    std::printf("%s\n", stats_json(std::move(source), opt, svo, stats, file_bytes).dump(2).c_str());
+  } else {
+    print_stats(scene, load, opt, svo, stats, file_bytes);
+  }
+  return k_exit_ok;
+}
+
+// `build tree.svo`: the tree at another branching, as a DAG or expanded
+// from one, without sampling its generator again (rebranch()).
+int run_rebranch(const BuildOptions& opt, Branching branching) {
+  constexpr std::string_view k_cmd = "build";
+  if (opt.depth || opt.solid || !opt.params.empty()) {
+    std::fprintf(stderr, "octaray build: warning: --depth, --solid and --param are ignored: %s is built already\n",
+                 opt.scene.c_str());
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  Result<Svo> tree = load_svo(opt.scene);
+  if (!tree) return fail(k_cmd, tree.error().message, k_exit_error);
+  double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  BuildStats stats;
+  Result<Svo> svo = rebranch(*tree, {.branching = branching, .dag = opt.dag, .threads = opt.threads}, &stats);
+  if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
+  std::string from = "branching " + std::to_string(static_cast<int>(tree->branching()));
+  Json source = {{"name", opt.scene}, {"svo", {{"path", opt.scene}, {"branching", static_cast<int>(tree->branching())},
+                                               {"load_ms", load_ms}}}};
+  return save_and_report(opt, *svo, stats, std::move(source), opt.scene + "  (rebranched from " + from + ")",
+                         fixed(load_ms, 1) + " ms (read and validate)");
+}
+
 int run_build(const BuildOptions& opt) {
   constexpr std::string_view k_cmd = "build";
   Result<Branching> branching = branching_from_int(opt.branching);
   if (!branching) return fail(k_cmd, "--branching: " + branching.error().message, k_exit_usage);
 
-  std::filesystem::path output(opt.output);
-  std::error_code ec;
   if (Status s = check_outputs({{"-o", opt.output, {".svo"}}}, {opt.scene}); !s) return fail(k_cmd, s.error().message, k_exit_usage);
 
+  if (editor::has_extension(opt.scene, ".svo")) return run_rebranch(opt, *branching);
   if (opt.solid && !editor::is_mesh_path(opt.scene)) return fail(k_cmd, "--solid applies to meshes (.gltf, .glb)", k_exit_usage);
+  const int depth = opt.depth.value_or(10);
   Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params, {.solid_fill = opt.solid});
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_error);
 
@@ -152,9 +197,9 @@ int run_build(const BuildOptions& opt) {
   BuildStats stats;
   Result<Svo> svo = Error{"not built"};
   {
-    ProgressBar bar(scene->name + " " + std::to_string(1 << opt.depth) + "^3", stderr_is_terminal());
+    ProgressBar bar(scene->name + " " + std::to_string(1 << depth) + "^3", stderr_is_terminal());
     BuildDesc desc{
-        .depth = opt.depth,
+        .depth = depth,
         .branching = *branching,
         .dag = opt.dag,
         .threads = opt.threads,
@@ -170,16 +215,8 @@ int run_build(const BuildOptions& opt) {
     return fail(k_cmd, svo.error().message + (memory ? " (--max-memory MIB sets it)" : ""), k_exit_error);
   }
 
-  if (Status saved = save_svo(*svo, output); !saved) return fail(k_cmd, saved.error().message, k_exit_error);
-  std::uint64_t file_bytes = std::filesystem::file_size(output, ec);
-  if (ec) file_bytes = 0;
-
-  if (opt.json) {
-    std::printf("%s\n", stats_json(*scene, opt, *svo, stats, file_bytes).dump(2).c_str());
-  } else {
-    print_stats(*scene, opt, *svo, stats, file_bytes);
-  }
-  return k_exit_ok;
+  std::string load = scene->mesh ? fixed(scene->mesh->load_ms, 1) + " ms (parse, decode, bin triangles)" : "-";
+  return save_and_report(opt, *svo, stats, source_json(*scene, opt), scene->name + "  " + params_text(*scene), load);
 }
 
 }  // namespace
@@ -187,11 +224,13 @@ int run_build(const BuildOptions& opt) {
 Command add_build_command(CLI::App& app) {
   auto opt = std::make_shared<BuildOptions>();
   CLI::App* sub = app.add_subcommand("build", "Build a sparse voxel octree from a scene and save it as an .svo file");
-  sub->add_option("scene", opt->scene, "Built-in scene name (see below) or a glTF mesh (.gltf, .glb)")->capture_default_str();
-  sub->add_option("-o,--output", opt->output, "Output .svo file")->required();
-  sub->add_option("--depth", opt->depth, "2^depth voxels per axis, whatever the branching")
-      ->check(CLI::Range(1, OCTARAY_MAX_DEPTH))
+  sub->add_option("scene", opt->scene,
+                  "Built-in scene name (see below), a glTF mesh (.gltf, .glb), or a tree (.svo) to rebranch: the "
+                  "same voxels at --branching, as a --dag or expanded from one, without its generator")
       ->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "Output .svo file")->required();
+  sub->add_option("--depth", opt->depth, "2^depth voxels per axis, whatever the branching (default 10)")
+      ->check(CLI::Range(1, OCTARAY_MAX_DEPTH));
   sub->add_option("--branching", opt->branching, "Children per node: 8, 64 or 512")->capture_default_str();
   sub->add_flag("--dag", opt->dag, "Share identical child blocks (a DAG)");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores, 1 = serial")

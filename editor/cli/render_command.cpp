@@ -87,8 +87,8 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile 
     std::fprintf(stderr, "octaray render: warning: --camera-pos, --camera-target and --fov are ignored: a --path sets "
                          "the camera of every frame\n");
   }
-  if (!scene.svo.empty() && (opt.depth || opt.branching || !opt.params.empty())) {
-    std::fprintf(stderr, "octaray render: warning: --depth, --branching and --param are ignored: %s is built already\n",
+  if (!scene.svo.empty() && (opt.depth || !opt.params.empty())) {
+    std::fprintf(stderr, "octaray render: warning: --depth and --param are ignored: %s is built already\n",
                  scene.svo.string().c_str());
   }
   if (opt.solid) {
@@ -137,7 +137,10 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile 
 Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, std::string& label) {
   if (!scene.svo.empty()) {
     label = scene.svo.string();
-    return load_svo(scene.svo);
+    Result<Svo> tree = load_svo(scene.svo);
+    // --branching on a tree: the same voxels rebranched, not ignored.
+    if (!tree || !opt.branching || tree->branching() == scene.branching) return tree;
+    return rebranch(*tree, {.branching = scene.branching, .threads = opt.threads});
   }
   std::vector<std::string> assignments;
   std::string spec = scene.generator;
@@ -402,7 +405,7 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--camera-target", opt->camera_target, "Point the camera looks at, x,y,z");
   sub->add_option("--fov", opt->fov, "Vertical field of view in degrees (default 50)")->check(CLI::Range(1.0f, 170.0f));
   sub->add_option("--mode", opt->mode, "shaded, normals, iterations, depth or lod");
-  sub->add_option("--branching", opt->branching, "Children per node when building: 8, 64 or 512");
+  sub->add_option("--branching", opt->branching, "Children per node when building, or to rebranch an .svo to: 8, 64 or 512");
   sub->add_option("--depth", opt->depth, "Build depth: 2^depth voxels per axis (default 10)")
       ->check(CLI::Range(1, OCTARAY_MAX_DEPTH));
   sub->add_option("--lod-bias", opt->lod_bias, "Stop at nodes smaller than this many pixels; 0 = off (default 1)")

@@ -37,17 +37,15 @@
 #include <optional>
 #include <string>
 
-#include <sys/resource.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "child_blocks.hpp"
 #include "octaray/morton.hpp"
 #include "physical_memory.hpp"
 
 namespace octaray {
 namespace {
-
-constexpr std::uint32_t k_max_words = 0xFFFFFFF0u;
 
 // Shared progress in fixed point: the unit is a cube of the unit level (a
 // few levels below the root) inside the grid; a settled cube counts the
@@ -155,82 +153,6 @@ std::string mebibytes(std::uint64_t bytes) {
   return text;
 }
 
-// Rewrites the child offsets of every block in `words` by `delta`.
-void relocate(std::span<std::uint32_t> words, std::uint32_t delta, int bits) {
-  for (std::uint32_t at = 0; at < words.size();) {
-    std::uint32_t end = at + block_word_count(words, at, bits);
-    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits); n < end; n += OCTARAY_NODE_WORDS) {
-      if (words[n + 1] != OCTARAY_LEAF) words[n + 1] += delta;
-    }
-    at = end;
-  }
-}
-
-// FNV-1a over a block's words, for DAG sharing.
-std::uint64_t hash_words(const std::uint32_t* w, std::uint32_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::uint32_t i = 0; i < n; ++i) h = (h ^ w[i]) * 0x100000001b3ull;
-  return h;
-}
-
-// The distinct blocks of a word buffer by content: open addressing over
-// (key, offset) slots, the key a 32-bit fold of the block's hash that both
-// picks the first slot and skips most word comparisons; linear probing, at
-// most half full. A block's header fixes its length, so blocks of equal
-// headers have equal lengths.
-class BlockTable {
- public:
-  // The offset of a stored block equal to the n words at `block`, if any.
-  std::optional<std::uint32_t> find(const std::vector<std::uint32_t>& words, const std::uint32_t* block,
-                                    std::uint32_t n, std::uint64_t hash) const {
-    if (slots_.empty()) return std::nullopt;
-    const std::uint32_t k = key(hash);
-    for (std::size_t i = k & mask(); slots_[i].used(); i = (i + 1) & mask()) {
-      const std::uint32_t offset = slots_[i].offset_plus_one - 1;
-      if (slots_[i].key == k && offset + std::size_t{n} <= words.size() &&
-          std::equal(block, block + n, &words[offset])) {
-        return offset;
-      }
-    }
-    return std::nullopt;
-  }
-
-  void insert(std::uint64_t hash, std::uint32_t offset) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    place({key(hash), offset + 1});
-    ++size_;
-  }
-
-  std::uint64_t bytes() const { return slots_.capacity() * sizeof(Slot); }
-
- private:
-  struct Slot {
-    std::uint32_t key = 0;
-    std::uint32_t offset_plus_one = 0;  // 0: a free slot
-    bool used() const { return offset_plus_one != 0; }
-  };
-
-  static std::uint32_t key(std::uint64_t hash) { return static_cast<std::uint32_t>(hash ^ hash >> 32); }
-  std::size_t mask() const { return slots_.size() - 1; }
-
-  void place(Slot slot) {
-    std::size_t i = slot.key & mask();
-    while (slots_[i].used()) i = (i + 1) & mask();
-    slots_[i] = slot;
-  }
-
-  void grow() {
-    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()));
-    old.swap(slots_);
-    for (const Slot& s : old) {
-      if (s.used()) place(s);
-    }
-  }
-
-  std::vector<Slot> slots_;
-  std::size_t size_ = 0;
-};
-
 // One walk over a cube of the grid. Three modes share the same recursion:
 // `full` builds everything below; `discover` stops at the split level and
 // records the cubes there as tasks (and every classify() answer above it);
@@ -296,7 +218,7 @@ class Walker {
   bool overflowed() const { return overflow_; }
   std::uint64_t samples() const { return samples_; }
   std::uint64_t classifies() const { return classifies_; }
-  std::uint64_t shared() const { return shared_; }
+  std::uint64_t shared() const { return blocks_.shared(); }
   std::uint64_t table_bytes() const { return blocks_.bytes(); }
 
   // DAG mode: appends a finished task's blocks to the output, each shared
@@ -321,7 +243,7 @@ class Walker {
       for (std::uint32_t at = offset + header; at < offset + n; at += OCTARAY_NODE_WORDS) {
         if (out_[at + 1] != OCTARAY_LEAF) out_[at + 1] = remap(out_[at + 1]);
       }
-      moved.push_back({read, share(offset)});
+      moved.push_back({read, blocks_.share(out_, offset)});
       read += n;
     }
     track();
@@ -357,14 +279,14 @@ class Walker {
       return;
     }
     if (origin.x >= grid || origin.y >= grid || origin.z >= grid) {  // wholly outside a partial top level
-      fill_children(node, origin, log2, child_log2, Node{}, kids);
+      fill_children(kids, bits_, 1 << depth_, node, origin, log2, child_log2, Node{});
       return;
     }
     if (log2 < (levels_ - level) * bits_) {  // the node's own cube was classified by build()
       Classification c = classify(VoxelBox{origin, log2});
       if (c.coverage != Coverage::mixed) {
         Node leaf{c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
-        fill_children(node, origin, log2, child_log2, leaf, kids);
+        fill_children(kids, bits_, 1 << depth_, node, origin, log2, child_log2, leaf);
         if (mode_ != Mode::assemble) progress_.add_cube(origin, log2);
         return;
       }
@@ -372,23 +294,6 @@ class Walker {
     for (std::uint32_t octant = 0; octant < 8; ++octant) {
       glm::ivec3 step(morton_decode(octant));
       build_children(level, node, origin + (step << (log2 - 1)), log2 - 1, kids);
-    }
-  }
-
-  // Sets every child of the sub-cube to `leaf` (Node{} outside the grid, as
-  // build() gives there).
-  void fill_children(glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, Node leaf, Node* kids) {
-    int n = 1 << (log2 - child_log2), grid = 1 << depth_;
-    glm::ivec3 first = (origin - node) >> child_log2;
-    for (int z = 0; z < n; ++z) {
-      for (int y = 0; y < n; ++y) {
-        for (int x = 0; x < n; ++x) {
-          glm::ivec3 at = origin + (glm::ivec3(x, y, z) << child_log2);
-          bool in = at.x < grid && at.y < grid && at.z < grid;
-          glm::ivec3 sub = first + glm::ivec3(x, y, z);
-          kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = in ? leaf : Node{};
-        }
-      }
     }
   }
 
@@ -416,34 +321,10 @@ class Walker {
 
   // Merges W finished children into a leaf, or writes them as a block.
   Node combine(const Node* kids) {
-    std::uint32_t width = 1u << (3 * bits_);
-    bool uniform = true;
-    for (std::uint32_t s = 0; s < width && uniform; ++s) {
-      uniform = kids[s].is_leaf() && kids[s].payload == kids[0].payload;
-    }
-    if (uniform) return {kids[0].payload, OCTARAY_LEAF};
-
-    std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits_);
     auto offset = static_cast<std::uint32_t>(out_.size());
-    out_.resize(out_.size() + header, 0u);
-    Payload solid[512];
-    int count = 0;
-    for (std::uint32_t s = 0; s < width; ++s) {
-      if (kids[s].payload == k_empty) continue;
-      out_[offset + (s >> 5)] |= 1u << (s & 31u);
-      out_.push_back(kids[s].payload);
-      out_.push_back(kids[s].child);
-      solid[count++] = kids[s].payload;
-    }
-    if (bits_ == 3) {  // 16-bit running counts of set bits before each mask word
-      std::uint32_t running = 0;
-      for (std::uint32_t w = 0; w < 16; ++w) {
-        out_[offset + 16 + (w >> 1)] |= running << ((w & 1u) * 16u);
-        running += std::popcount(out_[offset + w]);
-      }
-    }
-    Node node{average_payloads(solid, count), offset};
-    if (dag_) node.child = share(offset);
+    Node node = pack_children(out_, kids, bits_);
+    if (node.is_leaf()) return node;
+    if (dag_) node.child = blocks_.share(out_, offset);
     if (out_.size() > k_max_words) overflow_ = true;
     track();
     return node;
@@ -453,20 +334,6 @@ class Walker {
   void track() {
     std::uint64_t now = out_.capacity() * 4ull + blocks_.bytes();
     if (now != share_) gauge_.update(share_, now);
-  }
-
-  // DAG mode: the offset of the first copy of the block just written at
-  // `offset` (dropping this one), or `offset` when it is new.
-  std::uint32_t share(std::uint32_t offset) {
-    auto n = static_cast<std::uint32_t>(out_.size()) - offset;
-    std::uint64_t hash = hash_words(&out_[offset], n);
-    if (std::optional<std::uint32_t> same = blocks_.find(out_, &out_[offset], n, hash)) {
-      out_.resize(offset);
-      ++shared_;
-      return *same;
-    }
-    blocks_.insert(hash, offset);
-    return offset;
   }
 
   const Generator& gen_;
@@ -483,23 +350,10 @@ class Walker {
   std::vector<Task>* tasks_ = nullptr;
   std::vector<Classification>* decisions_ = nullptr;
   std::size_t task_cursor_ = 0, decision_cursor_ = 0;
-  std::uint64_t samples_ = 0, classifies_ = 0, shared_ = 0;
+  std::uint64_t samples_ = 0, classifies_ = 0;
   BlockTable blocks_;  // DAG mode: the blocks written so far
   bool overflow_ = false;
 };
-
-std::uint64_t peak_rss_bytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024ull;
-}
-
-// The level at which a parallel build splits: enough independent cubes to
-// balance uneven surfaces over the workers.
-int split_level_for(int bits, int levels) {
-  int k = bits == 1 ? 3 : bits == 2 ? 2 : 1;
-  return k < levels ? k : -1;
-}
 
 Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildStats* stats);
 
@@ -593,7 +447,8 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
       above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
     }
     std::size_t wanted = words.size() + total + above;  // reserve() allocates only past the capacity
-    if (!top.cancelled() && !overflow && words.size() + total < k_max_words &&
+    if (words.size() + total >= k_max_words) overflow = true;  // the tasks fit 32-bit offsets, but not all together
+    if (!top.cancelled() && !overflow &&
         gauge.admits(wanted > words.capacity() ? wanted * 4ull : 0)) {
       words.reserve(wanted);
       top.set_split(Walker::Mode::assemble, split, &tasks, &decisions);
@@ -624,22 +479,13 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
   header.depth = static_cast<std::uint32_t>(desc.depth);
   header.levels = static_cast<std::uint32_t>(levels);
   header.root = root;
-  std::uint64_t nodes = 1 + stored_node_count(words, bits);
-  header.node_count = static_cast<std::uint32_t>(nodes);
-  Svo svo(header, std::move(words));
-  LevelCounts counts = svo.level_counts();
-
+  Svo svo = make_tree(header, std::move(words), stats);
   if (stats) {
-    stats->nodes = nodes;
-    stats->bytes = svo.byte_size();
-    stats->nodes_per_level = counts.nodes;
-    stats->leaves_per_level = counts.leaves;
     stats->sample_calls = samples;
     stats->classify_calls = classifies;
     stats->shared_blocks = shared;
     stats->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     stats->peak_builder_bytes = std::max(peak_bytes, gauge.peak());
-    stats->peak_rss_bytes = peak_rss_bytes();
   }
   return svo;
 }

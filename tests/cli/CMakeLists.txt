@@ -43,6 +43,11 @@ foreach(variant "8;OFF" "64;OFF" "512;OFF" "8;ON")
   set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 120)
 endforeach()
 
+# Rebranching a saved tree: the bytes a build writes at that branching.
+add_test(NAME cli.sphere_rebranch COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DTOOL=$<TARGET_FILE:cli_test_tool> -DDIR=${work}
+                                          -P ${CMAKE_CURRENT_SOURCE_DIR}/sphere_rebranch.cmake)
+set_tests_properties(cli.sphere_rebranch PROPERTIES LABELS cli TIMEOUT 120)
+
 # Help and version.
 cli_expect(help 0 "${cli}|--help" EXPECT "build.*info")
 cli_expect(build_help 0 "${cli}|build|--help" EXPECT "sphere.*menger.*terrain.*mandelbulb.*csg")
@@ -81,7 +86,17 @@ cli_expect(info_valid 0 "${cli}|info|${work}/valid.svo" EXPECT "valid" FIXTURE c
 # Build options on a prebuilt tree are ignored with a warning, --param too.
 cli_expect(render_svo_ignores_param 0
            "${cli}|render|${work}/valid.svo|-p|radius=0.1|--depth|5|--backend|cpu|--width|16|--height|16|-o|${work}/ignored.png"
-           EXPECT "--depth, --branching and --param are ignored" FIXTURE cli_damaged)
+           EXPECT "--depth and --param are ignored" FIXTURE cli_damaged)
+# --branching on a prebuilt tree rebranches it; --param on one is ignored at build time too.
+cli_expect(render_svo_rebranches 0
+           "${cli}|render|${work}/valid.svo|--branching|512|--backend|cpu|--width|16|--height|16|-o|${work}/rebranched.png"
+           REJECT "ignored" FIXTURE cli_damaged)
+cli_expect(build_svo_ignores_depth 0 "${cli}|build|${work}/valid.svo|--depth|3|-p|radius=0.1|-o|${work}/rebranched_valid.svo"
+           EXPECT "--depth, --solid and --param are ignored" FIXTURE cli_damaged)
+cli_expect(build_svo_damaged nonzero "${cli}|build|${work}/flipped.svo|--branching|64|-o|${work}/from_flipped.svo"
+           EXPECT "flipped.svo: checksum mismatch" ABSENT ${work}/from_flipped.svo FIXTURE cli_damaged)
+cli_expect(build_svo_onto_itself nonzero "${cli}|build|${work}/valid.svo|--branching|64|-o|${work}/valid.svo"
+           EXPECT "valid.svo" FIXTURE cli_damaged)
 cli_expect(info_missing nonzero "${cli}|info|${work}/does_not_exist.svo" EXPECT "does_not_exist.svo: cannot open")
 cli_expect(info_empty nonzero "${cli}|info|${work}/empty.svo" EXPECT "empty.svo: too short" FIXTURE cli_damaged)
 cli_expect(info_truncated nonzero "${cli}|info|${work}/truncated.svo" EXPECT "truncated.svo: .*does not match" FIXTURE cli_damaged)

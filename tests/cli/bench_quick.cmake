@@ -8,7 +8,7 @@ execute_process(COMMAND ${OCTARAY} bench sphere --quick --runs 1 --frames 3 --wi
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "bench failed (${rc}):\n${out}${err}")
 endif()
-foreach(row "branching +build ms +builder peak" "backend +branching +LOD +beam +ms +Mrays/s" "b64 \\+ LOD \\+ beam vs plain b8")
+foreach(row "branching +made by +ms +peak heap" "64 +rebranch b8" "backend +branching +LOD +beam +ms +Mrays/s" "b64 \\+ LOD \\+ beam vs plain b8")
   if(NOT out MATCHES "${row}")
     message(FATAL_ERROR "the table lacks '${row}':\n${out}")
   endif()

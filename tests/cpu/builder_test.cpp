@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -421,6 +422,121 @@ TEST(Builder, DeepUniformVolumeIsOneLeaf) {
   EXPECT_EQ(svo.root().payload, 42u);
   EXPECT_EQ(stats.sample_calls, 0u);
   EXPECT_EQ(svo.solid_voxels(), 1ull << 48);
+}
+
+// rebranch() against the builder: a tree converted to any branching is the
+// bytes build() writes there, from a tree or a DAG, at even and odd depths
+// (partial top levels), for the test generators and the built-in scenes.
+TEST(Rebranch, TreeIsTheBytesBuildWrites) {
+  std::vector<std::pair<std::unique_ptr<Generator>, int>> cases;  // generator, depth
+  for (int depth = 1; depth <= 6; ++depth) {
+    for (auto& gen : random_generators(depth * 17 + 3, depth)) cases.emplace_back(std::move(gen), depth);
+  }
+  for (const char* name : {"sphere", "csg", "terrain", "menger", "mandelbulb"}) {
+    for (int depth : {5, 6}) {
+      auto scene = procgen::make_scene(name);
+      ASSERT_TRUE(scene.ok());
+      cases.emplace_back(std::move(*scene), depth);
+    }
+  }
+  for (const auto& [gen, depth] : cases) {
+    std::map<Branching, std::vector<std::uint8_t>> bytes;
+    std::map<Branching, Svo> trees, dags;
+    for (Branching br : k_branchings) {
+      trees[br] = build_ok(*gen, {.depth = depth, .branching = br});
+      dags[br] = build_ok(*gen, {.depth = depth, .branching = br, .dag = true});
+      bytes[br] = serialize_svo(trees[br]);
+    }
+    for (Branching from : k_branchings) {
+      for (Branching to : k_branchings) {
+        SCOPED_TRACE("depth " + std::to_string(depth) + ", " + std::to_string(static_cast<int>(from)) + " to " +
+                     std::to_string(static_cast<int>(to)));
+        for (int threads : {1, 3}) {  // serial, and split into subtrees
+          BuildStats stats;
+          auto tree = rebranch(trees[from], {.branching = to, .threads = threads}, &stats);
+          ASSERT_TRUE(tree.ok()) << tree.error().message;
+          EXPECT_EQ(serialize_svo(*tree), bytes[to]) << "threads " << threads;
+          EXPECT_EQ(stats.nodes, tree->node_count());
+          EXPECT_EQ(stats.bytes, tree->byte_size());
+        }
+        auto expanded = rebranch(dags[from], {.branching = to});
+        ASSERT_TRUE(expanded.ok()) << expanded.error().message;
+        EXPECT_EQ(serialize_svo(*expanded), bytes[to]);
+      }
+    }
+  }
+}
+
+// A DAG output holds every distinct subtree once, as a DAG build does, and
+// describes the same grid; from a DAG input it is the same, and each shared
+// input block is converted once.
+TEST(Rebranch, DagStoresEveryBlockOnce) {
+  auto scene = procgen::make_scene("menger");
+  ASSERT_TRUE(scene.ok());
+  const int depth = 6, n = 1 << depth;
+  Svo b8 = build_ok(**scene, {.depth = depth});
+  Svo b8_dag = build_ok(**scene, {.depth = depth, .dag = true});
+  for (Branching to : k_branchings) {
+    SCOPED_TRACE("to " + std::to_string(static_cast<int>(to)));
+    Svo tree = build_ok(**scene, {.depth = depth, .branching = to});
+    BuildStats built_stats;
+    Svo built_dag = build_ok(**scene, {.depth = depth, .branching = to, .dag = true}, &built_stats);
+    for (const Svo* input : {&b8, &b8_dag}) {
+      BuildStats stats;
+      auto dag = rebranch(*input, {.branching = to, .dag = true}, &stats);
+      ASSERT_TRUE(dag.ok()) << dag.error().message;
+      EXPECT_TRUE(validate_svo(dag->header(), dag->words()).ok());
+      EXPECT_EQ(dag->node_count(), built_dag.node_count());
+      EXPECT_EQ(dag->byte_size(), built_dag.byte_size());
+      std::vector<std::vector<std::uint32_t>> blocks;
+      std::span<const std::uint32_t> words = dag->words();
+      for (std::uint32_t at = 0; at < words.size();) {
+        std::uint32_t w = block_word_count(words, at, dag->bits());
+        blocks.emplace_back(words.begin() + at, words.begin() + at + w);
+        at += w;
+      }
+      EXPECT_EQ(blocks.size(), distinct_subtrees(tree));
+      std::sort(blocks.begin(), blocks.end());
+      EXPECT_EQ(std::adjacent_find(blocks.begin(), blocks.end()), blocks.end());
+      EXPECT_EQ(stats.shared_blocks, built_stats.shared_blocks);
+      for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+          for (int x = 0; x < n; ++x) {
+            for (int level : {-1, 1, 2}) ASSERT_EQ(dag->payload_at({x, y, z}, level), tree.payload_at({x, y, z}, level));
+          }
+    }
+  }
+}
+
+TEST(Rebranch, KeepsTheBoundsAndRejectsBadInput) {
+  test::BlobGenerator gen(3, 5);
+  Svo built = build_ok(gen, {.depth = 5});
+  SvoHeader header = built.header();
+  header.bounds_min = {-2.0f, 0.0f, 1.0f};
+  header.bounds_max = {2.0f, 3.0f, 1.5f};
+  Svo placed(header, std::vector<std::uint32_t>(built.words().begin(), built.words().end()));
+  auto wide = rebranch(placed, {.branching = Branching::b512});
+  ASSERT_TRUE(wide.ok()) << wide.error().message;
+  EXPECT_EQ(wide->header().bounds_min, header.bounds_min);
+  EXPECT_EQ(wide->header().bounds_max, header.bounds_max);
+  EXPECT_EQ(wide->depth(), 5);
+  EXPECT_EQ(wide->levels(), 2);
+
+  auto odd = rebranch(built, {.branching = static_cast<Branching>(16)});
+  ASSERT_FALSE(odd.ok());
+  EXPECT_NE(odd.error().message.find("branching must be 8, 64 or 512 (got 16)"), std::string::npos);
+  auto none = rebranch(Svo{}, {.branching = Branching::b64});
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("depth 0"), std::string::npos);
+  std::atomic<bool> cancel = true;
+  for (int threads : {1, 2}) {
+    auto cancelled = rebranch(build_ok(gen, {.depth = 7}), {.threads = threads, .cancel = &cancel});
+    ASSERT_FALSE(cancelled.ok());
+    EXPECT_EQ(cancelled.error().message, "rebranch cancelled");
+  }
+  auto threads = rebranch(built, {.threads = -1});
+  ASSERT_FALSE(threads.ok());
+  EXPECT_NE(threads.error().message.find("threads must be 0..1024 (got -1)"), std::string::npos);
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 
 #include "editor_state.hpp"
 #include "octaray/atomic_file.hpp"
+#include "octaray/builder.hpp"
+#include "octaray/svo_file.hpp"
 #include "octaray/gl/headless_context.hpp"
 #include "octaray/image_io.hpp"
 
@@ -92,6 +94,43 @@ TEST(EditorState, ChangingAParameterRebuildsAndChangesTheFrame) {
   ASSERT_EQ(before.size(), after.size());
   // The box covers a good part of the view.
   EXPECT_GT(pixels_differing(before, after, 8), before.size() / 100);
+}
+
+// A new branching or DAG mode for the same scene rebranches the tree on
+// screen instead of sampling the generator again: the same bytes as a
+// build (back at branching 8, and as a DAG, the first frame again); a new
+// depth builds again.
+TEST(EditorState, BranchingAndDagRebranchTheTreeOnScreen) {
+  auto state = make_state();
+  ASSERT_TRUE(state);
+  ASSERT_TRUE(state->open_scene(data("csg6.json")));
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_FALSE(state->build_info().rebranched);
+  EXPECT_GT(state->build_info().stats.sample_calls, 0u);
+  auto before = frame(*state, 160, 100);
+  auto generator = procgen::make_scene(state->scene().generator, state->scene().params);
+  ASSERT_TRUE(generator.ok());
+
+  for (Branching b : {Branching::b64, Branching::b512, Branching::b8}) {
+    ASSERT_TRUE(state->set_branching(b));
+    ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+    EXPECT_TRUE(state->build_info().rebranched);
+    EXPECT_EQ(state->build_info().stats.sample_calls, 0u);
+    auto built = build(**generator, {.depth = state->scene().depth, .branching = b});
+    ASSERT_TRUE(built.ok());
+    ASSERT_NE(state->volume(), nullptr);
+    EXPECT_EQ(serialize_svo(*state->volume()), serialize_svo(*built)) << "branching " << static_cast<int>(b);
+  }
+  EXPECT_EQ(pixels_differing(before, frame(*state, 160, 100), 0), 0u);  // back at branching 8
+  ASSERT_TRUE(state->set_dag(true));
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_TRUE(state->build_info().rebranched);
+  EXPECT_EQ(pixels_differing(before, frame(*state, 160, 100), 0), 0u);
+
+  ASSERT_TRUE(state->set_depth(state->scene().depth - 1));
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_FALSE(state->build_info().rebranched);
+  EXPECT_GT(state->build_info().stats.sample_calls, 0u);
 }
 
 // Quit, New and Open ask before discarding what modified() reports: the

@@ -55,4 +55,24 @@ struct BuildStats {
 // by the generator or on_progress (the build stops; nothing escapes).
 Result<Svo> build(const Generator& generator, const BuildDesc& desc, BuildStats* stats = nullptr);
 
+// How rebranch() reshapes a tree.
+struct RebranchDesc {
+  Branching branching = Branching::b64;  // children per node of the new tree
+  bool dag = false;                      // share identical child blocks
+  int threads = 0;                       // 0..k_max_build_threads; 0 = all cores (a DAG output is serial)
+  // When set and it becomes true, rebranch() stops soon and returns an Error.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// The same voxels at another branching, as a DAG, or a DAG expanded back
+// into a tree, without the generator: cheaper than a build wherever
+// sampling is costly (a fractal, noise, a mesh). A tree output is byte for
+// byte what build() writes at that branching from the generator that made
+// `tree` (tested), so it renders the same images with the same counts; a
+// DAG output holds the same distinct blocks as a DAG build, in walk order,
+// and a DAG input's shared blocks are converted once for it.
+// Errors: a bad branching or thread count, cancellation, a tree too large
+// for 32-bit offsets (a DAG expanded, say), out of memory.
+Result<Svo> rebranch(const Svo& tree, const RebranchDesc& desc, BuildStats* stats = nullptr);
+
 }  // namespace octaray
