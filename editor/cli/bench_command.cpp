@@ -6,10 +6,11 @@
 //            DAG: a tree would be 675 MiB), mandelbulb (9), and the
 //            Stanford dragon mesh (10) when ../shared/models is there;
 //            --depth N builds every scene at N.
-//   build    per branching 8/64/512: wall time, builder peak heap, process
-//            peak RSS so far, nodes, bytes, shared blocks; with --dag every
-//            scene is built as a DAG (the same images and counts, less
-//            memory).
+//   build    branching 8 built from the scene, 64 and 512 rebranched from
+//            it (the bytes a build would write, without sampling again):
+//            wall time, peak heap, process peak RSS so far, nodes, bytes,
+//            shared blocks; with --dag every tree is a DAG (the same images
+//            and counts, less memory).
 //   render   per backend (cpu; gpu where a GL 4.5 context exists), per
 //            branching, LOD off (bias 0) / on (bias 1), beam off/on: the
 //            fixed view of the golden images, --width x --height (default
