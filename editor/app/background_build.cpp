@@ -18,10 +18,12 @@ std::string build_label(const BuildJob& job) {
 
 namespace {
 
-// Jobs that make the same voxels: the same source and depth.
-bool same_voxels(const BuildJob& a, const BuildJob& b) {
-  return a.svo_file.empty() && b.svo_file.empty() && a.generator == b.generator && a.params == b.params &&
-         a.mesh_file == b.mesh_file && a.solid_fill == b.solid_fill && a.depth == b.depth;
+// A job that makes the voxels of `last` (the same scene or mesh and depth)
+// at another branching or DAG mode. The same job again is a rebuild.
+bool rebranches(const BuildJob& last, const BuildJob& job) {
+  return last.svo_file.empty() && job.svo_file.empty() && last.generator == job.generator && last.params == job.params &&
+         last.mesh_file == job.mesh_file && last.solid_fill == job.solid_fill && last.depth == job.depth &&
+         (last.branching != job.branching || last.dag != job.dag);
 }
 
 }  // namespace
@@ -128,7 +130,7 @@ BuildOutcome BackgroundBuild::execute(const BuildJob& job, std::uint64_t id) {
   std::error_code ec;
   auto written = job.mesh_file.empty() ? std::filesystem::file_time_type{}
                                        : std::filesystem::last_write_time(job.mesh_file, ec);
-  if (last_.svo && same_voxels(last_.job, job) && !ec && last_.mesh_written == written) {
+  if (last_.svo && rebranches(last_.job, job) && !ec && last_.mesh_written == written) {
     BuildStats stats;
     auto svo = rebranch(*last_.svo, {.branching = job.branching, .dag = job.dag, .threads = job.threads, .cancel = &cancel_}, &stats);
     if (!svo) {
@@ -143,6 +145,7 @@ BuildOutcome BackgroundBuild::execute(const BuildJob& job, std::uint64_t id) {
     progress_ = 1.0;
     return out;
   }
+  last_ = {};  // not kept alive beside the tree being built
   std::shared_ptr<const Generator> generator;
   if (!job.mesh_file.empty()) {
     if (!mesh_cache_.generator || mesh_cache_.path != job.mesh_file || mesh_cache_.solid_fill != job.solid_fill ||

@@ -22,7 +22,7 @@ struct BuildOptions {
   std::string scene{procgen::default_scene()};
   std::string output;
   std::optional<int> depth;  // default 10
-  long branching = 8;
+  std::optional<long> branching;  // default 8; a tree's own for an .svo
   bool dag = false;
   int threads = 0;
   std::uint64_t max_memory_mib = 0;  // 0: the builder's default (3/4 of physical memory)
@@ -142,6 +142,12 @@ void print_stats(const std::string& scene, const std::string& load, const BuildO
   table.print(stdout);
 }
 
+// An error, with the option that sets the limit it names.
+std::string memory_hint(const std::string& message) {
+  bool memory = message.find("memory passed its limit") != std::string::npos;
+  return message + (memory ? " (--max-memory MIB sets it)" : "");
+}
+
 // Saves the tree and prints what was made (a table, or JSON).
 int save_and_report(const BuildOptions& opt, const Svo& svo, const BuildStats& stats, Json source, const std::string& scene,
                     const std::string& load) {
@@ -160,7 +166,7 @@ int save_and_report(const BuildOptions& opt, const Svo& svo, const BuildStats& s
 
 // `build tree.svo`: the tree at another branching, as a DAG or expanded
 // from one, without sampling its generator again (rebranch()).
-int run_rebranch(const BuildOptions& opt, Branching branching) {
+int run_rebranch(const BuildOptions& opt, std::optional<Branching> branching) {
   constexpr std::string_view k_cmd = "build";
   if (opt.depth || opt.solid || !opt.params.empty()) {
     std::fprintf(stderr, "octaray build: warning: --depth, --solid and --param are ignored: %s is built already\n",
@@ -171,8 +177,11 @@ int run_rebranch(const BuildOptions& opt, Branching branching) {
   if (!tree) return fail(k_cmd, tree.error().message, k_exit_error);
   double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   BuildStats stats;
-  Result<Svo> svo = rebranch(*tree, {.branching = branching, .dag = opt.dag, .threads = opt.threads}, &stats);
-  if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
+  SigintCancel cancel;
+  Result<Svo> svo = rebranch(*tree, {.branching = branching.value_or(tree->branching()), .dag = opt.dag, .threads = opt.threads,
+                                     .cancel = cancel.flag(), .max_bytes = opt.max_memory_mib << 20}, &stats);
+  if (cancel.requested()) return fail(k_cmd, "cancelled", k_exit_cancelled);
+  if (!svo) return fail(k_cmd, memory_hint(svo.error().message), k_exit_error);
   std::string from = "branching " + std::to_string(static_cast<int>(tree->branching()));
   Json source = {{"name", opt.scene}, {"svo", {{"path", opt.scene}, {"branching", static_cast<int>(tree->branching())},
                                                {"load_ms", load_ms}}}};
@@ -182,12 +191,16 @@ int run_rebranch(const BuildOptions& opt, Branching branching) {
 
 int run_build(const BuildOptions& opt) {
   constexpr std::string_view k_cmd = "build";
-  Result<Branching> branching = branching_from_int(opt.branching);
-  if (!branching) return fail(k_cmd, "--branching: " + branching.error().message, k_exit_usage);
+  std::optional<Branching> chosen;
+  if (opt.branching) {
+    Result<Branching> b = branching_from_int(*opt.branching);
+    if (!b) return fail(k_cmd, "--branching: " + b.error().message, k_exit_usage);
+    chosen = *b;
+  }
 
   if (Status s = check_outputs({{"-o", opt.output, {".svo"}}}, {opt.scene}); !s) return fail(k_cmd, s.error().message, k_exit_usage);
 
-  if (editor::has_extension(opt.scene, ".svo")) return run_rebranch(opt, *branching);
+  if (editor::has_extension(opt.scene, ".svo")) return run_rebranch(opt, chosen);
   if (opt.solid && !editor::is_mesh_path(opt.scene)) return fail(k_cmd, "--solid applies to meshes (.gltf, .glb)", k_exit_usage);
   const int depth = opt.depth.value_or(10);
   Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params, {.solid_fill = opt.solid});
@@ -200,7 +213,7 @@ int run_build(const BuildOptions& opt) {
     ProgressBar bar(scene->name + " " + std::to_string(1 << depth) + "^3", stderr_is_terminal());
     BuildDesc desc{
         .depth = depth,
-        .branching = *branching,
+        .branching = chosen.value_or(Branching::b8),
         .dag = opt.dag,
         .threads = opt.threads,
         .on_progress = [&bar](double fraction) { bar.update(fraction); },
@@ -210,10 +223,7 @@ int run_build(const BuildOptions& opt) {
     svo = build(*scene->generator, desc, &stats);
   }
   if (cancel.requested()) return fail(k_cmd, "cancelled", k_exit_cancelled);
-  if (!svo) {
-    bool memory = svo.error().message.find("memory passed its limit") != std::string::npos;
-    return fail(k_cmd, svo.error().message + (memory ? " (--max-memory MIB sets it)" : ""), k_exit_error);
-  }
+  if (!svo) return fail(k_cmd, memory_hint(svo.error().message), k_exit_error);
 
   std::string load = scene->mesh ? fixed(scene->mesh->load_ms, 1) + " ms (parse, decode, bin triangles)" : "-";
   return save_and_report(opt, *svo, stats, source_json(*scene, opt), scene->name + "  " + params_text(*scene), load);
@@ -231,7 +241,7 @@ Command add_build_command(CLI::App& app) {
   sub->add_option("-o,--output", opt->output, "Output .svo file")->required();
   sub->add_option("--depth", opt->depth, "2^depth voxels per axis, whatever the branching (default 10)")
       ->check(CLI::Range(1, OCTARAY_MAX_DEPTH));
-  sub->add_option("--branching", opt->branching, "Children per node: 8, 64 or 512")->capture_default_str();
+  sub->add_option("--branching", opt->branching, "Children per node: 8, 64 or 512 (default 8; an .svo's own)");
   sub->add_flag("--dag", opt->dag, "Share identical child blocks (a DAG)");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores, 1 = serial")
       ->check(CLI::Range(0, 1024))

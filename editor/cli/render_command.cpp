@@ -138,9 +138,9 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, s
   if (!scene.svo.empty()) {
     label = scene.svo.string();
     Result<Svo> tree = load_svo(scene.svo);
-    // --branching on a tree: the same voxels rebranched, not ignored.
+    // --branching on a tree: the same voxels rebranched, not ignored (a DAG stays a DAG).
     if (!tree || !opt.branching || tree->branching() == scene.branching) return tree;
-    return rebranch(*tree, {.branching = scene.branching, .threads = opt.threads});
+    return rebranch(*tree, {.branching = scene.branching, .dag = tree->shares_blocks(), .threads = opt.threads});
   }
   std::vector<std::string> assignments;
   std::string spec = scene.generator;

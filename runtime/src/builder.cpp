@@ -42,7 +42,6 @@
 
 #include "child_blocks.hpp"
 #include "octaray/morton.hpp"
-#include "physical_memory.hpp"
 
 namespace octaray {
 namespace {
@@ -95,63 +94,6 @@ class Progress {
   std::mutex mutex_;
   double reported_ = -1.0;
 };
-
-// The builder's memory against BuildDesc::max_bytes: each walker reports
-// the capacity of its word buffer and DAG table as they change, and the
-// walks stop once the sum passes the limit.
-class MemoryGauge {
- public:
-  explicit MemoryGauge(std::uint64_t limit) : limit_(limit) {}
-
-  // Moves a share of the total from `share` to `now` bytes.
-  void update(std::uint64_t& share, std::uint64_t now) {
-    if (now == share) return;
-    std::uint64_t total = now > share ? bytes_.fetch_add(now - share) + (now - share) : bytes_.fetch_sub(share - now) - (share - now);
-    share = now;
-    note(total);
-  }
-  // A share handed from one walker to another (a finished task's buffer)
-  // leaves the total here when its buffer is freed.
-  void release(std::uint64_t bytes) {
-    std::uint64_t share = bytes;
-    update(share, 0);
-  }
-  // A coming allocation of `bytes`: false (and over from now on) where it would pass the limit.
-  bool admits(std::uint64_t bytes) {
-    note(bytes_.load() + bytes);
-    return !over();
-  }
-  bool over() const { return over_.load(std::memory_order_relaxed); }
-  std::uint64_t limit() const { return limit_; }
-  // The largest total seen (what BuildStats::peak_builder_bytes reports, so
-  // a limit of a build's reported peak lets it through).
-  std::uint64_t peak() const { return peak_.load(); }
-
- private:
-  void note(std::uint64_t total) {
-    std::uint64_t seen = peak_.load(std::memory_order_relaxed);
-    while (total > seen && !peak_.compare_exchange_weak(seen, total, std::memory_order_relaxed)) {
-    }
-    if (total > limit_) over_.store(true, std::memory_order_relaxed);
-  }
-
-  std::uint64_t limit_;
-  std::atomic<std::uint64_t> bytes_{0}, peak_{0};
-  std::atomic<bool> over_{false};
-};
-
-// BuildDesc::max_bytes, 0 read as three quarters of physical memory.
-std::uint64_t memory_limit(const BuildDesc& desc) {
-  if (desc.max_bytes > 0) return desc.max_bytes;
-  std::uint64_t physical = physical_memory_bytes();
-  return physical > 0 ? physical / 4 * 3 : UINT64_MAX;
-}
-
-std::string mebibytes(std::uint64_t bytes) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
-  return text;
-}
 
 // One walk over a cube of the grid. Three modes share the same recursion:
 // `full` builds everything below; `discover` stops at the split level and
@@ -391,7 +333,7 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
   int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
   int split = threads > 1 || desc.dag ? split_level_for(bits, levels) : -1;
 
-  MemoryGauge gauge(memory_limit(desc));
+  MemoryGauge gauge(memory_limit(desc.max_bytes));
   std::vector<std::uint32_t> words;
   Walker top(generator, desc, progress, gauge, words);
   std::uint64_t samples = 0, classifies = 0, shared = 0, peak_bytes = 0;

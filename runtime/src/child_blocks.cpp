@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 
 #include <sys/resource.h>
 
@@ -69,6 +70,12 @@ void relocate(std::span<std::uint32_t> words, std::uint32_t delta, int bits) {
     }
     at = end;
   }
+}
+
+std::string mebibytes(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return text;
 }
 
 Svo make_tree(SvoHeader header, std::vector<std::uint32_t> words, BuildStats* stats) {

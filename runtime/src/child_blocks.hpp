@@ -2,12 +2,15 @@
 // rebranch() so that both give the same bytes for the same tree.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <string>
 #include <span>
 #include <vector>
 #include <glm/vec3.hpp>
 
 #include "octaray/builder.hpp"
+#include "physical_memory.hpp"
 #include "octaray/svo.hpp"
 
 namespace octaray {
@@ -37,6 +40,61 @@ inline int split_level_for(int bits, int levels) {
   int k = bits == 1 ? 3 : bits == 2 ? 2 : 1;
   return k < levels ? k : -1;
 }
+
+// A walk's memory against a limit (BuildDesc::max_bytes,
+// RebranchDesc::max_bytes): each walker reports the capacity of its word
+// buffer and DAG table as they change, and the walks stop once the sum
+// passes the limit.
+class MemoryGauge {
+ public:
+  explicit MemoryGauge(std::uint64_t limit) : limit_(limit) {}
+
+  // Moves a share of the total from `share` to `now` bytes.
+  void update(std::uint64_t& share, std::uint64_t now) {
+    if (now == share) return;
+    std::uint64_t total = now > share ? bytes_.fetch_add(now - share) + (now - share) : bytes_.fetch_sub(share - now) - (share - now);
+    share = now;
+    note(total);
+  }
+  // A share handed from one walker to another (a finished task's buffer)
+  // leaves the total here when its buffer is freed.
+  void release(std::uint64_t bytes) {
+    std::uint64_t share = bytes;
+    update(share, 0);
+  }
+  // A coming allocation of `bytes`: false (and over from now on) where it would pass the limit.
+  bool admits(std::uint64_t bytes) {
+    note(bytes_.load() + bytes);
+    return !over();
+  }
+  bool over() const { return over_.load(std::memory_order_relaxed); }
+  std::uint64_t limit() const { return limit_; }
+  // The largest total seen (what BuildStats::peak_builder_bytes reports, so
+  // a limit of a walk's reported peak lets it through).
+  std::uint64_t peak() const { return peak_.load(); }
+
+ private:
+  void note(std::uint64_t total) {
+    std::uint64_t seen = peak_.load(std::memory_order_relaxed);
+    while (total > seen && !peak_.compare_exchange_weak(seen, total, std::memory_order_relaxed)) {
+    }
+    if (total > limit_) over_.store(true, std::memory_order_relaxed);
+  }
+
+  std::uint64_t limit_;
+  std::atomic<std::uint64_t> bytes_{0}, peak_{0};
+  std::atomic<bool> over_{false};
+};
+
+// A max_bytes setting, 0 read as three quarters of physical memory.
+inline std::uint64_t memory_limit(std::uint64_t max_bytes) {
+  if (max_bytes > 0) return max_bytes;
+  std::uint64_t physical = physical_memory_bytes();
+  return physical > 0 ? physical / 4 * 3 : UINT64_MAX;
+}
+
+// "12.5 MiB".
+std::string mebibytes(std::uint64_t bytes);
 
 // The tree of `words` under `header`, its node_count set here; with
 // `stats`, also its nodes, bytes, per-level counts and the process's peak

@@ -72,7 +72,7 @@ class Rebrancher {
     bool overflow = false;
   };
 
-  Rebrancher(const Svo& in, const RebranchDesc& desc)
+  Rebrancher(const Svo& in, const RebranchDesc& desc, MemoryGauge& gauge)
       : in_(in),
         in_bits_(in.bits()),
         bits_(bits_per_axis(desc.branching)),
@@ -80,9 +80,15 @@ class Rebrancher {
         grid_(1 << in.depth()),
         dag_(desc.dag),
         cancel_(desc.cancel),
+        gauge_(gauge),
         stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {
     if (dag_) in_shared_ = shared_blocks(in);
   }
+  // The word buffer outlives the walk (its share stays in the gauge until
+  // the caller hands it on); the DAG table and memo do not.
+  ~Rebrancher() { gauge_.update(share_, out_.capacity() * 4ull); }
+  Rebrancher(const Rebrancher&) = delete;
+  Rebrancher& operator=(const Rebrancher&) = delete;
 
   void set_split(Mode mode, int split_level, std::vector<Task>* tasks) {
     mode_ = mode, split_level_ = split_level, tasks_ = tasks, task_cursor_ = 0;
@@ -102,7 +108,7 @@ class Rebrancher {
     // (as build() makes it): a leaf input root still gets children there.
     const bool past_grid = log2 > 0 && (1 << log2) > grid_;
     if ((r.node.is_leaf() && !past_grid) || overflow_) return {r.node.payload, OCTARAY_LEAF};
-    if (level + 2 < levels_ && cancelled()) overflow_ = true;  // the walk stops as on an overflow
+    if (cancelled() || gauge_.over()) overflow_ = true;  // the walk stops as on an overflow
     if (mode_ != Mode::full && level == split_level_) return split_point(r, origin);
     const bool reuse = dag_ && !r.node.is_leaf() && r.log2 == log2 && in_shared_[r.node.child];
     if (reuse) {
@@ -121,6 +127,7 @@ class Rebrancher {
     if (!node.is_leaf()) ++blocks_;
     if (!node.is_leaf() && dag_) node.child = table_.share(out_, offset);
     if (out_.size() > k_max_words) overflow_ = true;
+    track();
     if (reuse) memo_.emplace(r.node.child, Converted{node, blocks_ - blocks_before});
     return node;
   }
@@ -128,6 +135,8 @@ class Rebrancher {
   std::vector<std::uint32_t>& words() { return out_; }
   bool overflowed() const { return overflow_; }
   bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
+  // Reports the buffer, table and memo capacity to the gauge when it changed.
+  void track() { gauge_.update(share_, out_.capacity() * 4ull + table_bytes()); }
   // Blocks a DAG output does not store again: those dropped as equal to a
   // stored one, and those of the reused subtrees.
   std::uint64_t shared() const { return table_.shared() + memo_shared_; }
@@ -184,6 +193,7 @@ class Rebrancher {
     }
     relocate(task.words, base, bits_);
     out_.insert(out_.end(), task.words.begin(), task.words.end());
+    gauge_.release(task.words.capacity() * 4ull);
     std::vector<std::uint32_t>().swap(task.words);  // keep the peak near twice the output
     Node root = task.root;
     if (!root.is_leaf()) root.child += base;
@@ -194,6 +204,8 @@ class Rebrancher {
   int in_bits_, bits_, levels_, grid_;
   bool dag_;
   const std::atomic<bool>* cancel_;
+  MemoryGauge& gauge_;
+  std::uint64_t share_ = 0;  // bytes reported to gauge_
   std::vector<Node> stacks_;  // (levels + 1) x W: one per output level
   std::vector<std::uint32_t> out_;
   Mode mode_ = Mode::full;
@@ -225,7 +237,8 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
   const int threads = desc.threads > 0 ? desc.threads : tbb::this_task_arena::max_concurrency();
   const int split = threads > 1 && !desc.dag ? split_level_for(bits, levels) : -1;
 
-  Rebrancher top(tree, desc);
+  MemoryGauge gauge(memory_limit(desc.max_bytes));
+  Rebrancher top(tree, desc, gauge);
   Node root;
   bool overflow = false;
   std::uint64_t peak_bytes = 0;
@@ -239,10 +252,14 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t i) {
         Rebrancher::Task& task = tasks[i];
-        Rebrancher walker(tree, desc);
-        task.root = walker.convert(task.ref, task.origin, split);
-        task.overflow = walker.overflowed();
-        task.words = std::move(walker.words());
+        {
+          Rebrancher walker(tree, desc, gauge);
+          task.root = walker.convert(task.ref, task.origin, split);
+          task.overflow = walker.overflowed();
+          task.words.swap(walker.words());  // the walker's share leaves with it; the buffer's comes back below
+        }
+        std::uint64_t share = 0;
+        gauge.update(share, task.words.capacity() * 4ull);
       });
     });
     std::size_t total = 0;
@@ -253,7 +270,7 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
       above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
     }
     overflow = total >= k_max_words;
-    if (!overflow && !top.cancelled()) {
+    if (!overflow && !top.cancelled() && !gauge.over() && gauge.admits((total + above) * 4ull)) {
       top.words().reserve(total + above);
       peak_bytes += top.words().capacity() * 4ull;
       top.set_split(Rebrancher::Mode::assemble, split, &tasks);
@@ -261,11 +278,15 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
     }
   }
   if (top.cancelled()) return Error{"rebranch cancelled"};
+  if (gauge.over()) {
+    return Error{"rebranch stopped: its memory passed its limit of " + mebibytes(gauge.limit()) +
+                 (desc.max_bytes > 0 ? "" : " (three quarters of physical memory)") + (desc.dag ? "" : "; use DAG mode")};
+  }
   std::vector<std::uint32_t>& words = top.words();
   if (overflow || top.overflowed() || words.size() >= k_max_words) {
     return Error{std::string("rebranch: tree too large: more than 2^32 node words") + (desc.dag ? "" : "; use DAG mode")};
   }
-  peak_bytes = std::max<std::uint64_t>(peak_bytes, words.capacity() * 4ull + top.table_bytes());
+  peak_bytes = std::max<std::uint64_t>({peak_bytes, words.capacity() * 4ull + top.table_bytes(), gauge.peak()});
   if (words.capacity() > words.size() + words.size() / 8) {  // a serial walk's buffer grew by doubling
     peak_bytes = std::max<std::uint64_t>(peak_bytes, (words.capacity() + words.size()) * 4ull);
     words.shrink_to_fit();
@@ -291,7 +312,7 @@ Result<Svo> rebranch(const Svo& tree, const RebranchDesc& desc, BuildStats* stat
   try {
     return rebranch_tree(tree, desc, stats);
   } catch (const std::bad_alloc&) {
-    return Error{"rebranch: out of memory (use DAG mode or a smaller tree)"};
+    return Error{desc.dag ? "rebranch: out of memory" : "rebranch: out of memory (use DAG mode)"};
   }
 }
 

@@ -84,6 +84,21 @@ Payload Svo::payload_at(glm::ivec3 v, int max_level) const {
   return node.payload;
 }
 
+bool Svo::shares_blocks() const {
+  std::vector<bool> seen(words_.size());
+  for (std::uint32_t at = 0; at < words_.size();) {
+    std::uint32_t end = at + block_word_count(words_, at, bits());
+    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits()); n < end; n += OCTARAY_NODE_WORDS) {
+      std::uint32_t child = words_[n + 1];
+      if (child == OCTARAY_LEAF) continue;
+      if (seen[child]) return true;
+      seen[child] = true;
+    }
+    at = end;
+  }
+  return false;
+}
+
 LevelCounts Svo::level_counts() const {
   LevelCounts counts;
   counts.nodes.assign(levels() + 1, 0);

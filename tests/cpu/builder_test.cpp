@@ -508,6 +508,16 @@ TEST(Rebranch, DagStoresEveryBlockOnce) {
   }
 }
 
+TEST(Rebranch, SharesBlocksTellsADagFromATree) {
+  auto scene = procgen::make_scene("menger");
+  ASSERT_TRUE(scene.ok());
+  for (Branching br : k_branchings) {
+    EXPECT_FALSE(build_ok(**scene, {.depth = 5, .branching = br}).shares_blocks());
+    EXPECT_TRUE(build_ok(**scene, {.depth = 7, .branching = br, .dag = true}).shares_blocks()) << static_cast<int>(br);
+  }
+  EXPECT_FALSE(Svo{}.shares_blocks());
+}
+
 TEST(Rebranch, KeepsTheBoundsAndRejectsBadInput) {
   test::BlobGenerator gen(3, 5);
   Svo built = build_ok(gen, {.depth = 5});
@@ -533,6 +543,12 @@ TEST(Rebranch, KeepsTheBoundsAndRejectsBadInput) {
     auto cancelled = rebranch(build_ok(gen, {.depth = 7}), {.threads = threads, .cancel = &cancel});
     ASSERT_FALSE(cancelled.ok());
     EXPECT_EQ(cancelled.error().message, "rebranch cancelled");
+  }
+  for (int threads : {1, 2}) {
+    auto limited = rebranch(build_ok(gen, {.depth = 7}), {.branching = Branching::b512, .threads = threads, .max_bytes = 4096});
+    ASSERT_FALSE(limited.ok());
+    EXPECT_NE(limited.error().message.find("memory passed its limit of 0.0 MiB"), std::string::npos) << limited.error().message;
+    EXPECT_TRUE(rebranch(build_ok(gen, {.depth = 7}), {.branching = Branching::b512, .threads = threads, .max_bytes = 64 << 20}).ok());
   }
   auto threads = rebranch(built, {.threads = -1});
   ASSERT_FALSE(threads.ok());

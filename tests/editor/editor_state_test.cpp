@@ -99,7 +99,7 @@ TEST(EditorState, ChangingAParameterRebuildsAndChangesTheFrame) {
 // A new branching or DAG mode for the same scene rebranches the tree on
 // screen instead of sampling the generator again: the same bytes as a
 // build (back at branching 8, and as a DAG, the first frame again); a new
-// depth builds again.
+// depth, or Rebuild, builds again.
 TEST(EditorState, BranchingAndDagRebranchTheTreeOnScreen) {
   auto state = make_state();
   ASSERT_TRUE(state);
@@ -126,6 +126,11 @@ TEST(EditorState, BranchingAndDagRebranchTheTreeOnScreen) {
   ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
   EXPECT_TRUE(state->build_info().rebranched);
   EXPECT_EQ(pixels_differing(before, frame(*state, 160, 100), 0), 0u);
+
+  state->rebuild();  // the Rebuild button: built afresh, not rebranched onto itself
+  ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;
+  EXPECT_FALSE(state->build_info().rebranched);
+  EXPECT_GT(state->build_info().stats.sample_calls, 0u);
 
   ASSERT_TRUE(state->set_depth(state->scene().depth - 1));
   ASSERT_TRUE(state->wait_for_build(k_build_timeout_s)) << state->build_info().error;

@@ -62,6 +62,10 @@ struct RebranchDesc {
   int threads = 0;                       // 0..k_max_build_threads; 0 = all cores (a DAG output is serial)
   // When set and it becomes true, rebranch() stops soon and returns an Error.
   const std::atomic<bool>* cancel = nullptr;
+  // Its own memory (output, worker buffers, DAG table): rebranch() stops
+  // soon after it passes this and returns an Error naming the limit. 0 =
+  // three quarters of physical memory; UINT64_MAX = no limit.
+  std::uint64_t max_bytes = 0;
 };
 
 // The same voxels at another branching, as a DAG, or a DAG expanded back
@@ -71,8 +75,9 @@ struct RebranchDesc {
 // `tree` (tested), so it renders the same images with the same counts; a
 // DAG output holds the same distinct blocks as a DAG build, in walk order,
 // and a DAG input's shared blocks are converted once for it.
-// Errors: a bad branching or thread count, cancellation, a tree too large
-// for 32-bit offsets (a DAG expanded, say), out of memory.
+// Errors: a bad branching or thread count, cancellation, the memory limit
+// (max_bytes), a tree too large for 32-bit offsets (a DAG expanded, say),
+// out of memory.
 Result<Svo> rebranch(const Svo& tree, const RebranchDesc& desc, BuildStats* stats = nullptr);
 
 }  // namespace octaray

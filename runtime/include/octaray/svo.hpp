@@ -79,6 +79,9 @@ class Svo {
   // Outside the grid: k_empty.
   Payload payload_at(glm::ivec3 v, int max_level = -1) const;
 
+  // True when some child block has several parents (a DAG).
+  bool shares_blocks() const;
+
   // Per-level node/leaf counts and the solid volume in finest voxels.
   LevelCounts level_counts() const;
   std::uint64_t solid_voxels() const;
