@@ -383,12 +383,8 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
     }
     std::size_t total = 0;
     for (const auto& task : tasks) total += task.words.size();
-    // Room for the blocks above the split level too: at most W^l blocks at level l.
-    std::size_t above = 0;
-    for (int l = 0; l < split; ++l) {
-      above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
-    }
-    std::size_t wanted = words.size() + total + above;  // reserve() allocates only past the capacity
+    // Room for the blocks above the split level too.
+    std::size_t wanted = words.size() + total + words_above_split(bits, split);  // reserve() allocates only past the capacity
     if (words.size() + total >= k_max_words) overflow = true;  // the tasks fit 32-bit offsets, but not all together
     if (!top.cancelled() && !overflow &&
         gauge.admits(wanted > words.capacity() ? wanted * 4ull : 0)) {

@@ -96,6 +96,15 @@ inline std::uint64_t memory_limit(std::uint64_t max_bytes) {
 // "12.5 MiB".
 std::string mebibytes(std::uint64_t bytes);
 
+// Words the blocks above a split level can take: at most W^l blocks at level l.
+inline std::size_t words_above_split(int bits, int split) {
+  std::size_t above = 0;
+  for (int l = 0; l < split; ++l) {
+    above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
+  }
+  return above;
+}
+
 // The tree of `words` under `header`, its node_count set here; with
 // `stats`, also its nodes, bytes, per-level counts and the process's peak
 // resident set (the rest of BuildStats is the caller's).

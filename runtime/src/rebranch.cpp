@@ -12,7 +12,7 @@
 // level are independent subtrees, converted by worker threads into their
 // own buffers and spliced in walk order by replaying the levels above.
 // A DAG output is one serial walk, hash-consed as it is written, and an
-// output node whose cube is exactly a shared input node's is converted
+// output node whose cube is exactly an input node's of a DAG is converted
 // once and reused (at 8 -> 64 and 8 -> 512 every output cube is an input
 // cube), so a DAG input is never expanded.
 #include <algorithm>
@@ -37,24 +37,6 @@ struct Ref {
   Node node;
   int log2 = 0;
 };
-
-// Marks every block referenced from more than one parent.
-std::vector<bool> shared_blocks(const Svo& tree) {
-  std::span<const std::uint32_t> words = tree.words();
-  std::vector<bool> seen(words.size()), shared(words.size());
-  const int bits = tree.bits();
-  for (std::uint32_t at = 0; at < words.size();) {
-    std::uint32_t end = at + block_word_count(words, at, bits);
-    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits); n < end; n += OCTARAY_NODE_WORDS) {
-      std::uint32_t child = words[n + 1];
-      if (child == OCTARAY_LEAF) continue;
-      if (seen[child]) shared[child] = true;
-      seen[child] = true;
-    }
-    at = end;
-  }
-  return shared;
-}
 
 // One walk over output cubes. As in the builder, three modes share the
 // recursion: `full` converts everything below; `discover` stops at the
@@ -82,7 +64,7 @@ class Rebrancher {
         cancel_(desc.cancel),
         gauge_(gauge),
         stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {
-    if (dag_) in_shared_ = shared_blocks(in);
+    reuse_ = dag_ && in.shares_blocks();
   }
   // The word buffer outlives the walk (its share stays in the gauge until
   // the caller hands it on); the DAG table and memo do not.
@@ -110,7 +92,7 @@ class Rebrancher {
     if ((r.node.is_leaf() && !past_grid) || overflow_) return {r.node.payload, OCTARAY_LEAF};
     if (cancelled() || gauge_.over()) overflow_ = true;  // the walk stops as on an overflow
     if (mode_ != Mode::full && level == split_level_) return split_point(r, origin);
-    const bool reuse = dag_ && !r.node.is_leaf() && r.log2 == log2 && in_shared_[r.node.child];
+    const bool reuse = reuse_ && !r.node.is_leaf() && r.log2 == log2;
     if (reuse) {
       if (auto it = memo_.find(r.node.child); it != memo_.end()) {
         blocks_ += it->second.blocks;
@@ -213,12 +195,12 @@ class Rebrancher {
   std::vector<Task>* tasks_ = nullptr;
   std::size_t task_cursor_ = 0;
   BlockTable table_;                              // DAG output: the blocks written so far
-  std::vector<bool> in_shared_;                   // DAG output: input blocks with several parents
+  bool reuse_ = false;  // a DAG output of a DAG input: input blocks are converted once
   struct Converted {
     Node node;
     std::uint64_t blocks = 0;  // blocks of its subtree, counted as a tree
   };
-  std::unordered_map<std::uint32_t, Converted> memo_;  // their output nodes
+  std::unordered_map<std::uint32_t, Converted> memo_;  // input block -> its output node
   std::uint64_t blocks_ = 0;       // blocks walked (written or reused), counted as a tree
   std::uint64_t memo_shared_ = 0;  // blocks of reused subtrees
   bool overflow_ = false;
@@ -264,11 +246,7 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
     });
     std::size_t total = 0;
     for (const auto& task : tasks) total += task.words.size(), peak_bytes += task.words.capacity() * 4ull;
-    // Room for the blocks above the split level too: at most W^l blocks at level l.
-    std::size_t above = 0;
-    for (int l = 0; l < split; ++l) {
-      above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
-    }
+    const std::size_t above = words_above_split(bits, split);  // room for the blocks above the split level
     overflow = total >= k_max_words;
     if (!overflow && !top.cancelled() && !gauge.over() && gauge.admits((total + above) * 4ull)) {
       top.words().reserve(total + above);
