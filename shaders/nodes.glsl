@@ -5,8 +5,10 @@
 // A single volume's words are one buffer, or with OCTARAY_NODE_PAGES 8 (the
 // renderer's paged shaders, for trees larger than one storage block) up to 8
 // buffers of 2^OCTARAY_NODE_PAGE_LOG2 words but the last: word i lies in page
-// i >> OCTARAY_NODE_PAGE_LOG2. Each page is bounds-checked on its own; pages
-// past the tree's last are bound to one zero word.
+// i >> OCTARAY_NODE_PAGE_LOG2. With OCTARAY_NODE_TEXTURES defined (trees
+// those 8 cannot hold) the pages are 16 buffer textures instead. Each page is
+// bounds-checked on its own; pages past the tree's last are bound to one zero
+// word.
 #ifndef OCTARAY_NODES_GLSL
 #define OCTARAY_NODES_GLSL
 
@@ -14,9 +16,52 @@
 #define OCTARAY_NODE_PAGES 1
 #endif
 
+#ifndef OCTARAY_NODE_TEXTURES
 layout(std430, binding = OCTARAY_BINDING_NODES) readonly buffer Nodes { uint nodes[]; };
+#endif
 
-#if OCTARAY_NODE_PAGES == 1
+#if defined(OCTARAY_NODE_TEXTURES)
+// Textures 0..15 (written out: GLSL has no token pasting).
+#define OCTARAY_NODE_TEXTURE(k, name) layout(binding = OCTARAY_NODE_TEXTURE_UNIT + k) uniform usamplerBuffer name;
+OCTARAY_NODE_TEXTURE(0, node_texture0) OCTARAY_NODE_TEXTURE(1, node_texture1) OCTARAY_NODE_TEXTURE(2, node_texture2)
+OCTARAY_NODE_TEXTURE(3, node_texture3) OCTARAY_NODE_TEXTURE(4, node_texture4) OCTARAY_NODE_TEXTURE(5, node_texture5)
+OCTARAY_NODE_TEXTURE(6, node_texture6) OCTARAY_NODE_TEXTURE(7, node_texture7) OCTARAY_NODE_TEXTURE(8, node_texture8)
+OCTARAY_NODE_TEXTURE(9, node_texture9) OCTARAY_NODE_TEXTURE(10, node_texture10) OCTARAY_NODE_TEXTURE(11, node_texture11)
+OCTARAY_NODE_TEXTURE(12, node_texture12) OCTARAY_NODE_TEXTURE(13, node_texture13) OCTARAY_NODE_TEXTURE(14, node_texture14)
+OCTARAY_NODE_TEXTURE(15, node_texture15)
+#define OCTARAY_TEXTURE_WORD(t) return k < uint(textureSize(t)) ? texelFetch(t, int(k)).x : 0u
+
+uint svo_stored_word(uint at) {
+  uint k = at & ((1u << OCTARAY_NODE_PAGE_LOG2) - 1u);
+  switch (at >> OCTARAY_NODE_PAGE_LOG2) {
+    case 0u: OCTARAY_TEXTURE_WORD(node_texture0);
+    case 1u: OCTARAY_TEXTURE_WORD(node_texture1);
+    case 2u: OCTARAY_TEXTURE_WORD(node_texture2);
+    case 3u: OCTARAY_TEXTURE_WORD(node_texture3);
+    case 4u: OCTARAY_TEXTURE_WORD(node_texture4);
+    case 5u: OCTARAY_TEXTURE_WORD(node_texture5);
+    case 6u: OCTARAY_TEXTURE_WORD(node_texture6);
+    case 7u: OCTARAY_TEXTURE_WORD(node_texture7);
+    case 8u: OCTARAY_TEXTURE_WORD(node_texture8);
+    case 9u: OCTARAY_TEXTURE_WORD(node_texture9);
+    case 10u: OCTARAY_TEXTURE_WORD(node_texture10);
+    case 11u: OCTARAY_TEXTURE_WORD(node_texture11);
+    case 12u: OCTARAY_TEXTURE_WORD(node_texture12);
+    case 13u: OCTARAY_TEXTURE_WORD(node_texture13);
+    case 14u: OCTARAY_TEXTURE_WORD(node_texture14);
+    case 15u: OCTARAY_TEXTURE_WORD(node_texture15);
+  }
+  return 0u;
+}
+uint svo_stored_words() {
+  return uint(textureSize(node_texture0)) + uint(textureSize(node_texture1)) + uint(textureSize(node_texture2)) +
+         uint(textureSize(node_texture3)) + uint(textureSize(node_texture4)) + uint(textureSize(node_texture5)) +
+         uint(textureSize(node_texture6)) + uint(textureSize(node_texture7)) + uint(textureSize(node_texture8)) +
+         uint(textureSize(node_texture9)) + uint(textureSize(node_texture10)) + uint(textureSize(node_texture11)) +
+         uint(textureSize(node_texture12)) + uint(textureSize(node_texture13)) + uint(textureSize(node_texture14)) +
+         uint(textureSize(node_texture15));
+}
+#elif OCTARAY_NODE_PAGES == 1
 uint svo_stored_word(uint at) { return at < uint(nodes.length()) ? nodes[at] : 0u; }
 uint svo_stored_words() { return uint(nodes.length()); }
 #else

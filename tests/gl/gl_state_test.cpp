@@ -59,9 +59,9 @@ Snapshot snapshot() {
                    GL_PACK_IMAGE_HEIGHT, GL_PACK_SKIP_IMAGES, GL_UNPACK_ALIGNMENT, GL_UNPACK_ROW_LENGTH}) {
     get(key("pixel_store", e).c_str(), e);
   }
-  get_i("ssbo_binding", GL_SHADER_STORAGE_BUFFER_BINDING, 10);
-  get_i("ssbo_start", GL_SHADER_STORAGE_BUFFER_START, 10);
-  get_i("ssbo_size", GL_SHADER_STORAGE_BUFFER_SIZE, 10);
+  get_i("ssbo_binding", GL_SHADER_STORAGE_BUFFER_BINDING, 24);
+  get_i("ssbo_start", GL_SHADER_STORAGE_BUFFER_START, 24);
+  get_i("ssbo_size", GL_SHADER_STORAGE_BUFFER_SIZE, 24);
   get_i("ubo_binding", GL_UNIFORM_BUFFER_BINDING, 10);
   get_i("ubo_start", GL_UNIFORM_BUFFER_START, 10);
   get_i("ubo_size", GL_UNIFORM_BUFFER_SIZE, 10);
@@ -81,9 +81,10 @@ Snapshot snapshot() {
   }
   GLint active = 0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
-  for (GLuint unit = 0; unit < 4; ++unit) {
+  for (GLuint unit = 0; unit < 20; ++unit) {
     glActiveTexture(GL_TEXTURE0 + unit);
-    for (GLenum e : {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_3D, GL_TEXTURE_BINDING_CUBE_MAP, GL_SAMPLER_BINDING}) {
+    for (GLenum e : {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_3D, GL_TEXTURE_BINDING_CUBE_MAP, GL_TEXTURE_BINDING_BUFFER,
+                     GL_SAMPLER_BINDING}) {
       GLint v = -7;
       glGetIntegerv(e, &v);
       s[key(key("unit", unit), e)] = {v};
@@ -104,6 +105,8 @@ class HostState {
     glTextureStorage2D(textures_[1], 1, GL_R32F, 8, 8);
     glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &cube_);
     glTextureStorage2D(cube_, 1, GL_RGBA8, 4, 4);
+    glCreateTextures(GL_TEXTURE_BUFFER, 1, &buffer_texture_);
+    glTextureBuffer(buffer_texture_, GL_R32UI, buffers_[2]);
     glCreateSamplers(1, &sampler_);
     glCreateVertexArrays(1, &vertex_array_);
     glCreateFramebuffers(1, &framebuffer_);
@@ -133,6 +136,7 @@ class HostState {
     glDeleteSamplers(1, &sampler_);
     glDeleteTextures(2, textures_);
     glDeleteTextures(1, &cube_);
+    glDeleteTextures(1, &buffer_texture_);
     glDeleteBuffers(4, buffers_);
   }
 
@@ -154,7 +158,7 @@ class HostState {
     glUseProgram(program_);
     glBindVertexArray(vertex_array_);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    for (GLuint slot = 0; slot < 9; ++slot) {
+    for (GLuint slot = 0; slot < 20; ++slot) {
       glBindBufferRange(GL_SHADER_STORAGE_BUFFER, slot, buffers_[slot % 4], align * (slot % 2), 512);
     }
     glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, buffers_[2]);
@@ -168,6 +172,8 @@ class HostState {
     glBindTextureUnit(0, textures_[1]);
     glBindTextureUnit(0, cube_);
     glBindTextureUnit(3, textures_[0]);
+    glBindTextureUnit(OCTARAY_NODE_TEXTURE_UNIT + 2, buffer_texture_);  // where paged nodes go
+    glBindTextureUnit(OCTARAY_NODE_TEXTURE_UNIT + 2, textures_[0]);     // the same unit's 2D slot too
     glBindSampler(0, sampler_);
     glActiveTexture(GL_TEXTURE2);
     glViewport(1, 2, 13, 11);
@@ -183,8 +189,8 @@ class HostState {
     glPixelStorei(GL_PACK_SKIP_PIXELS, 3);
   }
 
-  GLuint buffers_[4] = {}, textures_[2] = {}, cube_ = 0, sampler_ = 0, vertex_array_ = 0, framebuffer_ = 0,
-         program_ = 0;
+  GLuint buffers_[4] = {}, textures_[2] = {}, cube_ = 0, buffer_texture_ = 0, sampler_ = 0, vertex_array_ = 0,
+         framebuffer_ = 0, program_ = 0;
 };
 
 std::string differences(const Snapshot& before, const Snapshot& after) {
@@ -200,13 +206,18 @@ std::string differences(const Snapshot& before, const Snapshot& after) {
   return out;
 }
 
-class GlStateTest : public GlTest {};
+// Once with the tree in one buffer, once paged into buffer textures (a
+// block limit that 8 storage pages cannot hold it in, but that still holds
+// a frame's hit and history records).
+class HostStateTest : public GlTest, public ::testing::WithParamInterface<bool> {};
 
-TEST_F(GlStateTest, EveryCallRestoresTheHostState) {
-  BoxesGenerator generator(3u, 6, 8, 4);
-  auto svo = build(generator, build_desc(6));
+TEST_P(HostStateTest, EveryCallRestoresTheHostState) {
+  BoxesGenerator generator(5u, 7, 12, 5);
+  auto svo = build(generator, build_desc(7));
   ASSERT_TRUE(svo.ok());
-  auto renderer = make_renderer();
+  gl::RendererDesc desc;
+  if (GetParam()) desc.max_storage_block_bytes = std::bit_floor((svo->words().size() * 4 - 1) / 8);
+  auto renderer = make_renderer(desc);
   ASSERT_NE(renderer, nullptr);
   HostState host;
   Snapshot before = snapshot();
@@ -240,8 +251,13 @@ TEST_F(GlStateTest, EveryCallRestoresTheHostState) {
   EXPECT_LT(diff.max_color_error, 4e-3f);  // rgba16f rounding
 }
 
+INSTANTIATE_TEST_SUITE_P(NodeStores, HostStateTest, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "buffer_textures" : "one_buffer"; });
+
 // present() draws into draw buffer 0 only: a host framebuffer's other
 // attachments keep their contents.
+class GlStateTest : public GlTest {};
+
 TEST_F(GlStateTest, PresentLeavesTheHostsOtherAttachments) {
   BoxesGenerator generator(5u, 5, 6, 4);
   auto svo = build(generator, build_desc(5));

@@ -77,57 +77,76 @@ INSTANTIATE_TEST_SUITE_P(Branchings, RobustnessTest, ::testing::Values(8, 64, 51
 // A tree split over several node buffers (pages, here a few KiB each)
 // renders exactly as on the CPU, with the beam pre-pass (which reads the
 // nodes too) and without; so does a corrupt one, whose offsets run past the
-// last page; and updates that cross a page boundary land.
-class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> {};  // branching
+// last page; and updates that cross a page boundary land. Past the 8 storage
+// pages the words are read through buffer textures, likewise.
+class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> {  // branching
+ protected:
+  // Renders the tree with pages of `page_bytes(tree bytes)`; returns the page count.
+  template <class PageBytes>
+  std::uint64_t check_pages(PageBytes page_bytes) {
+    BoxesGenerator generator(5u, 7, 12, 5);
+    auto valid = build(generator, build_desc(7, static_cast<Branching>(GetParam())));
+    EXPECT_TRUE(valid.ok());
+    if (!valid.ok()) return 0;
+    std::uint64_t bytes = valid->words().size() * 4;
+    gl::RendererDesc desc;
+    desc.max_storage_block_bytes = page_bytes(bytes);
+    auto renderer = make_renderer(desc);
+    EXPECT_NE(renderer, nullptr);
+    if (!renderer) return 0;
+    std::uint64_t pages = (bytes + desc.max_storage_block_bytes - 1) / desc.max_storage_block_bytes;
+    Status uploaded = renderer->upload(*valid);
+    EXPECT_TRUE(uploaded.ok()) << (uploaded.ok() ? "" : uploaded.error().message);
+    if (!uploaded.ok()) return 0;
+    EXPECT_EQ(renderer->stats().node_buffer_bytes, bytes);
+
+    RenderSettings settings;
+    settings.reprojection = false;
+    HitDiff diff;
+    std::size_t hits_seen = 0;
+    auto compare = [&](const Svo& svo, std::uint32_t seed, int count) {
+      for (const Camera& camera : random_cameras(seed, count)) {
+        EXPECT_TRUE(renderer->render(camera, settings, 40, 40).ok());
+        auto hits = renderer->read_hits();
+        EXPECT_TRUE(hits.ok());
+        if (!hits.ok()) return;
+        for (const PixelHit& h : *hits) hits_seen += h.hit ? 1 : 0;
+        compare_hits(*render_cpu(svo, camera, settings, {.width = 40, .height = 40}), *hits, diff);
+      }
+    };
+    for (bool beam : {false, true}) {
+      settings.beam = beam;
+      compare(*valid, 17u, 4);
+    }
+    // Garbage, then the tree again in two updates, split inside a page.
+    std::uint32_t size = static_cast<std::uint32_t>(valid->words().size());
+    Svo corrupt = with_words(*valid, random_words(size, 3u, 0.3));
+    EXPECT_TRUE(renderer->upload(corrupt).ok());
+    compare(corrupt, 18u, 2);
+    std::uint32_t split = static_cast<std::uint32_t>(desc.max_storage_block_bytes / 4 + 5);
+    EXPECT_TRUE(renderer->update_range(*valid, 0, split).ok());
+    EXPECT_TRUE(renderer->update_range(*valid, split, size - split).ok());
+    compare(*valid, 19u, 2);
+    std::printf("[ PAGED    ] %llu bytes in %llu pages: %zu pixels compared (%zu hits), %zu differ from the CPU\n",
+                static_cast<unsigned long long>(bytes), static_cast<unsigned long long>(pages), diff.compared, hits_seen,
+                diff.differing);
+    EXPECT_EQ(diff.differing, 0u) << diff.first;
+    EXPECT_GT(hits_seen, 1000u);
+    return pages;
+  }
+};
 
 TEST_P(PagedNodesTest, TreeSplitOverPagesRendersAsOnTheCpu) {
-  BoxesGenerator generator(5u, 7, 12, 5);
-  auto valid = build(generator, build_desc(7, static_cast<Branching>(GetParam())));
-  ASSERT_TRUE(valid.ok());
-  std::uint64_t bytes = valid->words().size() * 4;
-  gl::RendererDesc desc;
-  desc.max_storage_block_bytes = std::bit_floor(bytes / 3);  // 3 to 6 pages
-  auto renderer = make_renderer(desc);
-  ASSERT_NE(renderer, nullptr);
-  std::uint64_t pages = (bytes + desc.max_storage_block_bytes - 1) / desc.max_storage_block_bytes;
-  ASSERT_TRUE(renderer->upload(*valid).ok());
-  EXPECT_EQ(renderer->stats().node_buffer_bytes, bytes);
-
-  RenderSettings settings;
-  settings.reprojection = false;
-  HitDiff diff;
-  std::size_t hits_seen = 0;
-  for (bool beam : {false, true}) {
-    settings.beam = beam;
-    for (const Camera& camera : random_cameras(17u, 4)) {
-      ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
-      auto hits = renderer->read_hits();
-      ASSERT_TRUE(hits.ok());
-      for (const PixelHit& h : *hits) hits_seen += h.hit ? 1 : 0;
-      compare_hits(*render_cpu(*valid, camera, settings, {.width = 40, .height = 40}), *hits, diff);
-    }
-  }
-  // Garbage, then the tree again in two updates, split inside a page.
-  std::uint32_t size = static_cast<std::uint32_t>(valid->words().size());
-  Svo corrupt = with_words(*valid, random_words(size, 3u, 0.3));
-  ASSERT_TRUE(renderer->upload(corrupt).ok());
-  for (const Camera& camera : random_cameras(18u, 2)) {
-    ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
-    compare_hits(*render_cpu(corrupt, camera, settings, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
-  }
-  std::uint32_t split = static_cast<std::uint32_t>(desc.max_storage_block_bytes / 4 + 5);
-  ASSERT_TRUE(renderer->update_range(*valid, 0, split).ok());
-  ASSERT_TRUE(renderer->update_range(*valid, split, size - split).ok());
-  for (const Camera& camera : random_cameras(19u, 2)) {
-    ASSERT_TRUE(renderer->render(camera, settings, 40, 40).ok());
-    compare_hits(*render_cpu(*valid, camera, settings, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
-  }
-  std::printf("[ PAGED    ] %llu bytes in %llu pages: %zu pixels compared (%zu hits), %zu differ from the CPU\n",
-              static_cast<unsigned long long>(bytes), static_cast<unsigned long long>(pages), diff.compared, hits_seen,
-              diff.differing);
+  std::uint64_t pages = check_pages([](std::uint64_t bytes) { return std::bit_floor(bytes / 3); });  // 3 to 6 pages
   EXPECT_GE(pages, 3u);
-  EXPECT_EQ(diff.differing, 0u) << diff.first;
-  EXPECT_GT(hits_seen, 1000u);
+  EXPECT_LE(pages, 8u);
+}
+
+TEST_P(PagedNodesTest, TreeBeyondTheStoragePagesIsReadThroughBufferTextures) {
+  // More than the 8 storage pages hold (so upload() can only take textures), at most 16.
+  std::uint64_t pages = check_pages([](std::uint64_t bytes) { return std::bit_floor((bytes - 1) / 8); });
+  EXPECT_GT(pages, 8u);
+  EXPECT_LE(pages, 16u);
 }
 
 TEST_F(PagedNodesTest, TreeLargerThanEveryPageIsAnErrorNamingTheLimit) {
@@ -135,12 +154,13 @@ TEST_F(PagedNodesTest, TreeLargerThanEveryPageIsAnErrorNamingTheLimit) {
   auto svo = build(generator, build_desc(7));
   ASSERT_TRUE(svo.ok());
   gl::RendererDesc desc;
-  desc.max_storage_block_bytes = 64;  // 8 pages of 64 bytes at most: far too small
+  desc.max_storage_block_bytes = 64;  // 8 pages or 16 textures of 64 bytes at most: far too small
   auto renderer = make_renderer(desc);
   ASSERT_NE(renderer, nullptr);
   Status st = renderer->upload(*svo);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.error().message.find("pages of 64 bytes"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("8 pages of 64 bytes"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("16 buffer textures of 64 bytes"), std::string::npos) << st.error().message;
   EXPECT_FALSE(renderer->render(Camera{}, {}, 8, 8).ok());  // nothing was uploaded
 }
 

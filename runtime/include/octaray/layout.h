@@ -63,6 +63,12 @@
  * + k - 1. */
 #define OCTARAY_MAX_NODE_PAGES 8
 #define OCTARAY_BINDING_NODE_PAGES 13
+/* Where those pages cannot hold a tree (a context whose storage blocks are
+ * small, as llvmpipe's 128 MiB), its words are read through up to
+ * OCTARAY_MAX_NODE_TEXTURES buffer textures (GL_R32UI) instead, bound at
+ * texture units OCTARAY_NODE_TEXTURE_UNIT + k. */
+#define OCTARAY_MAX_NODE_TEXTURES 16
+#define OCTARAY_NODE_TEXTURE_UNIT 1
 /* Edge in pixels of the screen tiles a world render bins its instances into. */
 #define OCTARAY_WORLD_TILE 16
 /* Counter words of the Stats buffer: 64-bit sums as (low, high) pairs. */

@@ -12,6 +12,7 @@ constexpr GLuint k_storage_slots[18] = {OCTARAY_BINDING_NODES,          OCTARAY_
                                        OCTARAY_BINDING_NODE_PAGES + 1, OCTARAY_BINDING_NODE_PAGES + 2, OCTARAY_BINDING_NODE_PAGES + 3,
                                        OCTARAY_BINDING_NODE_PAGES + 4, OCTARAY_BINDING_NODE_PAGES + 5, OCTARAY_BINDING_NODE_PAGES + 6};
 static_assert(OCTARAY_MAX_NODE_PAGES == 8, "k_storage_slots lists the node pages");
+static_assert(OCTARAY_MAX_NODE_TEXTURES == 16, "ScopedGlState::node_textures_ has a slot per node texture");
 constexpr GLuint k_uniform_slots[2] = {OCTARAY_BINDING_FRAME, OCTARAY_BINDING_REPROJECT_PARAMS};
 constexpr GLenum k_raster_enables[8] = {GL_BLEND,        GL_DEPTH_TEST,      GL_STENCIL_TEST, GL_CULL_FACE,
                                         GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB, GL_RASTERIZER_DISCARD,
@@ -59,9 +60,11 @@ ScopedGlState::ScopedGlState(unsigned parts) : parts_(parts) {
   if (parts_ & k_compute_state) save_compute();
   if (parts_ & k_present_state) save_present();
   if (parts_ & k_pack_state) save_pack();
+  if (parts_ & k_node_texture_state) save_node_textures();
 }
 
 ScopedGlState::~ScopedGlState() {
+  if (parts_ & k_node_texture_state) restore_node_textures();
   if (parts_ & k_pack_state) restore_pack();
   if (parts_ & k_present_state) restore_present();
   if (parts_ & k_compute_state) restore_compute();
@@ -137,6 +140,24 @@ void ScopedGlState::save_pack() {
 void ScopedGlState::restore_pack() const {
   glBindBuffer(GL_PIXEL_PACK_BUFFER, static_cast<GLuint>(pack_buffer_));
   for (int i = 0; i < 8; ++i) glPixelStorei(k_pack_params[i], pack_params_[i]);
+}
+
+// Texture bindings are per unit and per target: the buffer-texture slot of each node unit only.
+void ScopedGlState::save_node_textures() {
+  node_active_texture_ = get_int(GL_ACTIVE_TEXTURE);
+  for (std::size_t i = 0; i < node_textures_.size(); ++i) {
+    glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + OCTARAY_NODE_TEXTURE_UNIT + i));
+    node_textures_[i] = get_int(GL_TEXTURE_BINDING_BUFFER);
+  }
+  glActiveTexture(static_cast<GLenum>(node_active_texture_));
+}
+
+void ScopedGlState::restore_node_textures() const {
+  for (std::size_t i = 0; i < node_textures_.size(); ++i) {
+    glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + OCTARAY_NODE_TEXTURE_UNIT + i));
+    glBindTexture(GL_TEXTURE_BUFFER, static_cast<GLuint>(node_textures_[i]));
+  }
+  glActiveTexture(static_cast<GLenum>(node_active_texture_));
 }
 
 void set_present_raster_state() {

@@ -14,6 +14,7 @@ enum GlStateParts : unsigned {
   k_compute_state = 1u,  // program, SSBO/UBO bindings at octaray's slots, the colour image unit
   k_present_state = 2u,  // program, VAO, texture unit, sampler, viewport, raster enables, colour mask, polygon mode
   k_pack_state = 4u,     // pixel pack buffer and pack parameters (texture readback)
+  k_node_texture_state = 8u,  // buffer textures at the node texture units (a tree paged into textures)
 };
 
 // The texture unit the present pass samples from (OCTARAY_PRESENT_UNIT).
@@ -42,9 +43,11 @@ class ScopedGlState {
   void save_compute();
   void save_present();
   void save_pack();
+  void save_node_textures();
   void restore_compute() const;
   void restore_present() const;
   void restore_pack() const;
+  void restore_node_textures() const;
 
   unsigned parts_;
   GLint program_ = 0;
@@ -64,6 +67,9 @@ class ScopedGlState {
   // pack
   GLint pack_buffer_ = 0;
   std::array<GLint, 8> pack_params_{};
+  // node textures (OCTARAY_MAX_NODE_TEXTURES units from OCTARAY_NODE_TEXTURE_UNIT)
+  std::array<GLint, 16> node_textures_{};
+  GLint node_active_texture_ = GL_TEXTURE0;
 };
 
 // Puts the raster state the present pass needs: no blending, tests or

@@ -45,13 +45,20 @@ std::string stats_define(const RendererDesc& d) { return std::string("#define OC
 
 // How a single volume's node words are split into buffers (nodes.glsl).
 struct NodePaging {
-  int pages = 1;      // buffers a tree may span: 1 or OCTARAY_MAX_NODE_PAGES
-  int page_log2 = 0;  // words per page (but the last): 2^page_log2
+  int pages = 1;         // buffers a tree may span: 1, OCTARAY_MAX_NODE_PAGES, or OCTARAY_MAX_NODE_TEXTURES
+  int page_log2 = 0;     // words per page (but the last): 2^page_log2
+  bool textures = false;  // the pages are read as buffer textures, not storage blocks
 
   std::uint64_t page_words() const { return std::uint64_t{1} << page_log2; }
+  std::uint64_t pages_for(std::uint64_t words) const { return (words + page_words() - 1) / page_words(); }
+  bool holds(std::uint64_t words) const { return pages > 0 && pages_for(words) <= static_cast<std::uint64_t>(pages); }
   std::string defines() const {
     return "#define OCTARAY_NODE_PAGES " + std::to_string(pages) + "\n#define OCTARAY_NODE_PAGE_LOG2 " +
-           std::to_string(page_log2) + "u\n";
+           std::to_string(page_log2) + "u\n" + (textures ? "#define OCTARAY_NODE_TEXTURES 1\n" : "");
+  }
+  std::string describe() const {
+    return std::to_string(pages) + (textures ? " buffer textures of " : " pages of ") +
+           std::to_string(page_words() * 4) + " bytes";
   }
 };
 
@@ -75,6 +82,23 @@ NodePaging node_paging(std::uint64_t bytes) {
   NodePaging paging;
   paging.pages = blocks - 8 >= OCTARAY_MAX_NODE_PAGES ? OCTARAY_MAX_NODE_PAGES : 1;
   paging.page_log2 = std::min(static_cast<int>(std::bit_width(bytes / 4)) - 1, 28);
+  return paging;
+}
+
+// The fallback for trees the storage pages cannot hold: OCTARAY_MAX_NODE_TEXTURES
+// buffer textures of at most GL_MAX_TEXTURE_BUFFER_SIZE words (and of
+// desc.max_storage_block_bytes where set), 2^31 words in all; none (0 pages)
+// where the compute shaders may not sample that many textures.
+NodePaging texture_paging(const RendererDesc& d) {
+  GLint texels = 0, units = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &texels);
+  glGetIntegerv(GL_MAX_COMPUTE_TEXTURE_IMAGE_UNITS, &units);
+  NodePaging paging;
+  paging.textures = true;
+  std::uint64_t words = static_cast<std::uint64_t>(std::max(texels, 1));
+  if (d.max_storage_block_bytes > 0) words = std::min<std::uint64_t>(words, std::max<std::uint64_t>(d.max_storage_block_bytes / 4, 1));
+  paging.page_log2 = std::min(static_cast<int>(std::bit_width(words)) - 1, 27);
+  paging.pages = units >= OCTARAY_MAX_NODE_TEXTURES ? OCTARAY_MAX_NODE_TEXTURES : 0;
   return paging;
 }
 
@@ -229,13 +253,19 @@ struct Renderer::Impl {
   GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
            sampler = make_sampler();
   std::uint64_t block_limit = 4;  // bytes of the largest storage buffer range bound (storage_block_limit)
-  NodePaging paging;
+  NodePaging storage_paging, texture_paging;  // the two ways a tree may be split (node_paging, texture_paging)
+  NodePaging paging;                          // the uploaded tree's: storage_paging or texture_paging
   std::vector<GlObject> node_pages;  // the uploaded tree's words, paging.page_words() per buffer
-  // Shaders that read paging.pages pages, made by the first upload that needs
-  // more than one (a page test per node word costs, so one page keeps the
-  // plain shaders).
-  std::optional<ShaderProgram> paged_raycast, paged_beam;
+  std::vector<GlObject> node_textures;  // with paging.textures: a buffer texture over each page
+  // Shaders that read storage_paging.pages pages, and texture_paging's, each
+  // made by the first upload that needs them (a page test per node word
+  // costs, so one page keeps the plain shaders).
+  struct PagedShaders {
+    ShaderProgram raycast, beam;
+  };
+  std::optional<PagedShaders> storage_paged, texture_paged;
   GlObject zero_page;                // one zero word, bound in place of pages the tree does not fill
+  GlObject zero_texture;             // a buffer texture over zero_page, likewise
   GlObject hits, own_color;
   GrowingBuffer beam, splat, history[2];
   int history_in = 0;                 // history[history_in] holds the previous frame's samples
@@ -366,17 +396,22 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   history[history_in].reserve(16, "octaray history");
   ReprojectParams rp = reproject_params(frame, settings, use_history);
 
-  ScopedGlState saved(k_compute_state);
+  ScopedGlState saved(k_compute_state | (paging.textures ? k_node_texture_state : 0u));
   DebugGroup group("octaray raycast");
   timeline.begin_frame(pixels);
   glNamedBufferSubData(frame_ubo.id(), 0, sizeof(shader::FrameParams), &f);
   glNamedBufferSubData(reproject_ubo.id(), 0, sizeof(ReprojectParams), &rp);
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_REPROJECT_PARAMS, reproject_ubo.id());
-  bool paged = node_pages.size() > 1;
+  const PagedShaders* paged = paging.textures ? &*texture_paged : node_pages.size() > 1 ? &*storage_paged : nullptr;
   for (int k = 0; k < (paged ? paging.pages : 1); ++k) {
-    GLuint page = static_cast<std::size_t>(k) < node_pages.size() ? node_pages[static_cast<std::size_t>(k)].id() : zero_page.id();
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k == 0 ? OCTARAY_BINDING_NODES : OCTARAY_BINDING_NODE_PAGES + k - 1, page);
+    auto at = static_cast<std::size_t>(k);
+    if (paging.textures) {
+      glBindTextureUnit(OCTARAY_NODE_TEXTURE_UNIT + k, at < node_textures.size() ? node_textures[at].id() : zero_texture.id());
+    } else {
+      GLuint page = at < node_pages.size() ? node_pages[at].id() : zero_page.id();
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k == 0 ? OCTARAY_BINDING_NODES : OCTARAY_BINDING_NODE_PAGES + k - 1, page);
+    }
   }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_BEAM, beam.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_REPROJECT, splat.buffer.id());
@@ -386,7 +421,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
 
   if (tile > 0) {
     timeline.stamp(GpuPass::beam, false);
-    glUseProgram(paged ? paged_beam->id() : beam_program.id());
+    glUseProgram(paged ? paged->beam.id() : beam_program.id());
     glDispatchCompute(group_count(static_cast<int>(tiles_x), 8), group_count(static_cast<int>(tiles_y), 8), 1);
     timeline.stamp(GpuPass::beam, true);
   }
@@ -407,7 +442,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
     timeline.stamp(GpuPass::reproject, true);
   }
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  dispatch_pixels(paged ? *paged_raycast : raycast_program, target);
+  dispatch_pixels(paged ? paged->raycast : raycast_program, target);
   latest_is_world = false;
   previous_world.valid = false;  // the target no longer holds a world frame
   setup = frame;
@@ -570,7 +605,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   auto impl = std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present), std::move(*beam),
                                      std::move(*splat_depth), std::move(*splat_pick), std::move(*world));
   impl->block_limit = storage_block_limit(desc);
-  impl->paging = node_paging(impl->block_limit);
+  impl->storage_paging = node_paging(impl->block_limit);
+  impl->texture_paging = texture_paging(desc);
+  impl->paging = impl->storage_paging;
   impl->pool.set_max_bytes(impl->block_limit);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
@@ -579,24 +616,29 @@ const RendererDesc& Renderer::desc() const { return impl_->desc; }
 
 Status Renderer::upload(const Svo& svo) {
   static const std::uint32_t k_zero = 0;  // an empty tree still binds a buffer
-  const NodePaging& paging = impl_->paging;
   std::uint64_t words = std::max<std::uint64_t>(svo.words().size(), 1);
-  std::uint64_t pages = (words + paging.page_words() - 1) / paging.page_words();
-  if (pages > static_cast<std::uint64_t>(paging.pages)) {
-    return Error{"upload: node buffer of " + std::to_string(words * 4) + " bytes exceeds " + std::to_string(paging.pages) +
-                 " pages of " + std::to_string(paging.page_words() * 4) +
-                 " bytes (GL_MAX_SHADER_STORAGE_BLOCK_SIZE and GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS)"};
+  // Storage pages where they hold the tree, else buffer textures.
+  const NodePaging& paging = impl_->storage_paging.holds(words) || !impl_->texture_paging.holds(words)
+                                 ? impl_->storage_paging
+                                 : impl_->texture_paging;
+  std::uint64_t pages = paging.pages_for(words);
+  if (!paging.holds(words)) {
+    std::string textures = impl_->texture_paging.pages > 0
+                               ? " and " + impl_->texture_paging.describe() + " (GL_MAX_TEXTURE_BUFFER_SIZE)"
+                               : "";
+    return Error{"upload: node buffer of " + std::to_string(words * 4) + " bytes exceeds " + paging.describe() +
+                 " (GL_MAX_SHADER_STORAGE_BLOCK_SIZE and GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS)" + textures};
   }
-  if (pages > 1 && !impl_->paged_raycast) {
+  auto& shaders = paging.textures ? impl_->texture_paged : impl_->storage_paged;
+  if ((pages > 1 || paging.textures) && !shaders) {
     ShaderFiles files(impl_->desc.shader_dir);
     auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(impl_->desc) + paging.defines());
     if (!raycast) return Error{"upload: " + raycast.error().message};
     auto beam = ShaderProgram::compute(files, "beam.comp", stats_define(impl_->desc) + paging.defines());
     if (!beam) return Error{"upload: " + beam.error().message};
-    impl_->paged_raycast = std::move(*raycast);
-    impl_->paged_beam = std::move(*beam);
+    shaders = Impl::PagedShaders{std::move(*raycast), std::move(*beam)};
   }
-  std::vector<GlObject> made;
+  std::vector<GlObject> made, textures;
   for (std::uint64_t k = 0; k < pages; ++k) {
     std::uint64_t first = k * paging.page_words();
     std::uint64_t count = std::min(paging.page_words(), words - first);
@@ -604,6 +646,12 @@ Status Renderer::upload(const Svo& svo) {
     glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(count * 4),
                          svo.words().empty() ? &k_zero : svo.words().data() + first, GL_DYNAMIC_STORAGE_BIT);
     label(GL_BUFFER, buffer.id(), "octaray nodes");
+    if (paging.textures) {
+      GlObject texture = make_texture(GL_TEXTURE_BUFFER);
+      glTextureBuffer(texture.id(), GL_R32UI, buffer.id());
+      label(GL_TEXTURE, texture.id(), "octaray nodes");
+      textures.push_back(std::move(texture));
+    }
     made.push_back(std::move(buffer));
   }
   if (!impl_->zero_page) {
@@ -611,6 +659,13 @@ Status Renderer::upload(const Svo& svo) {
     glNamedBufferStorage(impl_->zero_page.id(), 4, &k_zero, 0);
     label(GL_BUFFER, impl_->zero_page.id(), "octaray nodes (empty page)");
   }
+  if (paging.textures && !impl_->zero_texture) {
+    impl_->zero_texture = make_texture(GL_TEXTURE_BUFFER);
+    glTextureBuffer(impl_->zero_texture.id(), GL_R32UI, impl_->zero_page.id());
+    label(GL_TEXTURE, impl_->zero_texture.id(), "octaray nodes (empty page)");
+  }
+  impl_->paging = paging;
+  impl_->node_textures = std::move(textures);
   impl_->node_pages = std::move(made);
   impl_->node_words = words;
   impl_->svo = svo.header();

@@ -73,7 +73,8 @@ struct RendererDesc {
                                                    // (one volume always goes); 0 = no limit
   std::uint64_t max_storage_block_bytes = 0;       // the largest storage buffer range a shader is given
                                                    // (0 = GL_MAX_SHADER_STORAGE_BLOCK_SIZE): upload() splits
-                                                   // larger trees into pages, a world's node pool stops
+                                                   // larger trees into pages (node buffer textures too are
+                                                   // no larger where it is set), a world's node pool stops
                                                    // there, a frame whose reprojection history would not
                                                    // fit is cast whole, and hit records past it are not
                                                    // written (read_hits() then says so)
@@ -116,8 +117,10 @@ class Renderer {
 
   // Copies the tree's node buffer to the GPU (reallocating it), in up to 8
   // pages of GL_MAX_SHADER_STORAGE_BLOCK_SIZE where the context allows 16
-  // compute storage blocks (else one). Errors: a tree larger than those
-  // pages; a paged shader that fails to compile.
+  // compute storage blocks (else one); a tree those cannot hold goes into up
+  // to 16 buffer textures of GL_MAX_TEXTURE_BUFFER_SIZE words (llvmpipe: 8
+  // x 128 MiB, then 16 x 512 MiB). Errors: a tree larger than both; a paged
+  // shader that fails to compile.
   Status upload(const Svo& svo);
   // Copies words [first_word, first_word + count) of `svo` into the node
   // buffer and takes its header (root, levels), for edits that changed only
