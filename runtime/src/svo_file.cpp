@@ -15,6 +15,7 @@
 #include "octaray/atomic_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -29,8 +30,8 @@ constexpr char k_magic[8] = {'O', 'C', 'T', 'A', 'S', 'V', 'O', '\0'};
 constexpr std::size_t k_header_bytes = 64;
 constexpr std::size_t k_checksum_bytes = 8;
 
-std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
+// `h` carries the sum of the bytes before `data` (a file read in pieces).
+std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
   for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
   return h;
 }
@@ -155,9 +156,17 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
   return out;
 }
 
-Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string& what) {
-  if (in.size() < k_header_bytes + k_checksum_bytes) {
-    return fault(what, "too short for an .svo file (" + str(in.size()) + " bytes)");
+namespace {
+
+// What the 64 header bytes say, checked against the file's size.
+struct Head {
+  SvoHeader header;
+  std::uint32_t word_count = 0;
+};
+
+Result<Head> read_head(std::span<const std::uint8_t> in, std::uint64_t file_size, const std::string& what) {
+  if (file_size < k_header_bytes + k_checksum_bytes) {
+    return fault(what, "too short for an .svo file (" + str(file_size) + " bytes)");
   }
   if (std::memcmp(in.data(), k_magic, sizeof(k_magic)) != 0) return fault(what, "not an .svo file (bad magic)");
   auto version = get<std::uint32_t>(in, 8);
@@ -165,26 +174,38 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string&
     return fault(what, "format version " + str(version) + " is not supported (expected " +
                            str(OCTARAY_FORMAT_VERSION) + ")");
   }
-  auto word_count = get<std::uint32_t>(in, 36);
-  std::uint64_t expected = k_header_bytes + std::uint64_t{word_count} * 4 + k_checksum_bytes;
-  if (in.size() != expected) {
-    return fault(what, "size " + str(in.size()) + " bytes does not match the " + str(word_count) +
+  Head head;
+  head.word_count = get<std::uint32_t>(in, 36);
+  std::uint64_t expected = k_header_bytes + std::uint64_t{head.word_count} * 4 + k_checksum_bytes;
+  if (file_size != expected) {
+    return fault(what, "size " + str(file_size) + " bytes does not match the " + str(head.word_count) +
                            " node words the header declares (" + str(expected) + " bytes)");
   }
-  std::size_t body = in.size() - k_checksum_bytes;
-  if (fnv1a(in.data(), body) != get<std::uint64_t>(in, body)) return fault(what, "checksum mismatch (file is corrupt)");
-
-  SvoHeader h;
+  SvoHeader& h = head.header;
   h.branching = static_cast<Branching>(get<std::uint32_t>(in, 12));
   h.depth = get<std::uint32_t>(in, 16);
   h.levels = get<std::uint32_t>(in, 20);
   h.root = {get<std::uint32_t>(in, 24), get<std::uint32_t>(in, 28)};
   h.node_count = get<std::uint32_t>(in, 32);
   for (int a = 0; a < 3; ++a) h.bounds_min[a] = get<float>(in, 40 + 4 * a), h.bounds_max[a] = get<float>(in, 52 + 4 * a);
-  std::vector<std::uint32_t> words(word_count);
-  if (word_count) std::memcpy(words.data(), in.data() + k_header_bytes, std::size_t{word_count} * 4);
+  return head;
+}
+
+Result<Svo> finish(const SvoHeader& h, std::vector<std::uint32_t> words, const std::string& what) {
   if (Status s = validate_svo(h, words); !s) return fault(what, s.error().message);
   return Svo(h, std::move(words));
+}
+
+}  // namespace
+
+Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string& what) {
+  auto head = read_head(in, in.size(), what);
+  if (!head) return head.error();
+  std::size_t body = in.size() - k_checksum_bytes;
+  if (fnv1a(in.data(), body) != get<std::uint64_t>(in, body)) return fault(what, "checksum mismatch (file is corrupt)");
+  std::vector<std::uint32_t> words(head->word_count);
+  if (!words.empty()) std::memcpy(words.data(), in.data() + k_header_bytes, words.size() * 4);
+  return finish(head->header, std::move(words), what);
 }
 
 Status save_svo(const Svo& svo, const std::filesystem::path& path) {
@@ -194,16 +215,29 @@ Status save_svo(const Svo& svo, const std::filesystem::path& path) {
   return write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
+// Reads the node words straight into the tree's buffer (no copy of the file
+// in memory), checksumming the bytes as deserialize_svo() does.
 Result<Svo> load_svo(const std::filesystem::path& path) {
   if (Status s = check_regular_file(path); !s) return s.error();
+  const std::string what = path.string();
   std::ifstream f(path, std::ios::binary | std::ios::ate);
-  if (!f) return Error{path.string() + ": cannot open (missing or unreadable)"};
+  if (!f) return Error{what + ": cannot open (missing or unreadable)"};
   std::streamoff size = f.tellg();
-  if (size < 0) return Error{path.string() + ": cannot read"};
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  if (size < 0) return Error{what + ": cannot read"};
   f.seekg(0);
-  if (size > 0 && !f.read(reinterpret_cast<char*>(bytes.data()), size)) return Error{path.string() + ": read failed"};
-  return deserialize_svo(bytes, path.string());
+  std::array<std::uint8_t, k_header_bytes> header{};
+  auto read = [&](void* to, std::size_t n) { return n == 0 || f.read(static_cast<char*>(to), static_cast<std::streamsize>(n)); };
+  std::size_t head_bytes = std::min<std::size_t>(header.size(), static_cast<std::size_t>(size));
+  if (!read(header.data(), head_bytes)) return Error{what + ": read failed"};
+  auto head = read_head(std::span(header.data(), head_bytes), static_cast<std::uint64_t>(size), what);
+  if (!head) return head.error();
+  std::vector<std::uint32_t> words(head->word_count);
+  std::uint64_t stored = 0;
+  if (!read(words.data(), words.size() * 4) || !read(&stored, sizeof stored)) return Error{what + ": read failed"};
+  std::uint64_t sum = fnv1a(header.data(), header.size());
+  sum = fnv1a(reinterpret_cast<const std::uint8_t*>(words.data()), words.size() * 4, sum);
+  if (sum != stored) return fault(what, "checksum mismatch (file is corrupt)");
+  return finish(head->header, std::move(words), what);
 }
 
 }  // namespace octaray

@@ -81,6 +81,45 @@ TEST(SvoFile, EveryTruncationIsRejected) {
   EXPECT_FALSE(deserialize_svo(bytes).ok());
 }
 
+// load_svo() reads a file in pieces (header, words, checksum) instead of
+// through deserialize_svo(): for every truncation and every flipped byte it
+// answers what deserialize_svo() answers for the same bytes, message and all.
+TEST(SvoFile, LoadAnswersAsDeserializeForEveryDamagedFile) {
+  std::vector<std::uint8_t> bytes = serialize_svo(small_tree());
+  auto dir = temp_dir();
+  int checked = 0;
+  auto same = [&](const std::vector<std::uint8_t>& file) {
+    // A new file each time (rewriting one in place makes ext4 flush it).
+    auto path = dir / ("damaged" + std::to_string(checked) + ".svo");
+    {
+      std::ofstream out(path, std::ios::binary);
+      out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+    }
+    auto expect = deserialize_svo(file, path.string());
+    auto got = load_svo(path);
+    ASSERT_EQ(got.ok(), expect.ok()) << file.size() << " bytes";
+    if (got.ok()) {
+      EXPECT_EQ(serialize_svo(*got), serialize_svo(*expect));
+    } else {
+      EXPECT_EQ(got.error().message, expect.error().message);
+    }
+    std::filesystem::remove(path);
+    checked += 1;
+  };
+  same(bytes);
+  for (std::size_t n = 0; n < bytes.size(); ++n) same(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + n));
+  std::vector<std::uint8_t> longer = bytes;
+  longer.push_back(0);
+  same(longer);
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    std::vector<std::uint8_t> bad = bytes;
+    bad[i] ^= 0x80;
+    same(bad);
+  }
+  EXPECT_EQ(checked, 2 * static_cast<int>(bytes.size()) + 2);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
   Svo good = small_tree(Branching::b8, 4);
   SvoHeader h = good.header();
