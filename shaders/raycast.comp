@@ -65,6 +65,7 @@ struct PixelOut {
   vec3 point;  // grid-space hit point, or the ray direction for a miss
   int age;     // frames reused in a row
   float sun_visible;
+  int sun_face;  // the face of o.hit's node that sun_visible holds for (this ray's side), or -2
 };
 
 // Where `ray` enters the node of sample `h` (a box of 2^log2 voxels), as
@@ -185,6 +186,7 @@ bool refresh_due(ivec2 px) {
 int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
   o.age = 0;
   o.sun_visible = 1.0f;
+  o.sun_face = -2;
   o.hit.level = -1;
   if (rp.flags.x == 0 || refresh_due(px)) return k_cast;
   uint n = uint(rp.image.x * rp.image.y);
@@ -257,6 +259,7 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
     nearest_age = age;
     nearest = e;
     nearest_open = enters_same_face(ray, e, h, p);
+    o.sun_face = nearest_open ? e.face : -2;
     o.hit.level = e.level;
     o.hit.cell = e.cell;
     o.point = p;
@@ -289,13 +292,11 @@ PixelCounts raycast_pixel(ivec2 px) {
   PixelCounts counts = PixelCounts(0u, 0u, 0u, 0u);
   int use = find_sample(px, ray, svo, o);
   if (use == k_trust) {
-    // The sample's sun visibility holds within a quarter voxel of its point.
+    // The ray enters the sample's node through the sample's face: the sun's
+    // visibility is the sample's (shade_shadow_ray leaves from that face).
     TraceHit v = o.hit;
-    vec3 entry = ray.origin + ray.dir * v.t;
-    float sun = distance(entry, o.point) < 0.25f ? o.sun_visible : sun_visibility(svo, v, ray, counts.rays);
-    o.sun_visible = sun;
-    o.point = entry;
-    o.color = shade_pixel(frame, v, ray, sun);
+    o.point = ray.origin + ray.dir * v.t;
+    o.color = shade_pixel(frame, v, ray, o.sun_visible);
   }
   if (use == k_verify) {
     // From a little before the surfaces seen around this pixel, the
@@ -312,10 +313,10 @@ PixelCounts raycast_pixel(ivec2 px) {
     if (v.hit && v.face >= 0 && short_ray.t_min < short_ray.t_max) {
       int log2 = v.node_log2;
       bool same = v.level == o.hit.level && (v.cell & ivec3(~((1 << log2) - 1))) == (o.hit.cell & ivec3(~((1 << log2) - 1)));
-      // The sample's sun visibility holds for the same node entered within
-      // a quarter voxel of the sample's point; elsewhere a shadow ray decides.
-      vec3 entry = ray.origin + ray.dir * v.t;
-      same = same && distance(entry, o.point) < 0.25f;
+      // The sample's sun visibility holds for the same node entered through
+      // the same face (shade_shadow_ray leaves from it); elsewhere a shadow
+      // ray decides.
+      same = same && v.face == o.sun_face;
       float sun = same ? o.sun_visible : sun_visibility(svo, v, ray, counts.rays);
       o.hit = v;
       o.sun_visible = sun;

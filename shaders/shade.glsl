@@ -18,14 +18,24 @@ OCTARAY_FN vec3 shade_normal(TraceHit h, TraceRay r) {
   return -normalize(r.dir);
 }
 
-// The shadow ray of a hit: from the entry point, nudged back into the empty
-// cell the primary ray came from and lifted 1.5 node edges along the
-// shading normal, so neither the voxel staircase of a smooth surface nor
-// the finer voxels inside a LOD node shadow the hit itself.
+// The shadow ray of a hit: from the centre of the face the ray entered the
+// hit node through (the entry point where the ray started inside), nudged
+// back into the empty cell the primary ray came from and lifted 1.5 node
+// edges along the shading normal, so neither the voxel staircase of a
+// smooth surface nor the finer voxels inside a LOD node shadow the hit
+// itself. From the face centre, the sun's visibility is one per node face:
+// the same for every ray that enters there, which lets reprojection reuse
+// it exactly.
 OCTARAY_FN TraceRay shade_shadow_ray(TraceHit h, TraceRay r, vec3 sun_dir) {
   vec3 p = r.origin + r.dir * h.t;
-  float nudge = 1.0f / 64.0f + max(max(abs(p.x), abs(p.y)), abs(p.z)) * 2.0e-6f;
-  if (h.face >= 0) p[h.face] += r.dir[h.face] > 0.0f ? -nudge : nudge;
+  if (h.face >= 0) {
+    int size = 1 << h.node_log2;
+    ivec3 lo = h.cell & ivec3(~(size - 1));
+    p = vec3(lo) + vec3(0.5f * float(size));
+    p[h.face] = float(r.dir[h.face] > 0.0f ? lo[h.face] : lo[h.face] + size);
+    float nudge = 1.0f / 64.0f + max(max(abs(p.x), abs(p.y)), abs(p.z)) * 2.0e-6f;
+    p[h.face] += r.dir[h.face] > 0.0f ? -nudge : nudge;
+  }
   p = p + shade_normal(h, r) * (1.5f * float(1 << h.node_log2));
   TraceRay s;
   s.origin = p;
