@@ -290,7 +290,14 @@ PixelCounts raycast_pixel(ivec2 px) {
   SvoInfo svo = frame_svo(frame);
   PixelOut o;
   PixelCounts counts = PixelCounts(0u, 0u, 0u, 0u);
-  int use = find_sample(px, ray, svo, o);
+  float t_start = frame.cam_origin.w;
+  int tile = frame.svo_grid.z;
+  if (tile > 0) {
+    int tiles_x = (frame.image.x + tile - 1) / tile;
+    t_start = beam_start[(px.y / tile) * tiles_x + px.x / tile];
+  }
+  // A miss the beam proved costs no ray: cast, without looking for a sample.
+  int use = t_start >= ray.t_max ? k_cast : find_sample(px, ray, svo, o);
   if (use == k_trust) {
     // The ray enters the sample's node through the sample's face: the sun's
     // visibility is the sample's (shade_shadow_ray leaves from that face).
@@ -327,12 +334,6 @@ PixelCounts raycast_pixel(ivec2 px) {
     }
   }
   if (use == k_cast) {
-    float t_start = frame.cam_origin.w;
-    int tile = frame.svo_grid.z;
-    if (tile > 0) {
-      int tiles_x = (frame.image.x + tile - 1) / tile;
-      t_start = beam_start[(px.y / tile) * tiles_x + px.x / tile];
-    }
     PixelResult r = shade_render_pixel(all_nodes(), frame, px, t_start);
     o.color = r.color;
     o.hit = r.hit;
