@@ -638,6 +638,10 @@ Status Renderer::upload(const Svo& svo) {
     if (!beam) return Error{"upload: " + beam.error().message};
     shaders = Impl::PagedShaders{std::move(*raycast), std::move(*beam)};
   }
+  // Nothing fails from here on: the old tree's buffers go first, so a
+  // replaced tree never holds GPU memory beside the new one.
+  impl_->node_textures.clear();
+  impl_->node_pages.clear();
   std::vector<GlObject> made, textures;
   for (std::uint64_t k = 0; k < pages; ++k) {
     std::uint64_t first = k * paging.page_words();
