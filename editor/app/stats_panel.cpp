@@ -56,6 +56,9 @@ void gpu_figures(const EditorStats& stats) {
   }
   ImGui::Text("per ray   %.2f iterations", g.frame.mean_iterations);
   ImGui::Text("GPU mem   %.2f MiB nodes + %.2f MiB frame", mib(g.node_buffer_bytes), mib(g.frame_buffer_bytes));
+  if (g.node_pages > 1) {
+    ImGui::Text("          the tree in %u %s", g.node_pages, g.node_textures ? "buffer textures" : "storage pages");
+  }
 }
 
 void tree_figures(const BuildInfo& info) {

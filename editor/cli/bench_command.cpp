@@ -325,6 +325,12 @@ int run_bench(const BenchOptions& opt) {
         if (Status up = gpu.renderer->upload(*svo); !up) {
           std::printf("  gpu: b%d not measured: %s\n", static_cast<int>(b), up.error().message.c_str());
           gpu_ok = false;
+        } else {
+          gl::RendererStats g = gpu.renderer->stats();
+          std::string store = g.node_pages <= 1 ? "one buffer"
+                                                : std::to_string(g.node_pages) + (g.node_textures ? " buffer textures" : " storage pages");
+          if (g.node_pages > 1) std::printf("  gpu: b%d tree in %s\n", static_cast<int>(b), store.c_str());
+          scene_json["builds"].back()["gpu_nodes"] = store;
         }
       }
       for (int backend = 0; backend < 2; ++backend) {

@@ -81,9 +81,10 @@ INSTANTIATE_TEST_SUITE_P(Branchings, RobustnessTest, ::testing::Values(8, 64, 51
 // pages the words are read through buffer textures, likewise.
 class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> {  // branching
  protected:
-  // Renders the tree with pages of `page_bytes(tree bytes)`; returns the page count.
+  // Renders the tree with pages of `page_bytes(tree bytes)`, read as buffer
+  // textures or not; returns the page count.
   template <class PageBytes>
-  std::uint64_t check_pages(PageBytes page_bytes) {
+  std::uint64_t check_pages(PageBytes page_bytes, bool textures) {
     BoxesGenerator generator(5u, 7, 12, 5);
     auto valid = build(generator, build_desc(7, static_cast<Branching>(GetParam())));
     EXPECT_TRUE(valid.ok());
@@ -99,6 +100,8 @@ class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> 
     EXPECT_TRUE(uploaded.ok()) << (uploaded.ok() ? "" : uploaded.error().message);
     if (!uploaded.ok()) return 0;
     EXPECT_EQ(renderer->stats().node_buffer_bytes, bytes);
+    EXPECT_EQ(renderer->stats().node_pages, pages);
+    EXPECT_EQ(renderer->stats().node_textures, textures);
 
     RenderSettings settings;
     settings.reprojection = false;
@@ -137,14 +140,14 @@ class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> 
 };
 
 TEST_P(PagedNodesTest, TreeSplitOverPagesRendersAsOnTheCpu) {
-  std::uint64_t pages = check_pages([](std::uint64_t bytes) { return std::bit_floor(bytes / 3); });  // 3 to 6 pages
+  std::uint64_t pages = check_pages([](std::uint64_t bytes) { return std::bit_floor(bytes / 3); }, false);  // 3 to 6 pages
   EXPECT_GE(pages, 3u);
   EXPECT_LE(pages, 8u);
 }
 
 TEST_P(PagedNodesTest, TreeBeyondTheStoragePagesIsReadThroughBufferTextures) {
   // More than the 8 storage pages hold (so upload() can only take textures), at most 16.
-  std::uint64_t pages = check_pages([](std::uint64_t bytes) { return std::bit_floor((bytes - 1) / 8); });
+  std::uint64_t pages = check_pages([](std::uint64_t bytes) { return std::bit_floor((bytes - 1) / 8); }, true);
   EXPECT_GT(pages, 8u);
   EXPECT_LE(pages, 16u);
 }

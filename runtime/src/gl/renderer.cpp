@@ -842,6 +842,8 @@ void Renderer::finish() { glFinish(); }
 RendererStats Renderer::stats() {
   RendererStats s;
   s.node_buffer_bytes = impl_->node_words * 4 + impl_->pool.bytes();
+  s.node_pages = static_cast<std::uint32_t>(impl_->node_pages.size());
+  s.node_textures = impl_->paging.textures && !impl_->node_pages.empty();
   s.volumes_resident = impl_->pool_figures.resident;
   s.instances_waiting = impl_->pool_figures.waiting;
   s.instances_too_large = impl_->pool_figures.too_large;

@@ -93,6 +93,8 @@ struct RendererStats {
   double reproject_ms = 0.0;           // GPU time of the reprojection splat (0 without history)
   double present_ms = 0.0;             // GPU time of that frame's latest present() (0 if none)
   std::uint64_t node_buffer_bytes = 0;  // GPU memory of the node buffers (single volume + world pool)
+  std::uint32_t node_pages = 0;         // buffers the uploaded volume's words span (0: none uploaded)
+  bool node_textures = false;           // ... read as buffer textures (a tree the storage pages cannot hold)
   // World renders (the latest render(World) call):
   std::uint32_t volumes_resident = 0;     // volumes in the GPU node pool
   std::uint32_t instances_waiting = 0;    // not drawn: their volume waits for the upload budget
