@@ -231,11 +231,21 @@ Result<Svo> load_svo(const std::filesystem::path& path) {
   if (!read(header.data(), head_bytes)) return Error{what + ": read failed"};
   auto head = read_head(std::span(header.data(), head_bytes), static_cast<std::uint64_t>(size), what);
   if (!head) return head.error();
-  std::vector<std::uint32_t> words(head->word_count);
-  std::uint64_t stored = 0;
-  if (!read(words.data(), words.size() * 4) || !read(&stored, sizeof stored)) return Error{what + ": read failed"};
+  // In chunks that stay in cache while they are summed and appended (the
+  // buffer is never zero-filled first).
+  std::vector<std::uint32_t> words;
+  words.reserve(head->word_count);
   std::uint64_t sum = fnv1a(header.data(), header.size());
-  sum = fnv1a(reinterpret_cast<const std::uint8_t*>(words.data()), words.size() * 4, sum);
+  std::vector<std::uint32_t> chunk(std::min<std::size_t>(head->word_count, std::size_t{1} << 16));
+  for (std::size_t left = head->word_count; left > 0;) {
+    std::size_t n = std::min(left, chunk.size());
+    if (!read(chunk.data(), n * 4)) return Error{what + ": read failed"};
+    sum = fnv1a(reinterpret_cast<const std::uint8_t*>(chunk.data()), n * 4, sum);
+    words.insert(words.end(), chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(n));
+    left -= n;
+  }
+  std::uint64_t stored = 0;
+  if (!read(&stored, sizeof stored)) return Error{what + ": read failed"};
   if (sum != stored) return fault(what, "checksum mismatch (file is corrupt)");
   return finish(head->header, std::move(words), what);
 }
