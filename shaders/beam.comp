@@ -14,7 +14,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "counters.glsl"
 
 layout(std140, binding = OCTARAY_BINDING_FRAME) uniform Frame { FrameParams frame; };
-layout(std430, binding = OCTARAY_BINDING_BEAM) writeonly buffer Beam { float beam_start[]; };
+layout(std430, binding = OCTARAY_BINDING_BEAM) writeonly buffer Beam { BeamTile beam_tiles[]; };
 
 void main() {
   int tile = frame.svo_grid.z;
@@ -23,8 +23,13 @@ void main() {
   if (tile <= 0 || t.x >= tiles.x || t.y >= tiles.y) return;
   ivec2 lo = t * tile;
   ivec2 hi = min(lo + ivec2(tile), frame.image.xy);
-  BeamResult r = beam_trace(all_nodes(), frame_svo(frame), beam_frustum(frame, lo, hi), frame.svo_grid.w);
-  beam_start[t.y * tiles.x + t.x] = r.t_start;
+  BeamFrustum b = beam_frustum(frame, lo, hi);
+  BeamResult r = beam_trace(all_nodes(), frame_svo(frame), b, frame.svo_grid.w);
+  TraceStart s = beam_start_node(all_nodes(), frame_svo(frame), b, r.t_start);
+  uint k = uint(t.y * tiles.x + t.x);
+  beam_tiles[k].start = vec4(r.t_start, 0.0f, 0.0f, 0.0f);
+  beam_tiles[k].node = ivec4(s.lo, s.level);
+  for (int i = 0; i <= s.level; ++i) beam_tiles[k].chain[i] = s.chain[i];
 #if OCTARAY_GPU_STATS
   stats_add(OCTARAY_STAT_BEAM_STEPS, uint(r.steps));
 #endif

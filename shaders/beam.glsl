@@ -37,11 +37,23 @@ struct BeamFrustum {
   float lod_cone;    // the rays' LOD cone (voxels per unit t)
   float footprint;   // the tile's width in voxels per unit t
   int first_child;   // near-first child order: index XOR this
+  vec3 corner0;      // the rays through the pyramid's four edges (dot(corner, depth_axis) = 1)
+  vec3 corner1;
+  vec3 corner2;
+  vec3 corner3;
 };
 
 struct BeamResult {
   float t_start;  // where the tile's rays may start (view depth)
   int steps;      // cubes visited
+};
+
+// What the GPU pre-pass stores per tile (beam.comp writes, raycast.comp
+// reads; OCTARAY_BEAM_TILE_BYTES in std430).
+struct BeamTile {
+  vec4 start;   // x: t_start
+  ivec4 node;   // xyz: the start node's lowest voxel (TraceStart.lo), w: its level
+  uvec2 chain[OCTARAY_MAX_LEVELS + 1];
 };
 
 struct BeamVisit {
@@ -88,6 +100,10 @@ OCTARAY_FN BeamFrustum beam_frustum(FrameParams f, ivec2 lo, ivec2 hi) {
   b.lod_cone = f.cam_right.w;
   b.footprint = max(length(right) * (x1 - x0), length(up) * (y0 - y1));
   b.first_child = (centre.x < 0.0f ? 1 : 0) | (centre.y < 0.0f ? 2 : 0) | (centre.z < 0.0f ? 4 : 0);
+  b.corner0 = c0;
+  b.corner1 = c1;
+  b.corner2 = c2;
+  b.corner3 = c3;
   return b;
 }
 
@@ -228,6 +244,55 @@ OCTARAY_FN BeamResult beam_trace(NodeBuf buf, SvoInfo svo, BeamFrustum b, int ma
     r.t_start = max(b.t_min, best - abs(best) * (1.0f / 1024.0f) - 1.0e-30f);
   }
   return r;
+}
+
+// Where the tile's rays may start below the root (svo_trace_from): the
+// deepest node that holds the pyramid's whole cross-section at view depth
+// t (a box around its four corners, widened by a rounding slack), with the
+// chain of words down to it. Not below a node too small for the LOD cone at
+// t (no ray could start in its child); the root where the section leaves
+// the grid or t is past the far plane. Each ray still checks that its first
+// cell lies in the node, so the choice affects only how many iterations a
+// ray takes, never what it hits.
+OCTARAY_FN TraceStart beam_start_node(NodeBuf buf, SvoInfo svo, BeamFrustum b, float t) {
+  TraceStart s;
+  s.level = 0;
+  s.lo = ivec3(0);
+  s.chain[0] = uvec2(svo.root_payload, svo.root_child);
+  if (!(t < b.t_max)) return s;
+  vec3 p0 = b.origin + b.corner0 * t;
+  vec3 p1 = b.origin + b.corner1 * t;
+  vec3 p2 = b.origin + b.corner2 * t;
+  vec3 p3 = b.origin + b.corner3 * t;
+  vec3 lo = min(min(p0, p1), min(p2, p3));
+  vec3 hi = max(max(p0, p1), max(p2, p3));
+  float grid = float(1 << svo.depth);
+  ivec3 cell_lo = ivec3(0);
+  ivec3 cell_hi = ivec3(0);
+  for (int a = 0; a < 3; ++a) {
+    float slack = 1.0e-4f * (abs(lo[a]) + abs(hi[a])) + 1.0e-3f;
+    float l = lo[a] - slack;
+    float h = hi[a] + slack;
+    if (!(l >= 0.0f && h < grid)) return s;
+    cell_lo[a] = int(l);
+    cell_hi[a] = int(h);
+  }
+  while (s.level < svo.levels) {
+    uint block = s.chain[s.level].y;
+    if (block == OCTARAY_LEAF) break;
+    int node_log2 = svo_node_log2(svo, s.level);
+    if (float(1 << node_log2) < b.lod_cone * t) break;
+    int child_log2 = node_log2 - svo.bits;
+    bool one_child = true;
+    for (int a = 0; a < 3; ++a) one_child = one_child && (cell_lo[a] >> child_log2) == (cell_hi[a] >> child_log2);
+    if (!one_child) break;
+    uint at = svo_child_at(buf, block, svo.bits, svo_child_slot(cell_lo, child_log2, svo.bits));
+    if (at == OCTARAY_LEAF) break;
+    s.level += 1;
+    s.chain[s.level] = uvec2(svo_word(buf, at), svo_word(buf, at + 1u));
+    s.lo = cell_lo & ivec3(~((1 << child_log2) - 1));
+  }
+  return s;
 }
 
 #endif  // OCTARAY_BEAM_GLSL

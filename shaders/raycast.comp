@@ -16,12 +16,13 @@ layout(local_size_x = OCTARAY_WORKGROUP_X, local_size_y = OCTARAY_WORKGROUP_Y) i
 #include "traverse.glsl"
 #include "frame.glsl"
 #include "shade.glsl"
+#include "beam.glsl"
 #include "reproject.glsl"
 #include "counters.glsl"
 
 layout(std140, binding = OCTARAY_BINDING_FRAME) uniform Frame { FrameParams frame; };
 layout(std140, binding = OCTARAY_BINDING_REPROJECT_PARAMS) uniform Reproject { ReprojectParams rp; };
-layout(std430, binding = OCTARAY_BINDING_BEAM) readonly buffer Beam { float beam_start[]; };
+layout(std430, binding = OCTARAY_BINDING_BEAM) readonly buffer Beam { BeamTile beam_tiles[]; };
 layout(std430, binding = OCTARAY_BINDING_HISTORY_IN) readonly buffer HistoryIn { HistoryRecord history_in[]; };
 layout(std430, binding = OCTARAY_BINDING_HISTORY_OUT) writeonly buffer HistoryOut { HistoryRecord history_out[]; };
 layout(std430, binding = OCTARAY_BINDING_REPROJECT) readonly buffer Splat { uint splat[]; };
@@ -291,10 +292,17 @@ PixelCounts raycast_pixel(ivec2 px) {
   PixelOut o;
   PixelCounts counts = PixelCounts(0u, 0u, 0u, 0u);
   float t_start = frame.cam_origin.w;
+  TraceStart start;
+  start.level = 0;
+  start.lo = ivec3(0);
   int tile = frame.svo_grid.z;
   if (tile > 0) {
     int tiles_x = (frame.image.x + tile - 1) / tile;
-    t_start = beam_start[(px.y / tile) * tiles_x + px.x / tile];
+    uint k = uint((px.y / tile) * tiles_x + px.x / tile);
+    t_start = beam_tiles[k].start.x;
+    start.level = beam_tiles[k].node.w;
+    start.lo = beam_tiles[k].node.xyz;
+    for (int i = 1; i <= start.level; ++i) start.chain[i] = beam_tiles[k].chain[i];
   }
   // A miss the beam proved costs no ray: cast, without looking for a sample.
   int use = t_start >= ray.t_max ? k_cast : find_sample(px, ray, svo, o);
@@ -334,7 +342,7 @@ PixelCounts raycast_pixel(ivec2 px) {
     }
   }
   if (use == k_cast) {
-    PixelResult r = shade_render_pixel(all_nodes(), frame, px, t_start);
+    PixelResult r = shade_render_pixel(all_nodes(), frame, px, t_start, start);
     o.color = r.color;
     o.hit = r.hit;
     o.point = r.hit.hit ? r.ray.origin + r.ray.dir * r.hit.t : r.ray.dir;

@@ -108,8 +108,9 @@ struct PixelResult {
 };
 
 // `t_start`: where the primary ray may start (the beam pre-pass's result for
-// the pixel's tile; the near plane without it).
-OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixel, float t_start) {
+// the pixel's tile; the near plane without it), `start`: the node it may
+// start in (the tile's; the root without the pre-pass).
+OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixel, float t_start, TraceStart start) {
   PixelResult px;
   SvoInfo info = frame_svo(f);
   px.ray = frame_camera_ray(f, pixel);
@@ -121,7 +122,7 @@ OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixe
     px.hit = svo_miss(px.ray.t_max);
     px.rays = 0;
   } else {
-    px.hit = svo_trace(buf, info, px.ray);
+    px.hit = svo_trace_from(buf, info, px.ray, start);
     px.rays = 1;
   }
   float sun_visible = 1.0f;

@@ -135,6 +135,15 @@ OCTARAY_FN int svo_settle_axis(float o, float d, float inv, float t_now, int axi
   return c;
 }
 
+// A node below the root where rays may start (the beam pre-pass finds one
+// per screen tile), with the stack the traversal would hold there: the
+// (payload, child) words of it and each of its ancestors.
+struct TraceStart {
+  int level;  // 0: start at the root
+  ivec3 lo;   // the node's lowest finest voxel
+  uvec2 chain[OCTARAY_MAX_LEVELS + 1];  // chain[k]: the ancestor at level k (chain[level]: the node)
+};
+
 // The record of a ray that meets nothing before t_max.
 OCTARAY_FN TraceHit svo_miss(float t_max) {
   TraceHit h;
@@ -150,7 +159,11 @@ OCTARAY_FN TraceHit svo_miss(float t_max) {
   return h;
 }
 
-OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
+// The traversal from `start` where the ray's first cell lies in that node
+// and the node's parent is not LOD-cut there (so the traversal from the root
+// would pass through it), else from the root: the same hit either way (t,
+// cell, face, payload), in fewer iterations.
+OCTARAY_FN TraceHit svo_trace_from(NodeBuf buf, SvoInfo svo, TraceRay ray, TraceStart start) {
   TraceHit h = svo_miss(ray.t_max);
 
   int grid = 1 << svo.depth;
@@ -195,6 +208,19 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
   int level = 0;
   float t = t_enter;
   int face = entry_axis;
+  if (start.level > 0 && start.level <= svo.levels) {
+    int edge = 1 << svo_node_log2(svo, start.level);
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && cell[a] >= start.lo[a] && cell[a] < start.lo[a] + edge;
+    bool parent_kept = !(float(1 << svo_node_log2(svo, start.level - 1)) < ray.lod_cone * t);
+    if (inside && parent_kept) {
+      for (int k = 1; k <= start.level; ++k) {
+        stack_payload[k] = start.chain[k].x;
+        stack_child[k] = start.chain[k].y;
+      }
+      level = start.level;
+    }
+  }
 
   while (h.iterations < ray.max_iterations) {
     h.iterations += 1;
@@ -265,6 +291,13 @@ OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
     face = axis;
   }
   return h;  // iteration bound reached: reported as a miss
+}
+
+OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
+  TraceStart root;
+  root.level = 0;
+  root.lo = ivec3(0);
+  return svo_trace_from(buf, svo, ray, root);
 }
 
 #endif  // OCTARAY_TRAVERSE_GLSL

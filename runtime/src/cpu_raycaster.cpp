@@ -84,7 +84,11 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
   int beam = f.svo_grid.z;
   int tiles_x = beam > 0 ? (desc.width + beam - 1) / beam : 0;
   int tiles_y = beam > 0 ? (desc.height + beam - 1) / beam : 0;
-  std::vector<float> beam_start(static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y));
+  struct BeamTile {
+    float t_start;
+    shader::TraceStart start;
+  };
+  std::vector<BeamTile> beam_tiles(static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y));
   tbb::combinable<std::uint64_t> beam_steps;
   if (beam > 0) {
     shader::SvoInfo info = shader::frame_svo(f);
@@ -93,8 +97,10 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
         for (int tx = 0; tx < tiles_x; ++tx) {
           glm::ivec2 lo{tx * beam, ty * beam};
           glm::ivec2 hi = glm::min(lo + beam, glm::ivec2(desc.width, desc.height));
-          shader::BeamResult r = shader::beam_trace(buf, info, shader::beam_frustum(f, lo, hi), f.svo_grid.w);
-          beam_start[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx)] = r.t_start;
+          shader::BeamFrustum b = shader::beam_frustum(f, lo, hi);
+          shader::BeamResult r = shader::beam_trace(buf, info, b, f.svo_grid.w);
+          beam_tiles[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx)] = {
+              r.t_start, shader::beam_start_node(buf, info, b, r.t_start)};
           beam_steps.local() += static_cast<std::uint64_t>(r.steps);
         }
       });
@@ -102,10 +108,12 @@ Result<CpuFrame> render_cpu(const Svo& svo, const Camera& camera, const RenderSe
   }
 
   run_pixels(arena, desc.width, desc.height, start, [&](int x, int y) {
-    float t_start = beam > 0 ? beam_start[static_cast<std::size_t>(y / beam) * static_cast<std::size_t>(tiles_x) +
-                                          static_cast<std::size_t>(x / beam)]
-                             : f.cam_origin.w;
-    shader::PixelResult px = shader::shade_render_pixel(buf, f, {x, y}, t_start);
+    shader::TraceStart root{};
+    const BeamTile* tile = beam > 0 ? &beam_tiles[static_cast<std::size_t>(y / beam) * static_cast<std::size_t>(tiles_x) +
+                                                  static_cast<std::size_t>(x / beam)]
+                                    : nullptr;
+    shader::PixelResult px =
+        shader::shade_render_pixel(buf, f, {x, y}, tile ? tile->t_start : f.cam_origin.w, tile ? tile->start : root);
     std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(desc.width) + static_cast<std::size_t>(x);
     frame.color[i] = px.color;
     frame.hits[i] = make_pixel_hit(*setup, px.hit, px.ray, x, y);

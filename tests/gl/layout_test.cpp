@@ -121,6 +121,14 @@ TEST_F(LayoutTest, ReprojectionBlocksEqualTheCppStructs) {
   EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Splat", GL_BUFFER_BINDING), OCTARAY_BINDING_REPROJECT);
 }
 
+// The beam tiles the renderer sizes by OCTARAY_BEAM_TILE_BYTES.
+TEST_F(LayoutTest, BeamTileStrideIsThatOfLayoutH) {
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "beam_tiles[0].start", GL_TOP_LEVEL_ARRAY_STRIDE), OCTARAY_BEAM_TILE_BYTES);
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "beam_tiles[0].node", GL_OFFSET), 16);
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "beam_tiles[0].chain[0]", GL_OFFSET), 32);
+  EXPECT_EQ(named_int(id(), GL_BUFFER_VARIABLE, "beam_tiles[0].chain[0]", GL_ARRAY_SIZE), OCTARAY_MAX_LEVELS + 1);
+}
+
 TEST_F(LayoutTest, BindingsAndWorkgroupAreThoseOfLayoutH) {
   EXPECT_EQ(named_int(id(), GL_UNIFORM_BLOCK, "Frame", GL_BUFFER_BINDING), OCTARAY_BINDING_FRAME);
   EXPECT_EQ(named_int(id(), GL_SHADER_STORAGE_BLOCK, "Nodes", GL_BUFFER_BINDING), OCTARAY_BINDING_NODES);

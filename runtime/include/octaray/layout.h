@@ -69,6 +69,9 @@
  * texture units OCTARAY_NODE_TEXTURE_UNIT + k. */
 #define OCTARAY_MAX_NODE_TEXTURES 16
 #define OCTARAY_NODE_TEXTURE_UNIT 1
+/* Bytes of one beam tile record (BeamTile in shaders/beam.glsl, std430:
+ * 32 + 21 x 8, rounded to 16). */
+#define OCTARAY_BEAM_TILE_BYTES 208
 /* Edge in pixels of the screen tiles a world render bins its instances into. */
 #define OCTARAY_WORLD_TILE 16
 /* Counter words of the Stats buffer: 64-bit sums as (low, high) pairs. */

@@ -389,7 +389,7 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
                      same_shading(previous->settings, settings);
   int tile = f.svo_grid.z;
   GLuint tiles_x = tile > 0 ? group_count(target.width, tile) : 1, tiles_y = tile > 0 ? group_count(target.height, tile) : 1;
-  beam.reserve(4ull * tiles_x * tiles_y, "octaray beam");
+  beam.reserve(std::uint64_t{OCTARAY_BEAM_TILE_BYTES} * tiles_x * tiles_y, "octaray beam");
   splat.reserve(use_history ? 8 * pixels : 16, "octaray reprojection splat");
   int history_out = 1 - history_in;
   history[history_out].reserve(settings.reprojection ? pixels * sizeof(HistoryRecord) : 16, "octaray history");
