@@ -321,7 +321,7 @@ PixelCounts raycast_pixel(ivec2 px) {
     // of them, can escape it.
     TraceRay short_ray = ray;
     short_ray.t_min = max(ray.t_min, o.hit.t);
-    TraceHit v = svo_trace(all_nodes(), svo, short_ray);
+    TraceHit v = svo_trace_from(all_nodes(), svo, short_ray, start);  // the tile's start node where it holds the ray
     counts.rays += 1u;
     counts.verified += 1u;
     counts.iterations += uint(v.iterations);
