@@ -278,7 +278,7 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
 // The sun's visibility from a hit, as shade_render_pixel finds it.
 float sun_visibility(SvoInfo svo, TraceHit hit, TraceRay ray, inout uint rays) {
   vec3 sun = frame.sun_dir.xyz;
-  if (frame.svo_grid.y == 0 || frame.image.z != OCTARAY_MODE_SHADED || !hit.hit || !(dot(shade_normal(hit, ray), sun) > 0.0f)) {
+  if (frame.svo_grid.y == 0 || frame.image.z != OCTARAY_MODE_SHADED || !hit.hit || !shade_faces_sun(hit, ray, sun)) {
     return 1.0f;
   }
   rays += 1u;

@@ -18,6 +18,23 @@ OCTARAY_FN vec3 shade_normal(TraceHit h, TraceRay r) {
   return -normalize(r.dir);
 }
 
+// Does the shading normal face the sun (so that a shadow ray can matter)?
+// The sign of its dot product with the sun, from the normal's direction
+// before normalize() (which scales it by a positive factor) and written out
+// unfused: the CPU and the GPU decide every pixel alike.
+OCTARAY_FN bool shade_faces_sun(TraceHit h, TraceRay r, vec3 sun) {
+  vec3 n = octahedral_direction(h.payload & OCTARAY_NORMAL_MASK);
+  if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) {
+    if (h.face >= 0) {
+      n[h.face] = r.dir[h.face] > 0.0f ? -1.0f : 1.0f;
+    } else {
+      n = -r.dir;
+    }
+  }
+  OCTARAY_PRECISE float d = n.x * sun.x + n.y * sun.y + n.z * sun.z;
+  return d > 0.0f;
+}
+
 // The shadow ray of a hit: from the centre of the face the ray entered the
 // hit node through (the entry point where the ray started inside), nudged
 // back into the empty cell the primary ray came from and lifted 1.5 node
@@ -127,7 +144,7 @@ OCTARAY_FN PixelResult shade_render_pixel(NodeBuf buf, FrameParams f, ivec2 pixe
   }
   float sun_visible = 1.0f;
   vec3 sun = vec3(f.sun_dir.x, f.sun_dir.y, f.sun_dir.z);
-  if (f.svo_grid.y != 0 && f.image.z == OCTARAY_MODE_SHADED && px.hit.hit && dot(shade_normal(px.hit, px.ray), sun) > 0.0f) {
+  if (f.svo_grid.y != 0 && f.image.z == OCTARAY_MODE_SHADED && px.hit.hit && shade_faces_sun(px.hit, px.ray, sun)) {
     sun_visible = svo_trace(buf, info, shade_shadow_ray(px.hit, px.ray, sun)).hit ? 0.0f : 1.0f;
     px.rays = 2;
   }

@@ -116,7 +116,7 @@ OCTARAY_FN WorldPixel world_render_pixel(WorldBuf w, int count, FrameParams worl
   InstanceParams winner = world_instance(w, o.draw);
   float sun_visible = 1.0f;
   vec3 sun = vec3(winner.f.sun_dir.x, winner.f.sun_dir.y, winner.f.sun_dir.z);
-  if (winner.f.svo_grid.y != 0 && winner.f.image.z == OCTARAY_MODE_SHADED && dot(shade_normal(o.hit, o.ray), sun) > 0.0f) {
+  if (winner.f.svo_grid.y != 0 && winner.f.image.z == OCTARAY_MODE_SHADED && shade_faces_sun(o.hit, o.ray, sun)) {
     TraceRay s = shade_shadow_ray(o.hit, o.ray, sun);
     o.rays += 1;
     for (int i = 0; i < count && sun_visible > 0.0f; ++i) {
