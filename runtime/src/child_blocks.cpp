@@ -1,10 +1,11 @@
 #include "child_blocks.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstdio>
 
 #include <sys/resource.h>
+
+#include "bit_count.hpp"
 
 namespace octaray {
 namespace {
@@ -41,7 +42,7 @@ Node pack_children(std::vector<std::uint32_t>& out, const Node* kids, int bits) 
     std::uint32_t running = 0;
     for (std::uint32_t w = 0; w < 16; ++w) {
       out[offset + 16 + (w >> 1)] |= running << ((w & 1u) * 16u);
-      running += std::popcount(out[offset + w]);
+      running += bit_count(out[offset + w]);
     }
   }
   return {average_payloads(solid, count), offset};

@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "bit_count.hpp"
 #include "octaray/layout.h"
 
 namespace octaray::shader {
@@ -27,9 +28,9 @@ struct NodeBuf {
 };
 inline uint svo_word(NodeBuf buf, uint i) { return i < buf.size ? buf.words[i] : 0u; }
 
-// GLSL's bit built-ins on compiler intrinsics (GLM's generic ones loop);
-// declared here, they hide GLM's for the shared sources.
-inline int bitCount(uint v) { return std::popcount(v); }
+// GLSL's bit built-ins inline (GLM's generic ones loop); declared here,
+// they hide GLM's for the shared sources.
+inline int bitCount(uint v) { return bit_count(v); }
 inline int findMSB(int v) { return v == 0 ? -1 : 31 - std::countl_zero(static_cast<uint>(v)); }
 
 #define OCTARAY_PRECISE

@@ -2,9 +2,10 @@
 
 #include <glm/common.hpp>
 
-#include <bit>
 #include <cassert>
 #include <map>
+
+#include "bit_count.hpp"
 
 namespace octaray {
 
@@ -32,9 +33,9 @@ int levels_for(int depth, Branching b) {
 std::uint32_t block_rank(std::span<const std::uint32_t> words, std::uint32_t offset, int bits,
                          std::uint32_t slot) {
   std::uint32_t w = slot >> 5;
-  std::uint32_t below = std::popcount(words[offset + w] & ((1u << (slot & 31u)) - 1u));
+  std::uint32_t below = bit_count(words[offset + w] & ((1u << (slot & 31u)) - 1u));
   if (bits == 3) return below + ((words[offset + 16 + (w >> 1)] >> ((w & 1u) * 16u)) & 0xFFFFu);
-  if (bits == 2 && w == 1) return below + std::popcount(words[offset]);
+  if (bits == 2 && w == 1) return below + bit_count(words[offset]);
   return below;
 }
 
@@ -45,7 +46,7 @@ bool block_has(std::span<const std::uint32_t> words, std::uint32_t offset, int b
 
 std::uint32_t block_word_count(std::span<const std::uint32_t> words, std::uint32_t offset, int bits) {
   std::uint32_t children = 0;
-  for (std::uint32_t i = 0; i < OCTARAY_MASK_WORDS(bits); ++i) children += std::popcount(words[offset + i]);
+  for (std::uint32_t i = 0; i < OCTARAY_MASK_WORDS(bits); ++i) children += bit_count(words[offset + i]);
   return OCTARAY_BLOCK_HEADER_WORDS(bits) + children * OCTARAY_NODE_WORDS;
 }
 

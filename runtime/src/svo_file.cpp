@@ -12,6 +12,7 @@
 //   .. u64      FNV-1a 64 of every byte before it
 #include "octaray/svo_file.hpp"
 
+#include "bit_count.hpp"
 #include "octaray/atomic_file.hpp"
 
 #include <algorithm>
@@ -66,7 +67,7 @@ Status check_blocks(std::span<const std::uint32_t> words, int bits, std::vector<
       if (bits == 3 && ((words[at + 16 + (w >> 1)] >> ((w & 1u) * 16u)) & 0xFFFFu) != children) {
         return Error{where + ": prefix count " + str(w) + " does not match its mask"};
       }
-      children += std::popcount(words[at + w]);
+      children += bit_count(words[at + w]);
     }
     if (bits == 1 && (words[at] & ~0xFFu) != 0) return Error{where + ": mask has bits beyond 8 children"};
     if (children == 0) return Error{where + ": empty mask"};

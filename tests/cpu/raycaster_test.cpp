@@ -2,8 +2,10 @@
 // (Amanatides-Woo) over a dense grid filled from the generator.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "cpu_shader.hpp"
 #include "octaray/builder.hpp"
@@ -376,6 +378,16 @@ TEST(Raycaster, RaysStartingInsideASolidHitAtOnce) {
   EXPECT_EQ(h.t, 0.0f);
   EXPECT_EQ(h.face, -1);
   EXPECT_LE(h.iterations, svo->levels() + 1);
+}
+
+// The traversal's inline bit count (bit_count.hpp) against the standard
+// library's, on every single-bit and all-but-one-bit word and random words.
+TEST(Raycaster, BitCountIsThePopulationCount) {
+  std::mt19937 rng(7);
+  std::vector<std::uint32_t> words{0u, 0xFFFFFFFFu, 0x55555555u, 0xAAAAAAAAu};
+  for (int b = 0; b < 32; ++b) words.insert(words.end(), {1u << b, ~(1u << b), (1u << b) - 1u});
+  for (int i = 0; i < 100000; ++i) words.push_back(static_cast<std::uint32_t>(rng()));
+  for (std::uint32_t w : words) ASSERT_EQ(shader::bitCount(w), std::popcount(w)) << std::hex << w;
 }
 
 }  // namespace
