@@ -23,7 +23,8 @@
 //            confirmed by a short ray, then trusted without one
 //            (reprojection_verify off); per frame the fraction of pixels
 //            cast in full and the PSNR of the image against a full render of
-//            the same camera; means and worst.
+//            the same camera (the path's full renders are made once, first,
+//            for both); means and worst.
 //   header   CPU threads and the GPU (GL_RENDERER, version, EGL platform);
 //            the protocol's total time at the end.
 #include <algorithm>
@@ -148,7 +149,7 @@ struct RenderRow {
 
 struct Gpu {
   std::unique_ptr<gl::HeadlessContext> context;
-  std::unique_ptr<gl::Renderer> renderer, full;
+  std::unique_ptr<gl::Renderer> renderer;
   std::string error;
 };
 
@@ -160,14 +161,12 @@ Gpu make_gpu() {
     return g;
   }
   auto r = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
-  auto f = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
-  if (!r || !f) {
-    g.error = (r ? f.error() : r.error()).message;
+  if (!r) {
+    g.error = r.error().message;
     return g;
   }
   g.context = std::move(*context);
   g.renderer = std::move(*r);
-  g.full = std::move(*f);
   return g;
 }
 
@@ -213,28 +212,51 @@ struct ReprojectRow {
   double ms_ratio = 0.0;          // GPU time likewise
 };
 
-Result<ReprojectRow> measure_reprojection(const BenchOptions& opt, Gpu& gpu, bool mesh, bool verify) {
-  ReprojectRow row;
+// Settings of the reprojection runs and of the full renders they are
+// compared with (the same, less the reuse).
+RenderSettings path_settings(bool reprojection, bool verify) {
   RenderSettings s{.lod_bias = 1.0f, .shadows = true};
+  s.reprojection = reprojection;
   s.reprojection_verify = verify;
-  RenderSettings full = s;
-  full.reprojection = false;
-  std::vector<Camera> cameras = sample_camera_path(bench_path(mesh), opt.frames);
+  return s;
+}
+
+// Full renders of the path's frames: the reference of both reprojection
+// runs, made once.
+struct PathFrames {
+  std::vector<FrameStats> stats;
+  std::vector<std::vector<glm::vec3>> color;
+};
+
+Result<PathFrames> render_full_path(const BenchOptions& opt, gl::Renderer& renderer, const std::vector<Camera>& cameras) {
+  PathFrames full;
+  for (const Camera& camera : cameras) {
+    if (Status st = renderer.render(camera, path_settings(false, true), opt.width, opt.height); !st) return st.error();
+    renderer.finish();
+    full.stats.push_back(renderer.stats().frame);
+    auto color = renderer.read_color();
+    if (!color) return color.error();
+    full.color.push_back(std::move(*color));
+  }
+  return full;
+}
+
+Result<ReprojectRow> measure_reprojection(const BenchOptions& opt, gl::Renderer& renderer, const std::vector<Camera>& cameras,
+                                          const PathFrames& full, bool verify) {
+  ReprojectRow row;
+  RenderSettings s = path_settings(true, verify);
   double it_on = 0, it_off = 0, rays_on = 0, rays_off = 0, ms_on = 0, ms_off = 0;
   double pixels = static_cast<double>(opt.width) * static_cast<double>(opt.height);
-  gpu.renderer->invalidate_history();
+  renderer.invalidate_history();
   for (std::size_t i = 0; i < cameras.size(); ++i) {
-    if (Status st = gpu.renderer->render(cameras[i], s, opt.width, opt.height); !st) return st.error();
-    gpu.renderer->finish();
-    FrameStats a = gpu.renderer->stats().frame;
-    if (Status st = gpu.full->render(cameras[i], full, opt.width, opt.height); !st) return st.error();
-    gpu.full->finish();
-    FrameStats b = gpu.full->stats().frame;
-    auto ca = gpu.renderer->read_color();
-    auto cb = gpu.full->read_color();
-    if (!ca || !cb) return Error{"read_color failed"};
+    if (Status st = renderer.render(cameras[i], s, opt.width, opt.height); !st) return st.error();
+    renderer.finish();
+    FrameStats a = renderer.stats().frame;
+    const FrameStats& b = full.stats[i];
+    auto color = renderer.read_color();
+    if (!color) return color.error();
     if (i == 0) continue;  // the first frame has nothing to reuse
-    double db = psnr(*ca, *cb);
+    double db = psnr(*color, full.color[i]);
     row.mean_recast += a.recast_fraction;
     row.mean_verified += static_cast<double>(a.verified_rays) / pixels;
     row.mean_psnr += db;
@@ -372,21 +394,24 @@ int run_bench(const BenchOptions& opt) {
       scene_json["b64_lod_beam_vs_b8"] = plain / best;
     }
     if (gpu.renderer && b8) {
-      if (Status up = gpu.renderer->upload(*b8); up && gpu.full->upload(*b8)) {
-        // Reused surfaces confirmed by a short ray (the default), then trusted without one.
-        for (bool verify : {true, false}) {
-          auto rp = measure_reprojection(opt, gpu, mesh, verify);
-          if (!rp) return fail(k_cmd, rp.error().message, k_exit_error);
-          std::printf("reprojection (gpu, b8, %d frames, %s): %.1f%% of the pixels cast in full, %.1f%% by a short ray; "
-                      "PSNR mean %.1f dB, worst %.1f dB; rays %.2fx, iterations %.2fx, GPU ms %.2fx of full renders\n",
-                      opt.frames, verify ? "confirmed" : "trusted", 100.0 * rp->mean_recast, 100.0 * rp->mean_verified,
-                      rp->mean_psnr, rp->worst_psnr, rp->rays_ratio, rp->iterations_ratio, rp->ms_ratio);
-          scene_json[verify ? "reprojection" : "reprojection_trusted"] = {
-              {"frames", opt.frames},          {"mean_recast_fraction", rp->mean_recast},
-              {"mean_verified_fraction", rp->mean_verified}, {"mean_psnr_db", rp->mean_psnr},
-              {"worst_psnr_db", rp->worst_psnr}, {"rays_ratio", rp->rays_ratio},
-              {"iterations_ratio", rp->iterations_ratio}, {"gpu_ms_ratio", rp->ms_ratio}};
-        }
+      std::vector<Camera> cameras = sample_camera_path(bench_path(mesh), opt.frames);
+      Status up = gpu.renderer->upload(*b8);
+      auto full = up ? render_full_path(opt, *gpu.renderer, cameras) : Result<PathFrames>(up.error());
+      if (!full) std::printf("  gpu: reprojection not measured: %s\n", full.error().message.c_str());
+      // Reused surfaces confirmed by a short ray (the default), then trusted without one.
+      for (bool verify : {true, false}) {
+        if (!full) break;
+        auto rp = measure_reprojection(opt, *gpu.renderer, cameras, *full, verify);
+        if (!rp) return fail(k_cmd, rp.error().message, k_exit_error);
+        std::printf("reprojection (gpu, b8, %d frames, %s): %.1f%% of the pixels cast in full, %.1f%% by a short ray; "
+                    "PSNR mean %.1f dB, worst %.1f dB; rays %.2fx, iterations %.2fx, GPU ms %.2fx of full renders\n",
+                    opt.frames, verify ? "confirmed" : "trusted", 100.0 * rp->mean_recast, 100.0 * rp->mean_verified,
+                    rp->mean_psnr, rp->worst_psnr, rp->rays_ratio, rp->iterations_ratio, rp->ms_ratio);
+        scene_json[verify ? "reprojection" : "reprojection_trusted"] = {
+            {"frames", opt.frames},          {"mean_recast_fraction", rp->mean_recast},
+            {"mean_verified_fraction", rp->mean_verified}, {"mean_psnr_db", rp->mean_psnr},
+            {"worst_psnr_db", rp->worst_psnr}, {"rays_ratio", rp->rays_ratio},
+            {"iterations_ratio", rp->iterations_ratio}, {"gpu_ms_ratio", rp->ms_ratio}};
       }
     }
     out["scenes"].push_back(scene_json);
