@@ -66,6 +66,7 @@ add_library(octaray_gl
   src/gl/gl_state.cpp
   src/gl/gpu_timeline.cpp
   src/gl/headless_context.cpp
+  src/gl/node_pages.cpp
   src/gl/node_pool.cpp
   src/gl/renderer.cpp
   src/gl/shader_files.cpp

@@ -3,7 +3,6 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
-#include <bit>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -15,6 +14,7 @@
 #include "gl/gl_state.hpp"
 #include "gl/gpu_timeline.hpp"
 #include "gl/hit_record.hpp"
+#include "gl/node_pages.hpp"
 #include "gl/node_pool.hpp"
 #include "gl/reproject_params.hpp"
 #include "gl/shader_program.hpp"
@@ -42,65 +42,6 @@ std::string raycast_defines(const RendererDesc& d) {
 }
 
 std::string stats_define(const RendererDesc& d) { return std::string("#define OCTARAY_GPU_STATS ") + (d.gpu_stats ? "1\n" : "0\n"); }
-
-// How a single volume's node words are split into buffers (nodes.glsl).
-struct NodePaging {
-  int pages = 1;         // buffers a tree may span: 1, OCTARAY_MAX_NODE_PAGES, or OCTARAY_MAX_NODE_TEXTURES
-  int page_log2 = 0;     // words per page (but the last): 2^page_log2
-  bool textures = false;  // the pages are read as buffer textures, not storage blocks
-
-  std::uint64_t page_words() const { return std::uint64_t{1} << page_log2; }
-  std::uint64_t pages_for(std::uint64_t words) const { return (words + page_words() - 1) / page_words(); }
-  bool holds(std::uint64_t words) const { return pages > 0 && pages_for(words) <= static_cast<std::uint64_t>(pages); }
-  std::string defines() const {
-    return "#define OCTARAY_NODE_PAGES " + std::to_string(pages) + "\n#define OCTARAY_NODE_PAGE_LOG2 " +
-           std::to_string(page_log2) + "u\n" + (textures ? "#define OCTARAY_NODE_TEXTURES 1\n" : "");
-  }
-  std::string describe() const {
-    return std::to_string(pages) + (textures ? " buffer textures of " : " pages of ") +
-           std::to_string(page_words() * 4) + " bytes";
-  }
-};
-
-// Pages of at most `bytes` (the storage block limit), and
-// OCTARAY_MAX_NODE_PAGES of them where the compute shaders may have that
-// many storage blocks beside the raycaster's own 8 (else one page); the word
-// count stays below 2^31.
-// The largest storage buffer range a shader is given: the context's limit,
-// or desc.max_storage_block_bytes where smaller (at least one word).
-std::uint64_t storage_block_limit(const RendererDesc& d) {
-  GLint64 max_block = 0;
-  glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block);
-  std::uint64_t bytes = static_cast<std::uint64_t>(std::max<GLint64>(max_block, 4));
-  if (d.max_storage_block_bytes > 0) bytes = std::min<std::uint64_t>(bytes, d.max_storage_block_bytes);
-  return std::max<std::uint64_t>(bytes, 4);
-}
-
-NodePaging node_paging(std::uint64_t bytes) {
-  GLint blocks = 0;
-  glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &blocks);
-  NodePaging paging;
-  paging.pages = blocks - 8 >= OCTARAY_MAX_NODE_PAGES ? OCTARAY_MAX_NODE_PAGES : 1;
-  paging.page_log2 = std::min(static_cast<int>(std::bit_width(bytes / 4)) - 1, 28);
-  return paging;
-}
-
-// The fallback for trees the storage pages cannot hold: OCTARAY_MAX_NODE_TEXTURES
-// buffer textures of at most GL_MAX_TEXTURE_BUFFER_SIZE words (and of
-// desc.max_storage_block_bytes where set), 2^31 words in all; none (0 pages)
-// where the compute shaders may not sample that many textures.
-NodePaging texture_paging(const RendererDesc& d) {
-  GLint texels = 0, units = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &texels);
-  glGetIntegerv(GL_MAX_COMPUTE_TEXTURE_IMAGE_UNITS, &units);
-  NodePaging paging;
-  paging.textures = true;
-  std::uint64_t words = static_cast<std::uint64_t>(std::max(texels, 1));
-  if (d.max_storage_block_bytes > 0) words = std::min<std::uint64_t>(words, std::max<std::uint64_t>(d.max_storage_block_bytes / 4, 1));
-  paging.page_log2 = std::min(static_cast<int>(std::bit_width(words)) - 1, 27);
-  paging.pages = units >= OCTARAY_MAX_NODE_TEXTURES ? OCTARAY_MAX_NODE_TEXTURES : 0;
-  return paging;
-}
 
 std::string present_defines() { return "#define OCTARAY_PRESENT_UNIT " + std::to_string(k_present_unit) + "\n"; }
 
@@ -252,20 +193,15 @@ struct Renderer::Impl {
   GpuTimeline timeline;
   GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
            sampler = make_sampler();
-  std::uint64_t block_limit = 4;  // bytes of the largest storage buffer range bound (storage_block_limit)
-  NodePaging storage_paging, texture_paging;  // the two ways a tree may be split (node_paging, texture_paging)
-  NodePaging paging;                          // the uploaded tree's: storage_paging or texture_paging
-  std::vector<GlObject> node_pages;  // the uploaded tree's words, paging.page_words() per buffer
-  std::vector<GlObject> node_textures;  // with paging.textures: a buffer texture over each page
-  // Shaders that read storage_paging.pages pages, and texture_paging's, each
-  // made by the first upload that needs them (a page test per node word
-  // costs, so one page keeps the plain shaders).
+  NodePages nodes;                // the uploaded tree's words
+  std::uint64_t block_limit = 4;  // bytes of the largest storage buffer range bound (nodes.block_limit())
+  // Shaders that read the storage pages, and the buffer textures, each made
+  // by the first upload that needs them (a page test per node word costs, so
+  // one page keeps the plain shaders).
   struct PagedShaders {
     ShaderProgram raycast, beam;
   };
   std::optional<PagedShaders> storage_paged, texture_paged;
-  GlObject zero_page;                // one zero word, bound in place of pages the tree does not fill
-  GlObject zero_texture;             // a buffer texture over zero_page, likewise
   GlObject hits, own_color;
   GrowingBuffer beam, splat, history[2];
   int history_in = 0;                 // history[history_in] holds the previous frame's samples
@@ -273,7 +209,6 @@ struct Renderer::Impl {
   std::optional<PreviousFrame> previous;  // set when the previous frame wrote its samples
   std::uint64_t generation = 1;       // bumped by upload, update_range and invalidate_history
   std::optional<SvoHeader> svo;   // of the uploaded tree
-  std::uint64_t node_words = 0;   // words in node_pages
   std::uint64_t hit_capacity = 0;  // records the hit buffer holds
   bool hits_complete = false;      // the latest frame's records all fit the block limit (else some were not written)
   std::uint64_t history_refused = 0;  // pixels of the frame size last cast whole for want of history space (logged)
@@ -297,7 +232,8 @@ Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgr
                      ShaderProgram splat_depth_p, ShaderProgram splat_pick_p, ShaderProgram world_p)
     : desc(d), raycast_program(std::move(raycast_p)), present_program(std::move(present_p)),
       beam_program(std::move(beam_p)), splat_depth_program(std::move(splat_depth_p)),
-      splat_pick_program(std::move(splat_pick_p)), world_program(std::move(world_p)), timeline(d.gpu_timers, d.gpu_stats) {
+      splat_pick_program(std::move(splat_pick_p)), world_program(std::move(world_p)), timeline(d.gpu_timers, d.gpu_stats),
+      nodes(d), block_limit(nodes.block_limit()) {
   glNamedBufferStorage(frame_ubo.id(), sizeof(shader::FrameParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferStorage(reproject_ubo.id(), sizeof(ReprojectParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
   label(GL_BUFFER, reproject_ubo.id(), "octaray reprojection");
@@ -396,23 +332,15 @@ void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, cons
   history[history_in].reserve(16, "octaray history");
   ReprojectParams rp = reproject_params(frame, settings, use_history);
 
-  ScopedGlState saved(k_compute_state | (paging.textures ? k_node_texture_state : 0u));
+  ScopedGlState saved(k_compute_state | (nodes.paging().textures ? k_node_texture_state : 0u));
   DebugGroup group("octaray raycast");
   timeline.begin_frame(pixels);
   glNamedBufferSubData(frame_ubo.id(), 0, sizeof(shader::FrameParams), &f);
   glNamedBufferSubData(reproject_ubo.id(), 0, sizeof(ReprojectParams), &rp);
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_FRAME, frame_ubo.id());
   glBindBufferBase(GL_UNIFORM_BUFFER, OCTARAY_BINDING_REPROJECT_PARAMS, reproject_ubo.id());
-  const PagedShaders* paged = paging.textures ? &*texture_paged : node_pages.size() > 1 ? &*storage_paged : nullptr;
-  for (int k = 0; k < (paged ? paging.pages : 1); ++k) {
-    auto at = static_cast<std::size_t>(k);
-    if (paging.textures) {
-      glBindTextureUnit(OCTARAY_NODE_TEXTURE_UNIT + k, at < node_textures.size() ? node_textures[at].id() : zero_texture.id());
-    } else {
-      GLuint page = at < node_pages.size() ? node_pages[at].id() : zero_page.id();
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k == 0 ? OCTARAY_BINDING_NODES : OCTARAY_BINDING_NODE_PAGES + k - 1, page);
-    }
-  }
+  const PagedShaders* paged = !nodes.paged() ? nullptr : nodes.paging().textures ? &*texture_paged : &*storage_paged;
+  nodes.bind();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_BEAM, beam.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_REPROJECT, splat.buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, OCTARAY_BINDING_HISTORY_IN, history[history_in].buffer.id());
@@ -604,10 +532,6 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   if (!world) return world.error();
   auto impl = std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present), std::move(*beam),
                                      std::move(*splat_depth), std::move(*splat_pick), std::move(*world));
-  impl->block_limit = storage_block_limit(desc);
-  impl->storage_paging = node_paging(impl->block_limit);
-  impl->texture_paging = texture_paging(desc);
-  impl->paging = impl->storage_paging;
   impl->pool.set_max_bytes(impl->block_limit);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
@@ -615,63 +539,19 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
 const RendererDesc& Renderer::desc() const { return impl_->desc; }
 
 Status Renderer::upload(const Svo& svo) {
-  static const std::uint32_t k_zero = 0;  // an empty tree still binds a buffer
   std::uint64_t words = std::max<std::uint64_t>(svo.words().size(), 1);
-  // Storage pages where they hold the tree, else buffer textures.
-  const NodePaging& paging = impl_->storage_paging.holds(words) || !impl_->texture_paging.holds(words)
-                                 ? impl_->storage_paging
-                                 : impl_->texture_paging;
-  std::uint64_t pages = paging.pages_for(words);
-  if (!paging.holds(words)) {
-    std::string textures = impl_->texture_paging.pages > 0
-                               ? " and " + impl_->texture_paging.describe() + " (GL_MAX_TEXTURE_BUFFER_SIZE)"
-                               : "";
-    return Error{"upload: node buffer of " + std::to_string(words * 4) + " bytes exceeds " + paging.describe() +
-                 " (GL_MAX_SHADER_STORAGE_BLOCK_SIZE and GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS)" + textures};
-  }
-  auto& shaders = paging.textures ? impl_->texture_paged : impl_->storage_paged;
-  if ((pages > 1 || paging.textures) && !shaders) {
+  auto paging = impl_->nodes.paging_for(words);
+  if (!paging) return Error{"upload: " + paging.error().message};
+  auto& shaders = paging->textures ? impl_->texture_paged : impl_->storage_paged;
+  if ((paging->pages_for(words) > 1 || paging->textures) && !shaders) {
     ShaderFiles files(impl_->desc.shader_dir);
-    auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(impl_->desc) + paging.defines());
+    auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(impl_->desc) + paging->defines());
     if (!raycast) return Error{"upload: " + raycast.error().message};
-    auto beam = ShaderProgram::compute(files, "beam.comp", stats_define(impl_->desc) + paging.defines());
+    auto beam = ShaderProgram::compute(files, "beam.comp", stats_define(impl_->desc) + paging->defines());
     if (!beam) return Error{"upload: " + beam.error().message};
     shaders = Impl::PagedShaders{std::move(*raycast), std::move(*beam)};
   }
-  // Nothing fails from here on: the old tree's buffers go first, so a
-  // replaced tree never holds GPU memory beside the new one.
-  impl_->node_textures.clear();
-  impl_->node_pages.clear();
-  std::vector<GlObject> made, textures;
-  for (std::uint64_t k = 0; k < pages; ++k) {
-    std::uint64_t first = k * paging.page_words();
-    std::uint64_t count = std::min(paging.page_words(), words - first);
-    GlObject buffer = make_buffer();
-    glNamedBufferStorage(buffer.id(), static_cast<GLsizeiptr>(count * 4),
-                         svo.words().empty() ? &k_zero : svo.words().data() + first, GL_DYNAMIC_STORAGE_BIT);
-    label(GL_BUFFER, buffer.id(), "octaray nodes");
-    if (paging.textures) {
-      GlObject texture = make_texture(GL_TEXTURE_BUFFER);
-      glTextureBuffer(texture.id(), GL_R32UI, buffer.id());
-      label(GL_TEXTURE, texture.id(), "octaray nodes");
-      textures.push_back(std::move(texture));
-    }
-    made.push_back(std::move(buffer));
-  }
-  if (!impl_->zero_page) {
-    impl_->zero_page = make_buffer();
-    glNamedBufferStorage(impl_->zero_page.id(), 4, &k_zero, 0);
-    label(GL_BUFFER, impl_->zero_page.id(), "octaray nodes (empty page)");
-  }
-  if (paging.textures && !impl_->zero_texture) {
-    impl_->zero_texture = make_texture(GL_TEXTURE_BUFFER);
-    glTextureBuffer(impl_->zero_texture.id(), GL_R32UI, impl_->zero_page.id());
-    label(GL_TEXTURE, impl_->zero_texture.id(), "octaray nodes (empty page)");
-  }
-  impl_->paging = paging;
-  impl_->node_textures = std::move(textures);
-  impl_->node_pages = std::move(made);
-  impl_->node_words = words;
+  impl_->nodes.store(svo, *paging);
   impl_->svo = svo.header();
   impl_->generation += 1;
   return {};
@@ -680,19 +560,12 @@ Status Renderer::upload(const Svo& svo) {
 Status Renderer::update_range(const Svo& svo, std::uint32_t first_word, std::uint32_t count) {
   if (!impl_->svo) return Error{"update_range: nothing uploaded (call upload() first)"};
   std::uint64_t size = svo.words().size();
-  if (size > impl_->node_words) {
+  if (size > impl_->nodes.words()) {
     return Error{"update_range: the tree has " + std::to_string(size) + " words, the node buffer " +
-                 std::to_string(impl_->node_words) + " (upload() it instead)"};
+                 std::to_string(impl_->nodes.words()) + " (upload() it instead)"};
   }
   if (first_word > size || count > size - first_word) return Error{"update_range: words outside the tree"};
-  std::uint64_t page_words = impl_->paging.page_words();
-  for (std::uint64_t at = first_word, end = std::uint64_t{first_word} + count; at < end;) {
-    std::uint64_t page = at / page_words, offset = at % page_words;
-    std::uint64_t n = std::min(end - at, page_words - offset);
-    glNamedBufferSubData(impl_->node_pages[page].id(), static_cast<GLintptr>(offset * 4), static_cast<GLsizeiptr>(n * 4),
-                         svo.words().data() + at);
-    at += n;
-  }
+  impl_->nodes.update(svo, first_word, count);
   impl_->svo = svo.header();
   impl_->generation += 1;
   return {};
@@ -841,9 +714,9 @@ void Renderer::finish() { glFinish(); }
 
 RendererStats Renderer::stats() {
   RendererStats s;
-  s.node_buffer_bytes = impl_->node_words * 4 + impl_->pool.bytes();
-  s.node_pages = static_cast<std::uint32_t>(impl_->node_pages.size());
-  s.node_textures = impl_->paging.textures && !impl_->node_pages.empty();
+  s.node_buffer_bytes = impl_->nodes.words() * 4 + impl_->pool.bytes();
+  s.node_pages = static_cast<std::uint32_t>(impl_->nodes.page_count());
+  s.node_textures = impl_->nodes.paging().textures && impl_->nodes.page_count() > 0;
   s.volumes_resident = impl_->pool_figures.resident;
   s.instances_waiting = impl_->pool_figures.waiting;
   s.instances_too_large = impl_->pool_figures.too_large;
