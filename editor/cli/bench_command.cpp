@@ -280,6 +280,134 @@ Result<ReprojectRow> measure_reprojection(const BenchOptions& opt, gl::Renderer&
 
 std::string on_off(bool b) { return b ? "on" : "off"; }
 
+// The renders of one tree: per backend (CPU where `cpu`, the GPU where
+// `gpu` is given, with the tree uploaded), LOD off/on, beam off/on.
+Status measure_renders(const BenchOptions& opt, const Svo& svo, Gpu* gpu, bool cpu, bool mesh, Table& renders,
+                       Json& scene_json) {
+  for (int backend = 0; backend < 2; ++backend) {
+    if ((backend == 0 && !cpu) || (backend == 1 && !gpu)) continue;
+    for (bool lod : {false, true}) {
+      for (bool beam : {false, true}) {
+        RenderSettings s{.lod_bias = lod ? 1.0f : 0.0f, .shadows = true, .beam = beam};
+        auto row = measure(opt, svo, backend == 1 ? gpu : nullptr, bench_camera(mesh), s);
+        if (!row) return row.error();
+        renders.rows.push_back({row->backend, std::to_string(row->branching), on_off(lod), on_off(beam), fixed(row->ms, 1),
+                                fixed(row->mrays, 2), std::to_string(row->rays), fixed(row->mean_iterations, 2),
+                                fixed(row->beam_steps_per_pixel, 3)});
+        scene_json["renders"].push_back({{"backend", row->backend}, {"branching", row->branching}, {"lod", lod},
+                                         {"beam", beam}, {"ms", row->ms}, {"mrays_per_s", row->mrays},
+                                         {"rays", row->rays}, {"primary_rays", row->primary},
+                                         {"iterations", row->iterations}, {"iterations_per_pixel", row->mean_iterations},
+                                         {"beam_steps_per_pixel", row->beam_steps_per_pixel}});
+      }
+    }
+  }
+  return {};
+}
+
+// Uploads a tree for the GPU rows; false (printed) where it does not fit.
+bool upload_for_rows(Gpu& gpu, const Svo& svo, Json& build_json) {
+  int b = static_cast<int>(svo.branching());
+  if (Status up = gpu.renderer->upload(svo); !up) {
+    std::printf("  gpu: b%d not measured: %s\n", b, up.error().message.c_str());
+    return false;
+  }
+  gl::RendererStats g = gpu.renderer->stats();
+  std::string store = g.node_pages <= 1 ? "one buffer"
+                                        : std::to_string(g.node_pages) + (g.node_textures ? " buffer textures" : " storage pages");
+  if (g.node_pages > 1) std::printf("  gpu: b%d tree in %s\n", b, store.c_str());
+  build_json["gpu_nodes"] = store;
+  return true;
+}
+
+// The goal figure: branching 64 + beam + LOD against plain branching 8.
+void report_goal(Json& scene_json, const std::string& backend) {
+  auto iterations = [&](int branching, bool lod, bool beam) -> double {
+    for (const auto& r : scene_json["renders"]) {
+      if (r["backend"] == backend && r["branching"] == branching && r["lod"] == lod && r["beam"] == beam) {
+        return r["iterations_per_pixel"].get<double>();
+      }
+    }
+    return 0.0;
+  };
+  double plain = iterations(8, false, false), best = iterations(64, true, true);
+  if (best > 0.0) {
+    std::printf("iterations per pixel, b64 + LOD + beam vs plain b8: %.2f vs %.2f (%.2fx fewer)\n", best, plain, plain / best);
+    scene_json["b64_lod_beam_vs_b8"] = plain / best;
+  }
+}
+
+// Reprojection along the camera path on the branching-8 tree: reused
+// surfaces confirmed by a short ray (the default), then trusted without one.
+Status report_reprojection(const BenchOptions& opt, Gpu& gpu, const Svo& b8, bool mesh, Json& scene_json) {
+  std::vector<Camera> cameras = sample_camera_path(bench_path(mesh), opt.frames);
+  Status up = gpu.renderer->upload(b8);
+  auto full = up ? render_full_path(opt, *gpu.renderer, cameras) : Result<PathFrames>(up.error());
+  if (!full) {
+    std::printf("  gpu: reprojection not measured: %s\n", full.error().message.c_str());
+    return {};
+  }
+  for (bool verify : {true, false}) {
+    auto rp = measure_reprojection(opt, *gpu.renderer, cameras, *full, verify);
+    if (!rp) return rp.error();
+    std::printf("reprojection (gpu, b8, %d frames, %s): %.1f%% of the pixels cast in full, %.1f%% by a short ray; "
+                "PSNR mean %.1f dB, worst %.1f dB; rays %.2fx, iterations %.2fx, GPU ms %.2fx of full renders\n",
+                opt.frames, verify ? "confirmed" : "trusted", 100.0 * rp->mean_recast, 100.0 * rp->mean_verified,
+                rp->mean_psnr, rp->worst_psnr, rp->rays_ratio, rp->iterations_ratio, rp->ms_ratio);
+    scene_json[verify ? "reprojection" : "reprojection_trusted"] = {
+        {"frames", opt.frames},          {"mean_recast_fraction", rp->mean_recast},
+        {"mean_verified_fraction", rp->mean_verified}, {"mean_psnr_db", rp->mean_psnr},
+        {"worst_psnr_db", rp->worst_psnr}, {"rays_ratio", rp->rays_ratio},
+        {"iterations_ratio", rp->iterations_ratio}, {"gpu_ms_ratio", rp->ms_ratio}};
+  }
+  return {};
+}
+
+// One scene of the protocol, printed as it goes; its JSON record.
+Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu, bool cpu) {
+  bool mesh = editor::is_mesh_path(bs.name);
+  auto t0 = std::chrono::steady_clock::now();
+  auto source = editor::resolve_scene(bs.name, {});
+  if (!source) return source.error();
+  double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("\n== %s, %u^3 (depth %d)%s%s\n", source->name.c_str(), 1u << bs.depth, bs.depth, bs.dag ? ", DAG" : "",
+              mesh ? (", loaded in " + fixed(load_ms, 0) + " ms").c_str() : "");
+  Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"dag", bs.dag}, {"load_ms", load_ms}, {"builds", Json::array()},
+                  {"renders", Json::array()}};
+  Table builds{{"branching", "made by", "ms", "peak heap", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
+  Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
+  std::optional<Svo> b8;
+  for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
+    // The generator builds branching 8; 64 and 512 are rebranched from
+    // it (the bytes a build would write, without sampling again).
+    BuildStats stats;
+    bool built = b == Branching::b8;
+    auto svo = built ? build(*source->generator, {.depth = bs.depth, .branching = b, .dag = bs.dag}, &stats)
+                     : rebranch(*b8, {.branching = b, .dag = bs.dag}, &stats);
+    if (!svo) return svo.error();
+    const char* made_by = built ? "build" : "rebranch b8";
+    builds.rows.push_back({std::to_string(static_cast<int>(b)), made_by, fixed(stats.wall_ms, 0),
+                           human_bytes(stats.peak_builder_bytes), human_bytes(stats.peak_rss_bytes),
+                           std::to_string(stats.nodes), human_bytes(stats.bytes), std::to_string(stats.shared_blocks)});
+    scene_json["builds"].push_back({{"branching", static_cast<int>(b)}, {"made_by", made_by}, {"wall_ms", stats.wall_ms},
+                                    {"peak_builder_bytes", stats.peak_builder_bytes}, {"peak_rss_bytes", stats.peak_rss_bytes},
+                                    {"nodes", stats.nodes}, {"bytes", stats.bytes}, {"shared_blocks", stats.shared_blocks}});
+    bool gpu_rows = gpu.renderer && upload_for_rows(gpu, *svo, scene_json["builds"].back());
+    if (Status st = measure_renders(opt, *svo, gpu_rows ? &gpu : nullptr, cpu, mesh, renders, scene_json); !st) {
+      return st.error();
+    }
+    if (built) b8 = std::move(*svo);
+  }
+  builds.print(stdout);
+  std::printf("\n");
+  renders.print(stdout);
+  report_goal(scene_json, cpu ? "cpu" : "gpu");
+  if (gpu.renderer && b8) {
+    if (Status st = report_reprojection(opt, gpu, *b8, mesh, scene_json); !st) return st.error();
+  }
+  return scene_json;
+}
+
 int run_bench(const BenchOptions& opt) {
   constexpr std::string_view k_cmd = "bench";
   std::vector<BenchScene> scenes = protocol_scenes(opt);
@@ -315,106 +443,9 @@ int run_bench(const BenchOptions& opt) {
                   {"platform", gpu.context->platform()}};
   }
   for (const BenchScene& bs : scenes) {
-    bool mesh = editor::is_mesh_path(bs.name);
-    auto t0 = std::chrono::steady_clock::now();
-    auto source = editor::resolve_scene(bs.name, {});
-    if (!source) return fail(k_cmd, source.error().message, k_exit_error);
-    double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("\n== %s, %u^3 (depth %d)%s%s\n", source->name.c_str(), 1u << bs.depth, bs.depth, bs.dag ? ", DAG" : "",
-                mesh ? (", loaded in " + fixed(load_ms, 0) + " ms").c_str() : "");
-    Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"dag", bs.dag}, {"load_ms", load_ms}, {"builds", Json::array()},
-                    {"renders", Json::array()}};
-    Table builds{{"branching", "made by", "ms", "peak heap", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
-    Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
-    std::optional<Svo> b8;
-    for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
-      // The generator builds branching 8; 64 and 512 are rebranched from
-      // it (the bytes a build would write, without sampling again).
-      BuildStats stats;
-      bool built = b == Branching::b8;
-      auto svo = built ? build(*source->generator, {.depth = bs.depth, .branching = b, .dag = bs.dag}, &stats)
-                       : rebranch(*b8, {.branching = b, .dag = bs.dag}, &stats);
-      if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
-      const char* made_by = built ? "build" : "rebranch b8";
-      builds.rows.push_back({std::to_string(static_cast<int>(b)), made_by, fixed(stats.wall_ms, 0),
-                             human_bytes(stats.peak_builder_bytes), human_bytes(stats.peak_rss_bytes),
-                             std::to_string(stats.nodes), human_bytes(stats.bytes), std::to_string(stats.shared_blocks)});
-      scene_json["builds"].push_back({{"branching", static_cast<int>(b)}, {"made_by", made_by}, {"wall_ms", stats.wall_ms},
-                                      {"peak_builder_bytes", stats.peak_builder_bytes}, {"peak_rss_bytes", stats.peak_rss_bytes},
-                                      {"nodes", stats.nodes}, {"bytes", stats.bytes}, {"shared_blocks", stats.shared_blocks}});
-      bool gpu_ok = gpu.renderer != nullptr;
-      if (gpu_ok) {
-        if (Status up = gpu.renderer->upload(*svo); !up) {
-          std::printf("  gpu: b%d not measured: %s\n", static_cast<int>(b), up.error().message.c_str());
-          gpu_ok = false;
-        } else {
-          gl::RendererStats g = gpu.renderer->stats();
-          std::string store = g.node_pages <= 1 ? "one buffer"
-                                                : std::to_string(g.node_pages) + (g.node_textures ? " buffer textures" : " storage pages");
-          if (g.node_pages > 1) std::printf("  gpu: b%d tree in %s\n", static_cast<int>(b), store.c_str());
-          scene_json["builds"].back()["gpu_nodes"] = store;
-        }
-      }
-      for (int backend = 0; backend < 2; ++backend) {
-        if ((backend == 0 && !cpu) || (backend == 1 && !gpu_ok)) continue;
-        for (bool lod : {false, true}) {
-          for (bool beam : {false, true}) {
-            RenderSettings s{.lod_bias = lod ? 1.0f : 0.0f, .shadows = true, .beam = beam};
-            auto row = measure(opt, *svo, backend == 1 ? &gpu : nullptr, bench_camera(mesh), s);
-            if (!row) return fail(k_cmd, row.error().message, k_exit_error);
-            renders.rows.push_back({row->backend, std::to_string(row->branching), on_off(lod), on_off(beam), fixed(row->ms, 1),
-                                    fixed(row->mrays, 2), std::to_string(row->rays), fixed(row->mean_iterations, 2),
-                                    fixed(row->beam_steps_per_pixel, 3)});
-            scene_json["renders"].push_back({{"backend", row->backend}, {"branching", row->branching}, {"lod", lod},
-                                             {"beam", beam}, {"ms", row->ms}, {"mrays_per_s", row->mrays},
-                                             {"rays", row->rays}, {"primary_rays", row->primary},
-                                             {"iterations", row->iterations}, {"iterations_per_pixel", row->mean_iterations},
-                                             {"beam_steps_per_pixel", row->beam_steps_per_pixel}});
-          }
-        }
-      }
-      if (built) b8 = std::move(*svo);
-    }
-    builds.print(stdout);
-    std::printf("\n");
-    renders.print(stdout);
-    // The goal figure: branching 64 + beam + LOD against plain branching 8.
-    auto iterations = [&](const std::string& backend, int branching, bool lod, bool beam) -> double {
-      for (const auto& r : scene_json["renders"]) {
-        if (r["backend"] == backend && r["branching"] == branching && r["lod"] == lod && r["beam"] == beam) {
-          return r["iterations_per_pixel"].get<double>();
-        }
-      }
-      return 0.0;
-    };
-    std::string ref = cpu ? "cpu" : "gpu";
-    double plain = iterations(ref, 8, false, false), best = iterations(ref, 64, true, true);
-    if (best > 0.0) {
-      std::printf("iterations per pixel, b64 + LOD + beam vs plain b8: %.2f vs %.2f (%.2fx fewer)\n", best, plain, plain / best);
-      scene_json["b64_lod_beam_vs_b8"] = plain / best;
-    }
-    if (gpu.renderer && b8) {
-      std::vector<Camera> cameras = sample_camera_path(bench_path(mesh), opt.frames);
-      Status up = gpu.renderer->upload(*b8);
-      auto full = up ? render_full_path(opt, *gpu.renderer, cameras) : Result<PathFrames>(up.error());
-      if (!full) std::printf("  gpu: reprojection not measured: %s\n", full.error().message.c_str());
-      // Reused surfaces confirmed by a short ray (the default), then trusted without one.
-      for (bool verify : {true, false}) {
-        if (!full) break;
-        auto rp = measure_reprojection(opt, *gpu.renderer, cameras, *full, verify);
-        if (!rp) return fail(k_cmd, rp.error().message, k_exit_error);
-        std::printf("reprojection (gpu, b8, %d frames, %s): %.1f%% of the pixels cast in full, %.1f%% by a short ray; "
-                    "PSNR mean %.1f dB, worst %.1f dB; rays %.2fx, iterations %.2fx, GPU ms %.2fx of full renders\n",
-                    opt.frames, verify ? "confirmed" : "trusted", 100.0 * rp->mean_recast, 100.0 * rp->mean_verified,
-                    rp->mean_psnr, rp->worst_psnr, rp->rays_ratio, rp->iterations_ratio, rp->ms_ratio);
-        scene_json[verify ? "reprojection" : "reprojection_trusted"] = {
-            {"frames", opt.frames},          {"mean_recast_fraction", rp->mean_recast},
-            {"mean_verified_fraction", rp->mean_verified}, {"mean_psnr_db", rp->mean_psnr},
-            {"worst_psnr_db", rp->worst_psnr}, {"rays_ratio", rp->rays_ratio},
-            {"iterations_ratio", rp->iterations_ratio}, {"gpu_ms_ratio", rp->ms_ratio}};
-      }
-    }
-    out["scenes"].push_back(scene_json);
+    auto scene = bench_scene(opt, bs, gpu, cpu);
+    if (!scene) return fail(k_cmd, scene.error().message, k_exit_error);
+    out["scenes"].push_back(std::move(*scene));
   }
   double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   out["total_s"] = total_s;
