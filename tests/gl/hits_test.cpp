@@ -147,5 +147,28 @@ TEST_F(GlTest, EveryRenderModeMatchesTheCpuImage) {
   }
 }
 
+// read_color() reads a frame in bands of rows (4 MiB of float RGBA each, for
+// GL's 32-bit sizes): a frame of two bands, the second partial, is read whole.
+TEST_F(GlTest, ColourOfAFrameOfSeveralReadBandsMatchesTheCpuImage) {
+  BoxesGenerator generator(33u, 7, 10, 6);
+  auto svo = build(generator, build_desc(7, Branching::b8));
+  ASSERT_TRUE(svo.ok());
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(*svo).ok());
+  constexpr int k_width = 512, k_height = 600;  // 512 x 16 bytes a row: bands of 512 rows
+  Camera camera = look_at({1.7f, 1.3f, 1.9f}, {0.5f, 0.45f, 0.5f});
+  RenderSettings settings;  // shaded: the sky's colour differs from row to row
+  auto cpu = render_cpu(*svo, camera, settings, {.width = k_width, .height = k_height});
+  ASSERT_TRUE(cpu.ok());
+  ASSERT_TRUE(renderer->render(camera, settings, k_width, k_height).ok());
+  auto color = renderer->read_color();
+  ASSERT_TRUE(color.ok()) << color.error().message;
+  ASSERT_EQ(color->size(), cpu->color.size());
+  HitDiff diff;
+  compare_colors(*cpu, *color, diff);
+  EXPECT_LT(diff.max_color_error, 1e-4f);
+}
+
 }  // namespace
 }  // namespace octaray::test

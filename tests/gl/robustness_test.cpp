@@ -164,6 +164,7 @@ TEST_F(PagedNodesTest, TreeLargerThanEveryPageIsAnErrorNamingTheLimit) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message.find("8 pages of 64 bytes"), std::string::npos) << st.error().message;
   EXPECT_NE(st.error().message.find("16 buffer textures of 64 bytes"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("or max_storage_block_bytes"), std::string::npos) << st.error().message;
   EXPECT_FALSE(renderer->render(Camera{}, {}, 8, 8).ok());  // nothing was uploaded
 }
 

@@ -1,5 +1,7 @@
 #include "gl/gl_state.hpp"
 
+#include <algorithm>
+
 #include "octaray/layout.h"
 
 namespace octaray::gl {
@@ -72,7 +74,11 @@ ScopedGlState::~ScopedGlState() {
 }
 
 void ScopedGlState::save_compute() {
-  for (std::size_t i = 0; i < storage_.size(); ++i) storage_[i] = save_slot<BufferSlot>(k_storage_names, k_storage_slots[i]);
+  // k_storage_slots ascend; a slot past GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS is never bound.
+  const auto bindings = static_cast<GLuint>(std::max(get_int(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS), 0));
+  storage_slots_ = 0;
+  while (storage_slots_ < storage_.size() && k_storage_slots[storage_slots_] < bindings) ++storage_slots_;
+  for (std::size_t i = 0; i < storage_slots_; ++i) storage_[i] = save_slot<BufferSlot>(k_storage_names, k_storage_slots[i]);
   for (std::size_t i = 0; i < uniform_.size(); ++i) uniform_[i] = save_slot<BufferSlot>(k_uniform_names, k_uniform_slots[i]);
   generic_storage_ = get_int(GL_SHADER_STORAGE_BUFFER_BINDING);
   generic_uniform_ = get_int(GL_UNIFORM_BUFFER_BINDING);
@@ -87,7 +93,7 @@ void ScopedGlState::save_compute() {
 
 void ScopedGlState::restore_compute() const {
   // Indexed binds also set the generic binding point: restore that last.
-  for (std::size_t i = 0; i < storage_.size(); ++i) restore_slot(GL_SHADER_STORAGE_BUFFER, k_storage_slots[i], storage_[i]);
+  for (std::size_t i = 0; i < storage_slots_; ++i) restore_slot(GL_SHADER_STORAGE_BUFFER, k_storage_slots[i], storage_[i]);
   for (std::size_t i = 0; i < uniform_.size(); ++i) restore_slot(GL_UNIFORM_BUFFER, k_uniform_slots[i], uniform_[i]);
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, static_cast<GLuint>(generic_storage_));
   glBindBuffer(GL_UNIFORM_BUFFER, static_cast<GLuint>(generic_uniform_));

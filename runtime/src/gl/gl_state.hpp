@@ -52,6 +52,7 @@ class ScopedGlState {
   unsigned parts_;
   GLint program_ = 0;
   // compute
+  std::size_t storage_slots_ = 0;         // of storage_: the slots the context has (the node pages' may be missing)
   std::array<BufferSlot, 18> storage_{};  // nodes, hits, stats, beam, history in/out, reprojection, instances,
                                           // tiles, changed rectangles, cull records, node pages 1..7
   std::array<BufferSlot, 2> uniform_{};  // frame, reprojection parameters

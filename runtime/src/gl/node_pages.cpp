@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 
 #include "octaray/layout.h"
 
@@ -20,13 +21,15 @@ std::uint64_t storage_block_limit(const RendererDesc& d) {
 
 // Pages of at most `bytes` (the storage block limit), and
 // OCTARAY_MAX_NODE_PAGES of them where the compute shaders may have that
-// many storage blocks beside the raycaster's own 8 (else one page); the word
-// count stays below 2^31.
+// many storage blocks beside the raycaster's others and the context has
+// their binding points (else one page); the word count stays below 2^31.
 NodePaging storage_paging(std::uint64_t bytes) {
-  GLint blocks = 0;
+  GLint blocks = 0, bindings = 0;
   glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &blocks);
+  glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &bindings);
   NodePaging paging;
-  paging.pages = blocks - 8 >= OCTARAY_MAX_NODE_PAGES ? OCTARAY_MAX_NODE_PAGES : 1;
+  bool room = blocks - 8 >= OCTARAY_MAX_NODE_PAGES && bindings >= OCTARAY_BINDING_NODE_PAGES + OCTARAY_MAX_NODE_PAGES - 1;
+  paging.pages = room ? OCTARAY_MAX_NODE_PAGES : 1;
   paging.page_log2 = std::min(static_cast<int>(std::bit_width(bytes / 4)) - 1, 28);
   return paging;
 }
@@ -69,6 +72,7 @@ std::string NodePaging::describe() const {
 
 NodePages::NodePages(const RendererDesc& desc)
     : block_limit_(storage_block_limit(desc)),
+      capped_(desc.max_storage_block_bytes > 0),
       storage_paging_(storage_paging(block_limit_)),
       texture_paging_(texture_paging(desc)),
       paging_(storage_paging_),
@@ -82,10 +86,12 @@ NodePages::NodePages(const RendererDesc& desc)
 Result<NodePaging> NodePages::paging_for(std::uint64_t words) const {
   if (storage_paging_.holds(words)) return storage_paging_;
   if (texture_paging_.holds(words)) return texture_paging_;
-  std::string textures =
-      texture_paging_.pages > 0 ? " and " + texture_paging_.describe() + " (GL_MAX_TEXTURE_BUFFER_SIZE)" : "";
+  const char* cap = capped_ ? " or max_storage_block_bytes" : "";
+  std::string textures = texture_paging_.pages > 0
+                             ? " and " + texture_paging_.describe() + " (GL_MAX_TEXTURE_BUFFER_SIZE" + cap + ")"
+                             : "";
   return Error{"node buffer of " + std::to_string(words * 4) + " bytes exceeds " + storage_paging_.describe() +
-               " (GL_MAX_SHADER_STORAGE_BLOCK_SIZE and GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS)" + textures};
+               " (GL_MAX_SHADER_STORAGE_BLOCK_SIZE" + cap + ", GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS)" + textures};
 }
 
 void NodePages::store(const Svo& svo, const NodePaging& paging) {
@@ -108,6 +114,7 @@ void NodePages::store(const Svo& svo, const NodePaging& paging) {
 }
 
 void NodePages::update(const Svo& svo, std::uint64_t first, std::uint64_t count) {
+  assert(first + count <= words_ && first + count <= svo.words().size());
   const std::uint64_t page_words = paging_.page_words();
   for (std::uint64_t at = first, end = first + count; at < end;) {
     std::uint64_t page = at / page_words, offset = at % page_words;

@@ -25,6 +25,8 @@ struct NodePaging {
   std::uint64_t page_words() const { return std::uint64_t{1} << page_log2; }
   std::uint64_t pages_for(std::uint64_t words) const { return (words + page_words() - 1) / page_words(); }
   bool holds(std::uint64_t words) const { return pages > 0 && pages_for(words) <= static_cast<std::uint64_t>(pages); }
+  // Do shaders reading a tree of `words` need the paged variant (several pages, or textures)?
+  bool needs_paged_shaders(std::uint64_t words) const { return textures || pages_for(words) > 1; }
   // The shader defines of this split (nodes.glsl).
   std::string defines() const;
   std::string describe() const;
@@ -39,14 +41,15 @@ class NodePages {
   // limit, or desc.max_storage_block_bytes where smaller (at least one word).
   std::uint64_t block_limit() const { return block_limit_; }
   // How a tree of `words` words is split: storage pages where they hold it,
-  // else buffer textures. Error: neither holds it (the message names both).
+  // else buffer textures. Error: neither holds it (the message names the
+  // limits that bound them).
   Result<NodePaging> paging_for(std::uint64_t words) const;
   // Replaces the stored words by the tree's, split as `paging` (from
   // paging_for) says. The old buffers go first, so a replaced tree never
   // holds GPU memory beside the new one.
   void store(const Svo& svo, const NodePaging& paging);
-  // Rewrites words [first, first + count) of the stored tree from `svo`
-  // (the caller checks that they lie inside it).
+  // Rewrites words [first, first + count) of the stored tree from `svo`;
+  // they must lie inside it (the caller checks).
   void update(const Svo& svo, std::uint64_t first, std::uint64_t count);
   // Binds the pages where the shaders of paged() read them.
   void bind() const;
@@ -55,10 +58,11 @@ class NodePages {
   std::uint64_t words() const { return words_; }
   std::size_t page_count() const { return buffers_.size(); }
   // Do the shaders need the paged variant (several pages, or textures)?
-  bool paged() const { return buffers_.size() > 1 || paging_.textures; }
+  bool paged() const { return paging_.needs_paged_shaders(words_); }
 
  private:
   std::uint64_t block_limit_ = 4;
+  bool capped_ = false;                          // desc.max_storage_block_bytes set
   NodePaging storage_paging_, texture_paging_;  // the two ways a tree may be split
   NodePaging paging_;                           // the stored tree's: one of them
   std::vector<GlObject> buffers_;               // paging_.page_words() words each, but the last

@@ -7,6 +7,7 @@
 // to GL_MAX_SHADER_STORAGE_BLOCK_SIZE.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -32,8 +33,9 @@ class NodePool {
   // newer revision) are freed at once, so the pool holds no more than the
   // World does (plus volumes not drawn lately, freed after 120 frames).
   PoolFigures prepare(const World& world, WorldDraw& draw, std::uint64_t budget);
-  // The pool's buffer never exceeds this (the renderer's storage block limit).
-  void set_max_bytes(std::uint64_t bytes) { max_words_ = bytes / 4; }
+  // The pool's buffer never exceeds this (the renderer's storage block
+  // limit), nor 2^31 words (offsets are 32-bit in the shaders).
+  void set_max_bytes(std::uint64_t bytes) { max_words_ = std::min<std::uint64_t>(bytes / 4, std::uint64_t{1} << 31); }
   GLuint buffer() const { return buffer_.id(); }
   std::uint64_t bytes() const { return capacity_ * 4; }
 

@@ -43,6 +43,9 @@ std::string raycast_defines(const RendererDesc& d) {
 
 std::string stats_define(const RendererDesc& d) { return std::string("#define OCTARAY_GPU_STATS ") + (d.gpu_stats ? "1\n" : "0\n"); }
 
+// read_color() reads the frame in bands of at most this many bytes.
+constexpr std::size_t k_read_band_bytes = std::size_t{1} << 22;
+
 std::string present_defines() { return "#define OCTARAY_PRESENT_UNIT " + std::to_string(k_present_unit) + "\n"; }
 
 std::uint64_t texel_bytes(GLenum format) {
@@ -194,7 +197,6 @@ struct Renderer::Impl {
   GlObject frame_ubo = make_buffer(), reproject_ubo = make_buffer(), vertex_array = make_vertex_array(),
            sampler = make_sampler();
   NodePages nodes;                // the uploaded tree's words
-  std::uint64_t block_limit = 4;  // bytes of the largest storage buffer range bound (nodes.block_limit())
   // Shaders that read the storage pages, and the buffer textures, each made
   // by the first upload that needs them (a page test per node word costs, so
   // one page keeps the plain shaders).
@@ -233,7 +235,7 @@ Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgr
     : desc(d), raycast_program(std::move(raycast_p)), present_program(std::move(present_p)),
       beam_program(std::move(beam_p)), splat_depth_program(std::move(splat_depth_p)),
       splat_pick_program(std::move(splat_pick_p)), world_program(std::move(world_p)), timeline(d.gpu_timers, d.gpu_stats),
-      nodes(d), block_limit(nodes.block_limit()) {
+      nodes(d) {
   glNamedBufferStorage(frame_ubo.id(), sizeof(shader::FrameParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferStorage(reproject_ubo.id(), sizeof(ReprojectParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
   label(GL_BUFFER, reproject_ubo.id(), "octaray reprojection");
@@ -259,7 +261,7 @@ Target Renderer::Impl::own_target(int width, int height) {
 // Records for `pixels`, but never more than one storage block holds: the
 // pixels past it write none (raycast.comp checks the bound range).
 void Renderer::Impl::reserve_hits(std::uint64_t pixels) {
-  pixels = std::max<std::uint64_t>(std::min<std::uint64_t>(pixels, block_limit / sizeof(HitRecord)), 1);  // a buffer is never empty
+  pixels = std::max<std::uint64_t>(std::min<std::uint64_t>(pixels, nodes.block_limit() / sizeof(HitRecord)), 1);  // a buffer is never empty
   if (pixels <= hit_capacity) return;
   hits = make_buffer();
   glNamedBufferStorage(hits.id(), static_cast<GLsizeiptr>(pixels * sizeof(HitRecord)), nullptr, 0);
@@ -302,11 +304,11 @@ ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const 
 // history records would not fit one storage block (logged once per size).
 RenderSettings Renderer::Impl::fit_history(const RenderSettings& settings, int width, int height) {
   std::uint64_t pixels = pixel_count(width, height), bytes = pixels * sizeof(HistoryRecord);
-  if (!settings.reprojection || bytes <= block_limit) return settings;
+  if (!settings.reprojection || bytes <= nodes.block_limit()) return settings;
   if (history_refused != pixels) {
     log(LogLevel::warning, "render: reprojection is off for " + std::to_string(width) + "x" + std::to_string(height) +
                                " frames: their history needs " + std::to_string(bytes) + " bytes, over the " +
-                               std::to_string(block_limit) + "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)");
+                               std::to_string(nodes.block_limit()) + "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)");
   }
   history_refused = pixels;
   RenderSettings fitted = settings;
@@ -443,10 +445,10 @@ Status Renderer::Impl::raycast_world(const Target& target, const World& world, c
       {"instance bounds", n_drawn * sizeof(shader::InstanceCull)},
       {"screen-tile lists", draw.tiles.size() * 4ull}};
   for (const auto& [what, bytes] : buffers) {
-    if (bytes > block_limit) {
+    if (bytes > nodes.block_limit()) {
       previous_world.valid = false;
       return Error{std::string("the world's ") + what + " need " + std::to_string(bytes) + " bytes, over the " +
-                   std::to_string(block_limit) +
+                   std::to_string(nodes.block_limit()) +
                    "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes): draw fewer "
                    "instances or a smaller image"};
     }
@@ -516,6 +518,12 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
     return Error{"Renderer::create: needs a current OpenGL 4.5 core context (found GL " +
                  std::to_string(epoxy_gl_version() / 10) + "." + std::to_string(epoxy_gl_version() % 10) + ")"};
   }
+  GLint bindings = 0;
+  glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &bindings);
+  if (bindings < OCTARAY_BINDING_CULL + 1) {
+    return Error{"Renderer::create: needs " + std::to_string(OCTARAY_BINDING_CULL + 1) +
+                 " shader storage buffer bindings (GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS is " + std::to_string(bindings) + ")"};
+  }
   if (desc.debug_output) forward_debug_output();
   ShaderFiles files(desc.shader_dir);
   auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(desc));
@@ -532,7 +540,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDesc& desc) {
   if (!world) return world.error();
   auto impl = std::make_unique<Impl>(desc, std::move(*raycast), std::move(*present), std::move(*beam),
                                      std::move(*splat_depth), std::move(*splat_pick), std::move(*world));
-  impl->pool.set_max_bytes(impl->block_limit);
+  impl->pool.set_max_bytes(impl->nodes.block_limit());
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -543,7 +551,7 @@ Status Renderer::upload(const Svo& svo) {
   auto paging = impl_->nodes.paging_for(words);
   if (!paging) return Error{"upload: " + paging.error().message};
   auto& shaders = paging->textures ? impl_->texture_paged : impl_->storage_paged;
-  if ((paging->pages_for(words) > 1 || paging->textures) && !shaders) {
+  if (paging->needs_paged_shaders(words) && !shaders) {
     ShaderFiles files(impl_->desc.shader_dir);
     auto raycast = ShaderProgram::compute(files, "raycast.comp", raycast_defines(impl_->desc) + paging->defines());
     if (!raycast) return Error{"upload: " + raycast.error().message};
@@ -655,7 +663,16 @@ Result<std::vector<glm::vec3>> Renderer::read_color() {
   {
     ScopedGlState saved(k_pack_state);
     set_default_pack_state();
-    glGetTextureImage(t.texture, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(rgba.size() * sizeof(float)), rgba.data());
+    // In bands of rows: the read's size is a 32-bit GLsizei (a 16384 x 8192
+    // float frame would pass it).
+    const std::size_t row_floats = static_cast<std::size_t>(t.width) * 4;
+    const int band = static_cast<int>(std::clamp<std::size_t>(k_read_band_bytes / (row_floats * sizeof(float)), 1, t.height));
+    for (int y = 0; y < t.height; y += band) {
+      int rows = std::min(band, t.height - y);
+      glGetTextureSubImage(t.texture, 0, 0, y, 0, t.width, rows, 1, GL_RGBA, GL_FLOAT,
+                           static_cast<GLsizei>(static_cast<std::size_t>(rows) * row_floats * sizeof(float)),
+                           rgba.data() + static_cast<std::size_t>(y) * row_floats);
+    }
   }
   std::vector<glm::vec3> out(pixel_count(t.width, t.height));
   for (int y = 0; y < t.height; ++y) {
@@ -678,7 +695,7 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
   if (!impl_->hits_complete) {
     return Error{"read_hits: the hit records of a " + std::to_string(w) + "x" + std::to_string(h) + " frame need " +
                  std::to_string(pixel_count(w, h) * sizeof(HitRecord)) + " bytes, over the " +
-                 std::to_string(impl_->block_limit) +
+                 std::to_string(impl_->nodes.block_limit()) +
                  "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes); the frame wrote none past it"};
   }
   std::vector<HitRecord> records(pixel_count(w, h));
