@@ -417,7 +417,7 @@ int run_bench(const BenchOptions& opt) {
     if (editor::is_mesh_path(bs.name)) {
       if (Status s = check_regular_file(bs.name); !s) return fail(k_cmd, s.error().message, k_exit_error);
     } else if (auto g = procgen::make_scene(bs.name); !g) {
-      return fail(k_cmd, g.error().message, k_exit_usage);
+      return fail(k_cmd, g.error().message, k_exit_error);  // an unknown scene: bad input, as for render and build
     }
   }
   Gpu gpu;
@@ -449,7 +449,7 @@ int run_bench(const BenchOptions& opt) {
   }
   double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   out["total_s"] = total_s;
-  if (Status s = write_file_atomic(opt.json, out.dump(2) + "\n"); !s) return fail(k_cmd, s.error().message, k_exit_error);
+  if (Status s = write_file_atomic(opt.json, json_text(out)); !s) return fail(k_cmd, s.error().message, k_exit_error);
   std::printf("\nthe protocol took %.1f s; wrote %s\n", total_s, opt.json.c_str());
   return k_exit_ok;
 }
@@ -478,8 +478,16 @@ Command add_bench_command(CLI::App& app) {
       ->check(CLI::Range(1, 1 << 20))->capture_default_str();
   sub->add_option("--stream-threads", opt->stream.threads, "Streaming worker threads")->check(CLI::Range(1, 64))->capture_default_str();
   sub->footer("Protocol: see the top of editor/cli/bench_command.cpp and the README's Benchmark section.");
-  return {sub, [opt] {
+  return {sub, [opt, sub] {
             if (!opt->streaming) return run_bench(*opt);
+            for (const char* name : {"scenes", "--depth", "--runs", "--frames", "--models", "--quick", "--dag"}) {
+              if (sub->count(name) > 0) {
+                return fail("bench", std::string(name) + " is an option of the protocol, not of --streaming", k_exit_usage);
+              }
+            }
+            if (Status s = check_outputs({{"--json", opt->json, {".json"}}}, {}); !s) {
+              return fail("bench", s.error().message, k_exit_usage);
+            }
             opt->stream.width = opt->width, opt->stream.height = opt->height;
             opt->stream.backend = opt->backend, opt->stream.json = opt->json;
             return run_stream_bench(opt->stream);

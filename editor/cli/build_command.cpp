@@ -157,7 +157,7 @@ int save_and_report(const BuildOptions& opt, const Svo& svo, const BuildStats& s
   std::uint64_t file_bytes = std::filesystem::file_size(output, ec);
   if (ec) file_bytes = 0;
   if (opt.json) {
-    std::printf("%s\n", stats_json(std::move(source), opt, svo, stats, file_bytes).dump(2).c_str());
+    std::fputs(json_text(stats_json(std::move(source), opt, svo, stats, file_bytes)).c_str(), stdout);
   } else {
     print_stats(scene, load, opt, svo, stats, file_bytes);
   }

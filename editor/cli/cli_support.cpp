@@ -25,17 +25,11 @@ bool looks_numeric(const std::string& s) {
 
 }  // namespace
 
-namespace {
-
-// Two names of one file: compared after resolving ".", ".." and links (the
-// file need not exist yet).
 bool same_file(const std::string& a, const std::string& b) {
   std::error_code ea, eb;
   std::filesystem::path pa = std::filesystem::weakly_canonical(a, ea), pb = std::filesystem::weakly_canonical(b, eb);
   return !ea && !eb && pa == pb;
 }
-
-}  // namespace
 
 Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i) {
@@ -73,6 +67,8 @@ int fail(std::string_view command, std::string_view message, int code) {
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+std::string json_text(const Json& j) { return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; }
 
 std::string fixed(double value, int decimals) {
   char buf[64];

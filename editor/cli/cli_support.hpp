@@ -38,6 +38,10 @@ struct OutputFile {
 // would replace) or as another output (one would overwrite the other).
 Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs);
 
+// Two names of one file: compared after resolving ".", ".." and links (the
+// file need not exist yet).
+bool same_file(const std::string& a, const std::string& b);
+
 // Prints "octaray <command>: error: <message>" to stderr and returns `code`.
 int fail(std::string_view command, std::string_view message, int code);
 
@@ -50,6 +54,9 @@ std::string human_bytes(std::uint64_t bytes);
 std::string bytes_with_human(std::uint64_t bytes);
 // Fixed-point number with `decimals` digits.
 std::string fixed(double value, int decimals);
+// JSON text, indented, with a newline: bytes that are not UTF-8 (a file
+// name in another encoding) become U+FFFD rather than an exception.
+std::string json_text(const Json& j);
 // Human names of a branching: "8 (1 bit per axis per level)".
 std::string branching_text(Branching b);
 

@@ -106,7 +106,7 @@ int run_info(const InfoOptions& opt) {
   std::uint64_t solid = svo->solid_voxels();
   std::vector<LevelRow> rows = level_rows(*svo);
   if (opt.json) {
-    std::printf("%s\n", info_json(opt, *svo, file_bytes, solid, rows).dump(2).c_str());
+    std::fputs(json_text(info_json(opt, *svo, file_bytes, solid, rows)).c_str(), stdout);
   } else {
     print_info(opt, *svo, file_bytes, solid, rows);
   }

@@ -2,6 +2,7 @@
 // a glTF mesh -> a PNG/EXR image, with optional per-pixel hit data (--aov)
 // and frame statistics (--stats-json). Command-line options override the
 // scene file.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -51,6 +52,11 @@ Result<glm::vec3> parse_vec3(const std::string& option, const std::string& text)
   if (std::sscanf(text.c_str(), "%f,%f,%f%c", &v.x, &v.y, &v.z, &tail) != 3 || !std::isfinite(v.x) ||
       !std::isfinite(v.y) || !std::isfinite(v.z)) {
     return Error{option + ": expected x,y,z (three finite numbers), got '" + text + "'"};
+  }
+  // As a scene file's camera: far enough for any view of the unit volume,
+  // near enough that the view's basis stays finite.
+  if (std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}) > 1e6f) {
+    return Error{option + ": each coordinate must lie within -1e6..1e6, got '" + text + "'"};
   }
   return v;
 }
@@ -235,7 +241,7 @@ Status write_stats_json(const std::string& path, const editor::SceneFile& scene,
   Json j{{"width", scene.width}, {"height", scene.height}, {"mode", std::string(to_string(scene.render.mode))},
          {"backend", backend}};
   j.update(frame_json(s, scene));
-  return write_file_atomic(path, j.dump(2) + "\n");
+  return write_file_atomic(path, json_text(j));
 }
 
 // "frames/%04d.png" with frame number n; errors for a pattern without
@@ -264,6 +270,25 @@ std::string image_output(const RenderOptions& opt) {
 
 // The frame names of --path: -o, or frames/%04d.png.
 std::string frame_pattern(const RenderOptions& opt) { return opt.output.empty() ? "frames/%04d.png" : opt.output; }
+
+// Frames along --path without --frames.
+constexpr int k_default_frames = 60;
+
+// No frame of `pattern` 1..count may be one of `files` (an input, the
+// --stats-json file): frames are many, so names are compared first.
+Status check_frames(const std::string& pattern, int count, const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
+    if (f.empty()) continue;
+    std::string name = std::filesystem::path(f).filename().string();
+    for (int n = 1; n <= count; ++n) {
+      std::string frame = *frame_name(pattern, n);
+      if (std::filesystem::path(frame).filename().string() == name && same_file(frame, f)) {
+        return Error{"-o " + pattern + ": frame " + std::to_string(n) + " would replace " + f};
+      }
+    }
+  }
+  return {};
+}
 
 // Renders every frame of a camera path: on the GPU through one renderer,
 // so reprojection carries from frame to frame; on the CPU each frame in full.
@@ -335,7 +360,7 @@ int run_path(const RenderOptions& opt, const CameraPath& path, const editor::Sce
   if (!opt.stats_json.empty()) {
     Json j{{"path", opt.path}, {"backend", backend}, {"width", scene.width}, {"height", scene.height},
            {"mean_recast_fraction", mean_recast}, {"frames", frames}};
-    if (Status s = write_file_atomic(opt.stats_json, j.dump(2) + "\n"); !s) return fail(k_cmd, s.error().message, k_exit_error);
+    if (Status s = write_file_atomic(opt.stats_json, json_text(j)); !s) return fail(k_cmd, s.error().message, k_exit_error);
   }
   return k_exit_ok;
 }
@@ -356,20 +381,32 @@ int run_render(const RenderOptions& opt) {
     if (!path) return fail(k_cmd, path.error().message, k_exit_error);
     auto first = frame_name(frame_pattern(opt), 1);
     if (!first) return fail(k_cmd, first.error().message, k_exit_usage);
+    // The frames' format (their folders are made as they are written).
+    auto named = [&](const std::string& ext) { return editor::has_extension(*first, ext); };
+    if (std::none_of(k_image_extensions.begin(), k_image_extensions.end(), named)) {
+      std::string list;
+      for (const std::string& e : k_image_extensions) list += (list.empty() ? "" : ", ") + e;
+      return fail(k_cmd, "-o " + frame_pattern(opt) + ": frame names must end in " + list, k_exit_usage);
+    }
   } else {
     outputs.push_back({"-o", image_output(opt), k_image_extensions});
   }
   if (!opt.aov.empty()) outputs.push_back({"--aov", opt.aov, {".exr"}});
   if (!opt.stats_json.empty()) outputs.push_back({"--stats-json", opt.stats_json, {}});
-  if (Status s = check_outputs(outputs, {opt.scene, scene->svo.string(), scene->mesh.string(), opt.path}); !s) {
-    return fail(k_cmd, s.error().message, k_exit_usage);
+  std::vector<std::string> inputs{opt.scene, scene->svo.string(), scene->mesh.string(), opt.path};
+  if (Status s = check_outputs(outputs, inputs); !s) return fail(k_cmd, s.error().message, k_exit_usage);
+  if (!opt.path.empty()) {
+    inputs.push_back(opt.stats_json);
+    if (Status s = check_frames(frame_pattern(opt), opt.frames > 0 ? opt.frames : k_default_frames, inputs); !s) {
+      return fail(k_cmd, s.error().message, k_exit_usage);
+    }
   }
   std::string label;
   auto svo = tree_for(*scene, opt, label);
   if (!svo) return fail(k_cmd, svo.error().message, svo.error().message == "cancelled" ? k_exit_cancelled : k_exit_error);
   if (!opt.path.empty()) {
     RenderOptions with_frames = opt;
-    if (with_frames.frames == 0) with_frames.frames = 60;
+    if (with_frames.frames == 0) with_frames.frames = k_default_frames;
     return run_path(with_frames, *path, *scene, *svo, label);
   }
 

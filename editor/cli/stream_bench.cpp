@@ -125,7 +125,7 @@ int run_stream_bench(const StreamBenchOptions& opt) {
              {"iterations_per_pixel", iterations / static_cast<double>(opt.frames)},
              {"peak_resident_bytes", st.peak_resident_bytes}, {"gpu_pool_peak_bytes", peak_gpu},
              {"max_upload_bytes", max_upload}}}};
-  if (Status s = write_file_atomic(opt.json, out.dump(2) + "\n"); !s) return fail(k_cmd, s.error().message, k_exit_error);
+  if (Status s = write_file_atomic(opt.json, json_text(out)); !s) return fail(k_cmd, s.error().message, k_exit_error);
   std::printf("wrote %s\n", opt.json.c_str());
   return k_exit_ok;
 }

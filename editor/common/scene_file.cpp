@@ -108,7 +108,7 @@ Status read_generator(const Reader& r, SceneFile& scene) {
     return r.boolean("solid_fill", scene.solid_fill);
   }
   if (r.has("svo")) {
-    if (!r.at("svo").is_string()) return Error{r.where("svo") + "must be a path"};
+    if (!r.at("svo").is_string() || r.at("svo").get<std::string>().empty()) return Error{r.where("svo") + "must be a path"};
     scene.svo = r.at("svo").get<std::string>();
     return {};
   }

@@ -131,6 +131,10 @@ cli_expect(render_corrupt_svo nonzero "${cli}|render|${work}/flipped.svo|-o|${wo
            EXPECT "flipped.svo: checksum mismatch" ABSENT ${work}/flipped.png FIXTURE cli_damaged)
 cli_expect(render_typo_key 1 "${cli}|render|${data}/typo_key.json|-o|${work}/typo.png"
            EXPECT "typo_key.json: render.lod_bais: unknown key" ABSENT ${work}/typo.png)
+cli_expect(render_empty_svo_path 1 "${cli}|render|${data}/empty_svo_path.json|-o|${work}/empty_svo.png"
+           EXPECT "generator.svo: must be a path" ABSENT ${work}/empty_svo.png)
+cli_expect(render_far_camera 2 "${cli}|render|sphere|--depth|4|--camera-pos|1e38,1e38,1e38|-o|${work}/far.png"
+           EXPECT "--camera-pos: each coordinate must lie within" ABSENT ${work}/far.png)
 cli_expect(render_out_of_range nonzero "${cli}|render|${data}/out_of_range.json|-o|${work}/range.png"
            EXPECT "render.lod_bias: must be in 0..64")
 cli_expect(render_bad_param nonzero "${cli}|render|${data}/bad_param.json|-o|${work}/param.png"
@@ -176,6 +180,10 @@ cli_expect(path_bad_pattern nonzero "${cli}|render|sphere|--depth|4|--path|${dat
            EXPECT "one frame number" ABSENT ${work}/plain.png)
 cli_expect(path_numbered_folders 0 "${cli}|render|sphere|--depth|4|--width|16|--height|16|--backend|cpu|--path|${data}/orbit_path.json|--frames|2|-o|${work}/run%d/f.png"
            EXPECT "run2/f.png: frame 2/2")
+cli_expect(path_frame_is_stats nonzero "${cli}|render|sphere|--depth|4|--width|16|--height|16|--backend|cpu|--path|${data}/orbit_path.json|--frames|3|-o|${work}/clash%d.png|--stats-json|${work}/clash2.png"
+           EXPECT "frame 2 would replace .*clash2.png" ABSENT ${work}/clash1.png)
+cli_expect(path_frame_format nonzero "${cli}|render|sphere|--depth|4|--path|${data}/orbit_path.json|--frames|2|-o|${work}/fmt/%d.txt"
+           EXPECT "frame names must end in .png" ABSENT ${work}/fmt)
 cli_expect(path_wide_number 0 "${cli}|render|sphere|--depth|4|--width|16|--height|16|--backend|cpu|--path|${data}/orbit_path.json|--frames|2|-o|${work}/wide/%040d.png"
            EXPECT "0000000000000000000000000000000000000002.png: frame 2/2")
 
@@ -198,7 +206,9 @@ cli_expect(frames_without_path nonzero "${cli}|render|sphere|--depth|4|--frames|
 cli_expect(beam_bad_value nonzero "${cli}|render|sphere|--depth|4|--beam|maybe|-o|${work}/b.png" EXPECT "--beam")
 
 cli_expect(bench_json_folder_missing 2 "${cli}|bench|sphere|--quick|--json|${work}/no/such/b.json" EXPECT "--json .*does not exist")
-cli_expect(bench_unknown_scene_first 2 "${cli}|bench|sphere|teapot|--quick|--json|${work}/bt.json" EXPECT "unknown scene 'teapot'"
+cli_expect(bench_streaming_json_folder_missing 2 "${cli}|bench|--streaming|--json|${work}/no/such/s.json" EXPECT "--json .*does not exist")
+cli_expect(bench_streaming_protocol_option 2 "${cli}|bench|--streaming|--depth|5" EXPECT "--depth is an option of the protocol")
+cli_expect(bench_unknown_scene_first 1 "${cli}|bench|sphere|teapot|--quick|--json|${work}/bt.json" EXPECT "unknown scene 'teapot'"
            REJECT "== sphere" ABSENT ${work}/bt.json)
 
 # The benchmark protocol, end to end, tiny.
