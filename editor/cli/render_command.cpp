@@ -355,8 +355,12 @@ int run_path(const RenderOptions& opt, const CameraPath& path, const editor::Sce
     frames.push_back(j);
   }
   double mean_recast = cameras.size() > 1 ? recast / static_cast<double>(cameras.size() - 1) : 1.0;
-  std::printf("%zu frames of %s (%s): %.1f%% of the pixels cast in full per frame after the first\n", cameras.size(),
-              label.c_str(), backend.c_str(), 100.0 * mean_recast);
+  if (cameras.size() > 1) {
+    std::printf("%zu frames of %s (%s): %.1f%% of the pixels cast in full per frame after the first\n", cameras.size(),
+                label.c_str(), backend.c_str(), 100.0 * mean_recast);
+  } else {
+    std::printf("1 frame of %s (%s)\n", label.c_str(), backend.c_str());
+  }
   if (!opt.stats_json.empty()) {
     Json j{{"path", opt.path}, {"backend", backend}, {"width", scene.width}, {"height", scene.height},
            {"mean_recast_fraction", mean_recast}, {"frames", frames}};

@@ -23,8 +23,9 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// The whole of `text` as one float, or nothing.
-bool parse_float(std::string_view text, float& out) {
+// The whole of `text` as one number, or nothing.
+template <class T>
+bool parse_number(std::string_view text, T& out) {
   text = trim(text);
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);  // from_chars rejects '+'
   if (text.empty()) return false;
@@ -92,11 +93,18 @@ Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_
   float x = 0.0f;
   switch (desc.type) {
     case procgen::ParamType::real:
-      if (!parse_float(text, x)) return Error{in_quotes(text) + " is not a number"};
+      if (!parse_number(text, x)) return Error{in_quotes(text) + " is not a number"};
       return glm::vec3(x, 0.0f, 0.0f);
-    case procgen::ParamType::integer:
-      if (!parse_float(text, x) || !std::isfinite(x) || x != std::round(x)) return Error{in_quotes(text) + " is not an integer"};
-      return glm::vec3(x, 0.0f, 0.0f);
+    case procgen::ParamType::integer: {
+      // Read as a double: a float would round 16777217 to 16777216 before
+      // the scene's range check sees it.
+      double n = 0.0;
+      if (!parse_number(text, n) || !std::isfinite(n) || n != std::round(n)) return Error{in_quotes(text) + " is not an integer"};
+      if (static_cast<double>(static_cast<float>(n)) != n) {
+        return Error{in_quotes(text) + " is out of range (integer parameters lie within +-2^24)"};
+      }
+      return glm::vec3(static_cast<float>(n), 0.0f, 0.0f);
+    }
     case procgen::ParamType::boolean: {
       std::string word = lower(trim(text));
       if (word == "true" || word == "on" || word == "yes" || word == "1") return glm::vec3(1.0f, 0.0f, 0.0f);
@@ -108,7 +116,7 @@ Result<glm::vec3> parse_param_value(const procgen::ParamDesc& desc, std::string_
       bool numbers = true;
       for (std::string_view rest = text;;) {
         std::size_t comma = rest.find(',');
-        numbers = numbers && parse_float(rest.substr(0, comma), x);
+        numbers = numbers && parse_number(rest.substr(0, comma), x);
         c.push_back(x);
         if (comma == std::string_view::npos) break;
         rest.remove_prefix(comma + 1);

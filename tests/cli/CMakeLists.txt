@@ -73,6 +73,8 @@ cli_expect(param_not_colour nonzero "${cli}|build|sphere|--param|color=1,2|-o|${
 cli_expect(param_out_of_range nonzero "${cli}|build|sphere|--param|radius=1e9|-o|${work}/p.svo" EXPECT "radius")
 cli_expect(param_whole_number nonzero "${cli}|build|terrain|--param|seed=20000000|-o|${work}/p.svo"
            EXPECT "seed' = 20000000 is out of range \\[0, 16777215\\]")
+cli_expect(param_beyond_float nonzero "${cli}|build|terrain|--param|seed=16777217|-o|${work}/p.svo"
+           EXPECT "'16777217' is out of range")
 cli_expect(params_applied 0 "${cli}|build|sphere|--depth|4|-p|radius=0.25|--param|color=0.1,0.2,0.3|-o|${work}/p.svo"
            EXPECT "radius=0.25 .*color=0.1,0.2,0.3")
 cli_expect(output_dir_missing nonzero "${cli}|build|sphere|--depth|4|-o|${work}/no/such/dir/x.svo" EXPECT "does not exist")
