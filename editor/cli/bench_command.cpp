@@ -322,18 +322,22 @@ bool upload_for_rows(Gpu& gpu, const Svo& svo, Json& build_json) {
 
 // The goal figure: branching 64 + beam + LOD against plain branching 8.
 void report_goal(Json& scene_json, const std::string& backend) {
-  auto iterations = [&](int branching, bool lod, bool beam) -> double {
+  auto figure = [&](const char* key, int branching, bool lod, bool beam) -> double {
     for (const auto& r : scene_json["renders"]) {
       if (r["backend"] == backend && r["branching"] == branching && r["lod"] == lod && r["beam"] == beam) {
-        return r["iterations_per_pixel"].get<double>();
+        return r[key].get<double>();
       }
     }
     return 0.0;
   };
-  double plain = iterations(8, false, false), best = iterations(64, true, true);
+  double plain = figure("iterations_per_pixel", 8, false, false), best = figure("iterations_per_pixel", 64, true, true);
   if (best > 0.0) {
-    std::printf("iterations per pixel, b64 + LOD + beam vs plain b8: %.2f vs %.2f (%.2fx fewer)\n", best, plain, plain / best);
+    // The beam's own steps beside: the pre-pass's work, one walk per tile.
+    double with_beam = best + figure("beam_steps_per_pixel", 64, true, true);
+    std::printf("iterations per pixel, b64 + LOD + beam vs plain b8: %.2f vs %.2f (%.2fx fewer); "
+                "with the beam's steps %.2f (%.2fx)\n", best, plain, plain / best, with_beam, plain / with_beam);
     scene_json["b64_lod_beam_vs_b8"] = plain / best;
+    scene_json["b64_lod_beam_steps_vs_b8"] = plain / with_beam;
   }
 }
 
