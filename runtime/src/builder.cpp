@@ -137,10 +137,11 @@ class Walker {
       if (progress_.unit_log2() == 0) progress_.add_cube(origin, 0);  // a tree of few levels
       return {gen_.sample(origin, depth_), OCTARAY_LEAF};
     }
-    // Relaxed loads: cheap enough for every coarse node. After an overflow
-    // or past the memory limit the build fails anyway, so the walk stops as
-    // for a cancel.
-    if (level + 2 < levels_ && (cancelled() || overflow_ || gauge_.over())) return {};
+    // Relaxed loads: cheap enough for every inner node, so a walk stops
+    // within one node's children (at most 512 samples) of a cancel. After an
+    // overflow or past the memory limit the build fails anyway, so the walk
+    // stops as for a cancel.
+    if (cancelled() || overflow_ || gauge_.over()) return {};
     Classification c = classify(VoxelBox{origin, log2_size});
     if (c.coverage != Coverage::mixed) {
       if (mode_ != Mode::assemble) progress_.add_cube(origin, log2_size);  // the replay was counted when discovered

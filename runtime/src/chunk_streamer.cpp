@@ -257,6 +257,9 @@ void ChunkStreamer::Impl::work(std::stop_token stop) {
     b.branching = desc.branching;
     b.threads = 1;
     b.cancel = &cancel;
+    // A chunk over the whole budget is refused anyway: its build may stop
+    // early (twice the budget, for the output's growth, and the stacks).
+    b.max_bytes = 2 * desc.memory_budget_bytes + (16ull << 20);
     Result<Svo> svo = build(gen, b);
     Done d;
     d.job = job;

@@ -329,6 +329,42 @@ TEST(Builder, ProgressReachesOneAndCancelStops) {
   }
 }
 
+// A checkerboard (no uniform cube anywhere) that sets `cancel` at its
+// `cancel_at`-th sample and counts them all.
+struct CheckerGenerator final : Generator {
+  mutable std::atomic<std::uint64_t> samples{0};
+  std::atomic<bool>* cancel = nullptr;
+  std::uint64_t cancel_at = 0;
+  Payload sample(glm::ivec3 v, int) const override {
+    if (++samples == cancel_at && cancel) cancel->store(true);
+    return ((v.x ^ v.y ^ v.z) & 1) ? make_payload({0.5f, 0.5f, 0.5f}, {0.0f, 1.0f, 0.0f}) : k_empty;
+  }
+};
+
+// A cancel or the memory limit stops a build within a node's children at
+// every branching (the walk checks at each inner node): at depth 9 a
+// 512-wide tree has only 3 levels, and its grid 134M voxels.
+TEST(Builder, CancelAndMemoryLimitStopWideBuildsSoon) {
+  for (Branching br : k_branchings) {
+    for (int threads : {1, 2}) {
+      std::atomic<bool> cancel = false;
+      CheckerGenerator gen;
+      gen.cancel = &cancel, gen.cancel_at = 1000;
+      auto cancelled = build(gen, {.depth = 9, .branching = br, .threads = threads, .cancel = &cancel});
+      ASSERT_FALSE(cancelled.ok());
+      EXPECT_NE(cancelled.error().message.find("cancel"), std::string::npos) << cancelled.error().message;
+      EXPECT_LT(gen.samples.load(), 1000u + 4096u * static_cast<unsigned>(threads))
+          << "branching " << static_cast<int>(br) << ", " << threads << " threads: samples after the cancel";
+
+      CheckerGenerator big;
+      auto limited = build(big, {.depth = 9, .branching = br, .threads = threads, .max_bytes = 1u << 20});
+      ASSERT_FALSE(limited.ok());
+      EXPECT_NE(limited.error().message.find("limit"), std::string::npos) << limited.error().message;
+      EXPECT_LT(big.samples.load(), 4u << 20) << "branching " << static_cast<int>(br) << ": samples past a 1 MiB limit";
+    }
+  }
+}
+
 // The builder's memory is bounded: past BuildDesc::max_bytes the build
 // stops with an error naming the limit (serial, parallel, tree and DAG); a
 // limit above the build's peak changes nothing.
