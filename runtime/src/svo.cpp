@@ -165,7 +165,9 @@ std::uint64_t Svo::solid_voxels() const {
       Node c = child(node, slot);
       if (c.payload == k_empty) continue;
       glm::ivec3 sub(slot & ((1u << b) - 1u), (slot >> b) & ((1u << b) - 1u), slot >> 2 * b);
-      sum += self(self, c, origin + (sub << child_log2), level + 1);
+      glm::ivec3 at = origin + (sub << child_log2);
+      if (at.x >= grid || at.y >= grid || at.z >= grid) continue;  // no voxel (validation refuses such a child)
+      sum += self(self, c, at, level + 1);
     }
     if (inside) memo[{node.child, level}] = sum;
     return sum;

@@ -134,6 +134,18 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
   if (heights[it - starts.begin()] > h.levels) {
     return Error{"tree is " + str(heights[it - starts.begin()]) + " levels deep but the header says " + str(h.levels)};
   }
+  // A 64- or 512-wide root may be larger than the grid (a partial top
+  // level); the builder leaves its children outside the grid empty. Below
+  // the root every node is either inside the grid or outside it whole.
+  const int child_log2 = (static_cast<int>(h.levels) - 1) * bits;
+  const std::uint32_t side = 1u << bits, grid = 1u << h.depth;
+  for (std::uint32_t slot = 0; slot < side * side * side; ++slot) {
+    if (((words[h.root.child + (slot >> 5)] >> (slot & 31u)) & 1u) == 0) continue;
+    std::uint32_t x = slot % side, y = (slot / side) % side, z = slot / (side * side);
+    if ((std::max({x, y, z}) << child_log2) >= grid) {
+      return Error{"root child " + str(slot) + " lies outside the " + str(grid) + "^3 grid"};
+    }
+  }
   return {};
 }
 

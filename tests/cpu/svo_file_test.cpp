@@ -193,6 +193,37 @@ TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
   }
 }
 
+// A 64-wide root at an odd depth is twice the grid: a solid child of it
+// outside the grid (which the builder never writes) is refused. Under one, a
+// chain of shared full blocks made solid_voxels() walk 64^levels paths.
+TEST(SvoFile, RootChildOutsideThePartialTopLevelIsRejected) {
+  const std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(2);
+  std::vector<std::uint32_t> w;
+  std::uint32_t below = OCTARAY_LEAF;
+  for (int k = 0; k < 4; ++k) {  // full blocks, each child pointing at the block below
+    auto at = static_cast<std::uint32_t>(w.size());
+    w.insert(w.end(), {0xFFFFFFFFu, 0xFFFFFFFFu});
+    ASSERT_EQ(w.size() - at, header);
+    for (int c = 0; c < 64; ++c) w.insert(w.end(), {0x12340101u, below});
+    below = at;
+  }
+  auto root_block = static_cast<std::uint32_t>(w.size());
+  auto with_root_slot = [&](std::uint32_t slot) {
+    std::vector<std::uint32_t> v = w;
+    v.insert(v.end(), {slot < 32 ? 1u << slot : 0u, slot < 32 ? 0u : 1u << (slot - 32), 0x12340101u, below});
+    return v;
+  };
+  SvoHeader h;
+  h.branching = Branching::b64, h.depth = 9, h.levels = 5;  // root 1024^3, grid 512^3
+  h.root = {0x12340101u, root_block};
+  h.node_count = 4 * 64 + 1 + 1;
+  // Slot 2 is x = 2 of 4: voxels 512..767, past the grid; slot 1 (x = 256..511) is inside.
+  rejected(with_valid_checksum(h, with_root_slot(2)), "root child 2 lies outside the 512^3 grid");
+  auto inside = deserialize_svo(with_valid_checksum(h, with_root_slot(1)));
+  ASSERT_TRUE(inside.ok()) << inside.error().message;
+  EXPECT_EQ(inside->solid_voxels(), 256ull * 256 * 256);
+}
+
 // Bounds so far apart in scale that the grid camera would round to inf or
 // NaN (found by tests/fuzz/svo_fuzz.cpp) are a load error now; a host's
 // transform can still reach them, and rendering then says so instead of
