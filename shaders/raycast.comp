@@ -178,8 +178,9 @@ bool refresh_due(ivec2 px) {
 
 // Finds what the previous frame offers this pixel (see reproject.glsl), from
 // the winning samples of this pixel and its eight neighbours younger than
-// the refresh period: its own sample when it lies on this very ray (a still
-// camera); a miss whose ray still misses the volume; else where the short
+// the refresh period: its own sample when it lies on this very ray from the
+// same origin (a still camera, or one that only turned); a miss whose ray
+// still misses the volume; else where the short
 // ray should start (o.hit.t: the nearest depth those samples were seen at,
 // minus the margin) and, for the sun's visibility, the nearest of their
 // nodes that this ray enters (o.point, o.sun_visible; o.hit.level = -1 if
@@ -221,18 +222,23 @@ int find_sample(ivec2 px, TraceRay ray, SvoInfo svo, out PixelOut o) {
       continue;
     }
     vec3 p = uintBitsToFloat(h.position.xyz);
+    // On its own ray: the same direction (a miss) or its point on this
+    // pixel's centre (a hit), from the same origin between the same planes.
+    // A moved camera's ray has a new stretch (a strafe keeps directions).
+    bool same_segment = rp.refresh.y != 0;
     if (history_level(h) < 0) {
       trusted = false;
-      // A miss: kept on its own ray (a still camera) or where this ray
-      // misses the whole volume. Either is exact: the sample does not age.
-      if (k != 0 || (p != ray.dir && !misses_volume(ray, svo))) continue;
+      // A miss: kept on its own ray or where this ray misses the whole
+      // volume. Either is exact: the sample does not age.
+      bool own = same_segment && p == ray.dir;
+      if (k != 0 || (!own && !misses_volume(ray, svo))) continue;
       o.hit = svo_miss(ray.t_max);
       o.point = ray.dir;
       o.age = age;
-      o.color = p == ray.dir ? uintBitsToFloat(h.color.xyz) : shade_pixel(frame, o.hit, ray, 1.0f);
+      o.color = own ? uintBitsToFloat(h.color.xyz) : shade_pixel(frame, o.hit, ray, 1.0f);
       return k_reuse;
     }
-    if (k == 0) {
+    if (k == 0 && same_segment) {
       Projected pr = reproject_project(rp, p - rp.origin.xyz, false);
       if (pr.ok && abs(pr.u - (float(px.x) + 0.5f)) < 1.0e-3f && abs(pr.v - (float(px.y) + 0.5f)) < 1.0e-3f) {
         o.hit = history_hit(h, svo);

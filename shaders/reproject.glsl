@@ -38,12 +38,13 @@ struct ReprojectParams {
                       // w: 1 = confirm reused surfaces by a short ray, 0 = trust them (see raycast.comp)
   ivec4 image;        // xy: this frame's size; zw: the previous frame's
   ivec4 flags;        // x: the history is valid; y: the view changed; z: write history; w: refresh period (0 = none)
-  ivec4 refresh;      // x: the refresh phase of this frame, 0..period-1 (see refresh_due in raycast.comp)
+  ivec4 refresh;      // x: the refresh phase of this frame, 0..period-1 (see refresh_due in raycast.comp);
+                      // y: 1 = the camera's origin, near and far planes are the previous frame's
 };
 
 struct HistoryRecord {
   uvec4 position;  // xyz: float bits of the hit point (grid space) or, for a miss, the ray direction; w: payload
-  uvec4 color;     // xyz: float bits of the linear colour; w: unused
+  uvec4 color;     // xyz: float bits of the linear colour; w: 1 = sun visible, 2 = a LOD-cut node
   ivec4 cell;      // xyz: TraceHit.cell; w: (level + 1) | (face + 1) << 8 | age << 16 (level + 1 = 0: a miss)
 };
 

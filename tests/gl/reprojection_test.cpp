@@ -103,6 +103,44 @@ TEST_F(GlTest, StaticViewCastsNothingAfterTheFirstFrame) {
   }
 }
 
+// A camera that only translates (a strafe: every ray keeps its direction)
+// brings the sphere in from beside the view: the pixels it enters, sky the
+// frame before, show it. A sample counts as on its own ray only from the
+// same origin; before, a miss with the same direction was kept.
+TEST_F(GlTest, StrafingCameraShowsWhatComesIntoView) {
+  const int size = 128;
+  Svo svo = build_scene("sphere", 7);
+  CameraPath path;
+  path.duration = 1.0;
+  path.keys.push_back({{-1.5f, 0.5f, 3.0f}, {-1.5f, 0.5f, 0.5f}, 20.0f, 0.0});
+  path.keys.push_back({{0.5f, 0.5f, 3.0f}, {0.5f, 0.5f, 0.5f}, 20.0f, 1.0});
+  ASSERT_TRUE(check_camera_path(path).ok());
+  std::vector<Camera> cameras = sample_camera_path(path, 30);
+  for (bool verify : {true, false}) {
+    SCOPED_TRACE(verify ? "confirmed" : "trusted");
+    auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+    auto full = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+    ASSERT_TRUE(renderer && full);
+    ASSERT_TRUE(renderer->upload(svo).ok() && full->upload(svo).ok());
+    RenderSettings settings = reprojecting();
+    settings.reprojection_verify = verify;
+    RenderSettings cast_all = settings;
+    cast_all.reprojection = false;
+    double worst = INFINITY;
+    for (std::size_t i = 0; i < cameras.size(); ++i) {
+      ASSERT_TRUE(renderer->render(cameras[i], settings, size, size).ok());
+      ASSERT_TRUE(full->render(cameras[i], cast_all, size, size).ok());
+      auto reused = renderer->read_color();
+      auto truth = full->read_color();
+      ASSERT_TRUE(reused.ok() && truth.ok());
+      double db = psnr(*reused, *truth);
+      worst = std::min(worst, db);
+      EXPECT_GE(db, 40.0) << "frame " << i;
+    }
+    std::printf("[ REPROJ   ] strafe, %s: worst PSNR %.1f dB\n", verify ? "confirmed" : "trusted", worst);
+  }
+}
+
 // A smooth flight over the terrain (a slow orbit and descent, the view
 // tilted down), 24 frames, reprojected both ways. Stated bounds, on these
 // 128x128 frames: every frame at 40 dB PSNR or better against the full render

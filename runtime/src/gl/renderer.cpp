@@ -296,6 +296,9 @@ ReprojectParams Renderer::Impl::reproject_params(const FrameSetup& frame, const 
     bool still = p.cam_origin == f.cam_origin && p.cam_forward == f.cam_forward && p.cam_right == f.cam_right &&
                  p.cam_up == f.cam_up && p.image == f.image;
     rp.flags.y = still ? 0 : 1;
+    // The same origin, near and far planes: a sample on this very ray was
+    // cast along the same segment (a moved camera's has a new stretch).
+    rp.refresh.y = p.cam_origin == f.cam_origin && p.cam_forward.w == f.cam_forward.w ? 1 : 0;
   }
   return rp;
 }

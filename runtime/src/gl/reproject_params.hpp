@@ -16,7 +16,8 @@ struct ReprojectParams {
   glm::vec4 prev_depth;   // xyz: previous depth axis; w: 1 = confirm reused surfaces by a short ray
   glm::ivec4 image;       // xy: this frame's size; zw: the previous frame's
   glm::ivec4 flags;       // x: history valid; y: the view changed; z: write history; w: refresh period
-  glm::ivec4 refresh;     // x: the phase whose tiles are cast again this frame; yzw: unused
+  glm::ivec4 refresh;     // x: the phase whose tiles are cast again this frame; y: 1 = the previous frame's
+                          // camera origin, near and far planes; zw: unused
 };
 static_assert(sizeof(ReprojectParams) == 144, "std140 size of ReprojectParams");
 
