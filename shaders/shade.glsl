@@ -77,9 +77,12 @@ OCTARAY_FN vec3 shade_cook_torrance(vec3 albedo, vec3 n, vec3 v, FrameParams f, 
   vec3 ambient = vec3(f.ambient.x, f.ambient.y, f.ambient.z);
   float n_l = max(dot(n, l), 0.0f);
   float n_v = max(dot(n, v), 1.0e-4f);
-  vec3 hv = normalize(l + v);
+  // The half vector; looking straight at the sun (l = -v) it has no
+  // direction, and n stands in (that sun lights nothing seen: n_l = 0).
+  vec3 lv = l + v;
+  vec3 hv = dot(lv, lv) > 1.0e-12f ? normalize(lv) : n;
   float n_h = max(dot(n, hv), 0.0f);
-  float v_h = max(dot(v, hv), 0.0f);
+  float v_h = clamp(dot(v, hv), 0.0f, 1.0f);  // above 1 by rounding, pow() of a negative base is undefined
   float a = rough * rough;
   float a2 = a * a;
   float dd = n_h * n_h * (a2 - 1.0f) + 1.0f;

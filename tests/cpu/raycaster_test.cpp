@@ -380,6 +380,28 @@ TEST(Raycaster, RaysStartingInsideASolidHitAtOnce) {
   EXPECT_LE(h.iterations, svo->levels() + 1);
 }
 
+// The shading is finite where its half vector degenerates: looking straight
+// at the sun (l = -v, no half vector) and straight away from it (l = v,
+// where dot(v, h) may round above 1 and pow() of a negative base is NaN).
+TEST(Raycaster, ShadingIsFiniteFacingTheSunAndAwayFromIt) {
+  shader::FrameParams f{};
+  f.sun_color = {2.6f, 2.45f, 2.2f, 1.0f};
+  f.ambient = {0.32f, 0.36f, 0.42f, 0.0f};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    glm::vec3 v = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.0f, 0.0f, 1e-3f));
+    glm::vec3 n = glm::normalize(v + 0.3f * glm::vec3(u(rng), u(rng), u(rng)));
+    for (float side : {-1.0f, 1.0f}) {
+      glm::vec3 l = side * v;
+      f.sun_dir = {l.x, l.y, l.z, 0.05f + 0.95f * (static_cast<float>(i % 20) / 19.0f)};
+      glm::vec3 c = shader::shade_cook_torrance(glm::vec3(0.8f, 0.5f, 0.3f), n, v, f, 1.0f);
+      ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z))
+          << "sun " << (side < 0.0f ? "ahead" : "behind") << ", view " << v.x << "," << v.y << "," << v.z;
+    }
+  }
+}
+
 // The traversal's inline bit count (bit_count.hpp) against the standard
 // library's, on every single-bit and all-but-one-bit word and random words.
 TEST(Raycaster, BitCountIsThePopulationCount) {

@@ -147,6 +147,33 @@ TEST_F(GlTest, EveryRenderModeMatchesTheCpuImage) {
   }
 }
 
+// Straight away from the sun (it stands behind the camera) the half vector
+// is the view direction, and dot(v, h) rounds above 1 for some pixels: the
+// GPU's pow() of that negative base gave NaN, drawn black.
+TEST_F(GlTest, PixelsFacingAwayFromTheSunAreFiniteAndMatchTheCpu) {
+  BoxesGenerator generator(8u, 6, 0, 1);
+  generator.boxes.push_back({{0, 0, 0}, {63, 63, 39}, make_payload({0.7f, 0.6f, 0.5f}, {0.0f, 0.0f, 1.0f})});  // facing +z
+  auto svo = build(generator, build_desc(6, Branching::b8));
+  ASSERT_TRUE(svo.ok());
+  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
+  ASSERT_NE(renderer, nullptr);
+  ASSERT_TRUE(renderer->upload(*svo).ok());
+  Camera camera = look_at({0.5f, 0.5f, 3.0f}, {0.5f, 0.5f, 0.5f}, 1.0f);  // 65 pixels within a degree
+  RenderSettings settings;
+  settings.sun_direction = {0.0f, 0.0f, 1.0f};
+  auto cpu = render_cpu(*svo, camera, settings, {.width = 65, .height = 65});
+  ASSERT_TRUE(cpu.ok());
+  ASSERT_TRUE(renderer->render(camera, settings, 65, 65).ok());
+  auto color = renderer->read_color();
+  ASSERT_TRUE(color.ok());
+  std::size_t not_finite = 0;
+  for (const glm::vec3& c : *color) not_finite += std::isfinite(c.x + c.y + c.z) ? 0 : 1;
+  EXPECT_EQ(not_finite, 0u);
+  HitDiff diff;
+  compare_colors(*cpu, *color, diff);
+  EXPECT_LT(diff.max_color_error, 1e-4f);
+}
+
 // read_color() reads a frame in bands of rows (4 MiB of float RGBA each, for
 // GL's 32-bit sizes): a frame of two bands, the second partial, is read whole.
 TEST_F(GlTest, ColourOfAFrameOfSeveralReadBandsMatchesTheCpuImage) {
