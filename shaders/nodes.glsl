@@ -102,5 +102,8 @@ NodeBuf all_nodes() { return uvec2(0u, svo_stored_words()); }
 #define OCTARAY_PRECISE precise
 // Function prefix of the shared sources (C++: inline).
 #define OCTARAY_FN
+// Value-initialises a local in C++, where copying one left uninitialised is
+// undefined; in GLSL its unset members are only never read.
+#define OCTARAY_ZERO_INIT
 
 #endif  // OCTARAY_NODES_GLSL

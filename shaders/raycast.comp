@@ -39,7 +39,7 @@ struct HitRecord {
   float t;         // TraceHit.t: view depth of the entry point, grid rays
   uint payload;
   int iterations;  // loop steps of the primary ray (0 when reused)
-  int face;        // entry face axis + 1 (0: the ray started inside) + 4 x draw-list index (worlds)
+  int face;        // entry face axis + 1 (0: the ray started inside) + 4 x instance handle index (worlds)
 };
 layout(std430, binding = OCTARAY_BINDING_HITS) writeonly buffer Hits { HitRecord hits[]; };
 #endif
@@ -69,9 +69,6 @@ struct PixelOut {
   int sun_face;  // the face of o.hit's node that sun_visible holds for (this ray's side), or -2
 };
 
-// Where `ray` enters the node of sample `h` (a box of 2^log2 voxels), as
-// the traversal would: the entry face is the slab entered last (ties to the
-// lower axis), the entry cell settled there.
 // The hit a (non-miss) sample recorded, as found by its own ray.
 TraceHit history_hit(HistoryRecord h, SvoInfo svo) {
   TraceHit e;
@@ -87,6 +84,9 @@ TraceHit history_hit(HistoryRecord h, SvoInfo svo) {
   return e;
 }
 
+// Where `ray` enters the node of sample `h` (a box of 2^log2 voxels), as
+// the traversal would: the entry face is the slab entered last (ties to the
+// lower axis), the entry cell settled there.
 TraceHit enter_node(TraceRay ray, SvoInfo svo, HistoryRecord h, out bool enters) {
   TraceHit e = history_hit(h, svo);
   ivec3 lo = h.cell.xyz & ivec3(~((1 << e.node_log2) - 1));

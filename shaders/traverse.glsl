@@ -116,7 +116,10 @@ OCTARAY_FN bool svo_crossed(float t_plane, float t_now, int axis, int first_axis
 // position, corrected by one where rounding put it across a plane.
 OCTARAY_FN int svo_settle_axis(float o, float d, float inv, float t_now, int axis, int first_axis, int lo, int hi) {
   OCTARAY_PRECISE float p = o + d * t_now;
-  int c = int(p);  // floor() without a library call; p is within the grid's range
+  // Clamped first: from a distant origin p may lie far outside the int
+  // range (int() of it is undefined in C++); the cell is clamped anyway.
+  p = clamp(p, float(lo), float(hi));
+  int c = int(p);  // floor() without a library call: p >= lo >= 0
   if (float(c) > p) c -= 1;
   c = clamp(c, lo, hi - 1);
   if (inv > 0.0f) {
@@ -294,7 +297,7 @@ OCTARAY_FN TraceHit svo_trace_from(NodeBuf buf, SvoInfo svo, TraceRay ray, Trace
 }
 
 OCTARAY_FN TraceHit svo_trace(NodeBuf buf, SvoInfo svo, TraceRay ray) {
-  TraceStart root;
+  TraceStart root OCTARAY_ZERO_INIT;  // level 0: the chain is not read (C++ copies it: initialised)
   root.level = 0;
   root.lo = ivec3(0);
   return svo_trace_from(buf, svo, ray, root);

@@ -35,6 +35,7 @@ inline int findMSB(int v) { return v == 0 ? -1 : 31 - std::countl_zero(static_ca
 
 #define OCTARAY_PRECISE
 #define OCTARAY_FN inline
+#define OCTARAY_ZERO_INIT {}
 #include "payload.glsl"
 #include "traverse.glsl"
 #include "frame.glsl"

@@ -230,6 +230,28 @@ TEST_F(StorageBlockLimitTest, FrameWhoseHistoryDoesNotFitIsCastWhole) {
   EXPECT_EQ(diff.differing, 0u) << diff.first;
 }
 
+TEST_F(StorageBlockLimitTest, BeamTilesThatDoNotFitTurnTheBeamOff) {
+  make_pair(k_limit_pixels * 40);  // hit records fit; 1-pixel beam tiles (208 bytes each) do not
+  ASSERT_FALSE(HasFatalFailure());
+  Camera camera = random_cameras(23u, 1)[0];
+  RenderSettings settings;
+  settings.reprojection = false;
+  settings.beam_tile = 1;
+  ASSERT_TRUE(limited->render(camera, settings, k_limit_w, k_limit_h).ok());
+  ASSERT_TRUE(plain->render(camera, settings, k_limit_w, k_limit_h).ok());
+  EXPECT_EQ(*limited->read_color(), *plain->read_color());
+  EXPECT_EQ(finished_stats(*limited).frame.beam_steps, 0u);  // drawn without the pre-pass
+  EXPECT_GT(finished_stats(*plain).frame.beam_steps, 0u);
+  RenderSettings no_beam = settings;  // what the limited renderer drew: the same hits, the iterations of no pre-pass
+  no_beam.beam = false;
+  HitDiff diff;
+  compare_hits(*render_cpu(svo, camera, no_beam, {.width = k_limit_w, .height = k_limit_h}), *limited->read_hits(), diff);
+  EXPECT_EQ(diff.differing, 0u) << diff.first;
+  settings.beam_tile = 8;  // 48 tiles fit: the pre-pass runs
+  ASSERT_TRUE(limited->render(camera, settings, k_limit_w, k_limit_h).ok());
+  EXPECT_GT(finished_stats(*limited).frame.beam_steps, 0u);
+}
+
 TEST_F(StorageBlockLimitTest, HitRecordsPastTheLimitAreRefusedByReadHits) {
   make_pair(k_limit_pixels * 32);  // a 48x40 frame's records exactly
   ASSERT_FALSE(HasFatalFailure());

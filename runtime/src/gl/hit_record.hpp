@@ -12,7 +12,7 @@ struct HitRecord {
   float t;                  // TraceHit.t (view depth)
   std::uint32_t payload;
   std::int32_t iterations;  // loop steps of the primary ray
-  std::int32_t face;        // entry face axis + 1 (0: the ray started inside) + 4 x draw-list index (worlds)
+  std::int32_t face;        // entry face axis + 1 (0: the ray started inside) + 4 x instance handle index (worlds)
 };
 static_assert(sizeof(HitRecord) == 32, "std430 array stride of HitRecord is 32 bytes");
 

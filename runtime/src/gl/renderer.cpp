@@ -182,6 +182,7 @@ struct Renderer::Impl {
   Target own_target(int width, int height);
   void reserve_hits(std::uint64_t pixels);
   RenderSettings fit_history(const RenderSettings& settings, int width, int height);
+  void fit_beam(shader::FrameParams& f, int width, int height);
   void raycast(const Target& target, const FrameSetup& frame, const RenderSettings& requested,
                const VolumeTransform& transform);
   Status raycast_world(const Target& target, const World& world, const RenderSettings& settings);
@@ -214,6 +215,7 @@ struct Renderer::Impl {
   std::uint64_t hit_capacity = 0;  // records the hit buffer holds
   bool hits_complete = false;      // the latest frame's records all fit the block limit (else some were not written)
   std::uint64_t history_refused = 0;  // pixels of the frame size last cast whole for want of history space (logged)
+  std::uint64_t beam_refused = 0;     // the frame size and tile last drawn without the beam for want of space (logged)
   Target own{};                   // the owned colour texture
   Target latest{};                // the latest frame's target
   std::optional<FrameSetup> setup;  // the latest frame's parameters
@@ -319,12 +321,31 @@ RenderSettings Renderer::Impl::fit_history(const RenderSettings& settings, int w
   return fitted;
 }
 
+// The beam pre-pass off where its tile records would not fit one storage
+// block (a tile of 1 pixel at 810x810 on llvmpipe; logged once per size).
+void Renderer::Impl::fit_beam(shader::FrameParams& f, int width, int height) {
+  int tile = f.svo_grid.z;
+  if (tile <= 0) return;
+  std::uint64_t bytes = std::uint64_t{OCTARAY_BEAM_TILE_BYTES} * group_count(width, tile) * group_count(height, tile);
+  if (bytes <= nodes.block_limit()) return;
+  std::uint64_t key = pixel_count(width, height) * 64 + static_cast<std::uint64_t>(tile);
+  if (beam_refused != key) {
+    log(LogLevel::warning, "render: the beam pre-pass is off for " + std::to_string(width) + "x" + std::to_string(height) +
+                               " frames in tiles of " + std::to_string(tile) + ": its tiles need " + std::to_string(bytes) +
+                               " bytes, over the " + std::to_string(nodes.block_limit()) +
+                               "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)");
+  }
+  beam_refused = key;
+  f.svo_grid.z = 0;
+}
+
 void Renderer::Impl::raycast(const Target& target, const FrameSetup& frame, const RenderSettings& requested,
                              const VolumeTransform& transform) {
   const RenderSettings settings = fit_history(requested, target.width, target.height);
   std::uint64_t pixels = pixel_count(target.width, target.height);
   if (desc.write_hits) reserve_hits(pixels);
-  const shader::FrameParams& f = frame.params;
+  shader::FrameParams f = frame.params;
+  fit_beam(f, target.width, target.height);
   bool use_history = settings.reprojection && previous && previous->generation == generation &&
                      previous->world_from_volume == transform.world_from_volume &&
                      same_shading(previous->settings, settings);
