@@ -44,6 +44,9 @@ Status check_camera_path(const CameraPath& path) {
     const CameraKey& k = path.keys[i];
     std::string where = "keys[" + std::to_string(i) + "]";
     if (!finite(k.position) || !finite(k.target)) return Error{where + ": position and target must be finite"};
+    // As a scene file's camera: the spline between keys stays finite.
+    auto far = [](glm::vec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}) > 1e6f; };
+    if (far(k.position) || far(k.target)) return Error{where + ": position and target must lie within -1e6..1e6"};
     if (k.position == k.target) return Error{where + ": target must differ from position"};
     if (!(k.fov_y_degrees >= 1.0f && k.fov_y_degrees <= 170.0f)) return Error{where + ".fov: must be in 1..170"};
     if (i == 0 && k.time != 0.0) return Error{where + ".time: the first key is at 0"};

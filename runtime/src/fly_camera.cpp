@@ -83,6 +83,14 @@ Status FlyCamera::set_desc(const FlyCameraDesc& desc) {
 }
 
 void FlyCamera::set_pose(const Camera& camera) {
+  glm::vec4 q(camera.orientation.x, camera.orientation.y, camera.orientation.z, camera.orientation.w);
+  float q_len = glm::length(q);
+  if (!finite(camera.position) || !std::isfinite(q_len) || q_len < 1e-6f ||
+      !(camera.fov_y_degrees > 0.5f && camera.fov_y_degrees < 179.0f) ||
+      !(camera.near_plane >= 0.0f && camera.far_plane > camera.near_plane && std::isfinite(camera.far_plane))) {
+    log(LogLevel::error, "FlyCamera: a pose with a non-finite position or orientation, or a bad lens, is ignored");
+    return;
+  }
   lens_ = camera;
   position_ = previous_position_ = camera.position;
   orientation_ = previous_orientation_ = glm::normalize(camera.orientation);
@@ -177,12 +185,35 @@ Camera OrbitCamera::camera() const {
   return look_at(target + back * distance, target, fov_y_degrees);
 }
 
+namespace {
+
+// The largest factor by which `m` stretches a vector (its largest singular
+// value): a sphere of radius r maps into one of radius r times it (under a
+// non-uniform scale the image is an ellipsoid, which its longest axis
+// bounds). The square root of the largest eigenvalue of the symmetric m^T m,
+// in closed form (the trigonometric solution of its characteristic cubic),
+// widened by a rounding margin.
+float largest_scale(const glm::mat3& m) {
+  glm::dmat3 a = glm::transpose(glm::dmat3(m)) * glm::dmat3(m);
+  double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+  double largest = std::max({a[0][0], a[1][1], a[2][2]});
+  if (off > 0.0) {
+    double q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+    double p2 = (a[0][0] - q) * (a[0][0] - q) + (a[1][1] - q) * (a[1][1] - q) + (a[2][2] - q) * (a[2][2] - q) + 2.0 * off;
+    double p = std::sqrt(p2 / 6.0);
+    double r = glm::determinant((a - q * glm::dmat3(1.0)) / p) / 2.0;
+    largest = q + 2.0 * p * std::cos(std::acos(std::clamp(r, -1.0, 1.0)) / 3.0);
+  }
+  return static_cast<float>(std::sqrt(std::max(largest, 0.0)) * (1.0 + 1e-6));
+}
+
+}  // namespace
+
 bool sphere_touches_solid(const Svo& volume, const VolumeTransform& transform, glm::vec3 center, float radius) {
   if (!(radius >= 0.0f) || !finite(center)) return false;  // r * r would make a negative radius positive
   glm::mat4 grid_from_world = glm::inverse(world_from_grid(volume.header(), transform));
   glm::vec3 c(grid_from_world * glm::vec4(center, 1.0f));
-  float scale = std::cbrt(std::abs(glm::determinant(glm::mat3(grid_from_world))));
-  float r = radius * scale;
+  float r = radius * largest_scale(glm::mat3(grid_from_world));
   // Outside the grid there is nothing solid; clamp the query to it.
   return node_touches(volume, volume.root(), glm::ivec3(0), 0, c, r * r) &&
          glm::all(glm::greaterThan(c + r, glm::vec3(0.0f))) &&

@@ -139,6 +139,9 @@ TEST(CameraPath, BadInputNamesTheFault) {
        "keys[0].position: components must be numbers"},
       {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,0], "fov": 500}, {"position": [0,0,2], "target": [0,0,0]}]})",
        "keys[0].fov: must be in 1..170"},
+      // Finite, but the spline between them overflowed to NaN poses.
+      {R"({"duration": 1, "keys": [{"position": [3e38,0,1], "target": [0,0,0]}, {"position": [-3e38,0,2], "target": [0,0,0]}]})",
+       "keys[0]: position and target must lie within -1e6..1e6"},
       {R"({"duration": 1, "keys": [{"position": [0,0,1], "target": [0,0,0], "time": 0}, {"position": [0,0,2], "target": [0,0,0], "time": 0}]})",
        "keys[1].time: times must increase"},
       {R"({"duration": 2, "keys": [{"position": [0,0,1], "target": [0,0,0], "time": 0}, {"position": [0,0,2], "target": [0,0,0], "time": 1}]})",

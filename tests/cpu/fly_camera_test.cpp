@@ -2,6 +2,7 @@
 // brute-force voxel test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "octaray/builder.hpp"
@@ -134,6 +135,47 @@ TEST(FlyCamera, NanInputReadsAsZero) {
   EXPECT_TRUE(std::isfinite(cam.position().x) && std::isfinite(cam.position().z)) << cam.position().x;
   EXPECT_TRUE(std::isfinite(cam.orientation().w));
   EXPECT_NE(cam.orientation(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));  // it still turns
+}
+
+// A pose that cannot be rendered (a non-finite position, a zero quaternion,
+// a bad lens) is ignored: the camera keeps the pose it had.
+TEST(FlyCamera, BadPosesAreIgnored) {
+  FlyCamera cam({}, Camera{.position = {1.0f, 2.0f, 3.0f}});
+  Camera nan_position{.position = {std::nanf(""), 0.0f, 0.0f}};
+  Camera zero_rotation;
+  zero_rotation.orientation = glm::quat(0.0f, 0.0f, 0.0f, 0.0f);
+  Camera bad_lens;
+  bad_lens.far_plane = std::nanf("");
+  Camera bad_fov;
+  bad_fov.fov_y_degrees = -5.0f;
+  for (const Camera& bad : {nan_position, zero_rotation, bad_lens, bad_fov}) {
+    cam.set_pose(bad);
+    EXPECT_EQ(cam.position(), glm::vec3(1.0f, 2.0f, 3.0f));
+    EXPECT_TRUE(std::isfinite(cam.camera().far_plane) && cam.camera().fov_y_degrees > 0.0f);
+  }
+  FlyCamera started({}, nan_position);  // a bad start keeps the default pose
+  started.update({.thrust = {0.0f, 0.0f, 1.0f}}, 0.1);
+  EXPECT_TRUE(std::isfinite(started.position().x) && std::isfinite(started.position().z));
+}
+
+// Under a non-uniform scale the collision sphere is an ellipsoid in grid
+// space: the test bounds it by its longest axis, so a sphere that reaches
+// into a slab touches it whatever the scale (the mean scale missed it), and
+// one beyond that bound does not.
+TEST(FlyCamera, CollisionHoldsUnderNonUniformScale) {
+  test::BoxesGenerator slab(1u, 4, 0, 1);
+  slab.boxes.push_back({{0, 0, 0}, {15, 7, 15}, make_payload({0.5f, 0.5f, 0.5f}, {0.0f, 1.0f, 0.0f})});  // y < 0.5
+  auto svo = build(slab, {.depth = 4, .threads = 1});
+  ASSERT_TRUE(svo.ok());
+  const float r = 0.1f;
+  for (glm::vec3 scale : {glm::vec3(1.0f), glm::vec3(10.0f, 1.0f, 1.0f), glm::vec3(1.0f, 1.0f, 0.1f)}) {
+    VolumeTransform t{glm::scale(glm::mat4(1.0f), scale)};
+    glm::vec3 centre(0.5f * scale.x, 0.5f + 0.6f * r, 0.5f * scale.z);  // 0.6 r above the slab's top
+    EXPECT_TRUE(sphere_touches_solid(*svo, t, centre, r)) << "scale " << scale.x << "," << scale.y << "," << scale.z;
+    float stretch = std::max({scale.x, scale.y, scale.z}) / std::min({scale.x, scale.y, scale.z});
+    EXPECT_FALSE(sphere_touches_solid(*svo, t, centre + glm::vec3(0.0f, 1.2f * r * stretch, 0.0f), r))
+        << "scale " << scale.x << "," << scale.y << "," << scale.z;
+  }
 }
 
 // Settings that would stall or explode the integrator never reach it: the

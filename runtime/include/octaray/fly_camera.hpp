@@ -68,7 +68,9 @@ class FlyCamera {
   // Changes settings; momentum is kept. Errors as check_fly_camera_desc(),
   // and then the settings stay as they were.
   Status set_desc(const FlyCameraDesc& desc);
-  // Jumps to a pose (a bookmark) and stops.
+  // Jumps to a pose (a bookmark) and stops. A pose that cannot be rendered
+  // (a non-finite position, a zero quaternion, a bad lens) is logged and
+  // ignored.
   void set_pose(const Camera& camera);
 
  private:
@@ -100,8 +102,10 @@ struct OrbitCamera {
 };
 
 // True when a sphere (world centre and radius) overlaps a solid voxel of
-// `volume` placed by `transform`. Exact on the tree's leaves. A negative or
-// NaN radius, or a centre that is not finite, touches nothing.
+// `volume` placed by `transform`. Exact on the tree's leaves under a uniform
+// scale; under a non-uniform one the sphere is taken as large as its longest
+// axis in the grid (it may stop short, never enter). A negative or NaN
+// radius, or a centre that is not finite, touches nothing.
 bool sphere_touches_solid(const Svo& volume, const VolumeTransform& transform, glm::vec3 center, float radius);
 
 }  // namespace octaray
