@@ -1,5 +1,6 @@
 #include "octaray/atomic_file.hpp"
 
+#include <atomic>
 #include <fcntl.h>
 #include <fstream>
 #include <sstream>
@@ -31,8 +32,12 @@ void sync_to_disk(const std::filesystem::path& path) {
 std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
   // Beside the file replaced (a rename cannot cross file systems), named for
   // `path` (a writer that picks its format by extension sees the one asked for).
+  // The process and a count: two threads saving one file write apart, and
+  // the later rename wins whole.
+  static std::atomic<unsigned> count{0};
   std::filesystem::path tmp = save_target(path);
-  tmp.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
+  tmp.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(count++) +
+                       path.extension().string());
   return tmp;
 }
 

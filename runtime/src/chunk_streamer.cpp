@@ -557,7 +557,10 @@ Status ChunkStreamer::paint(const Brush& brush, glm::vec3 color) { return impl_-
 Payload ChunkStreamer::lookup(glm::vec3 p) const {
   const Impl& s = *impl_;
   if (!finite(p)) return k_empty;
-  glm::ivec3 fine = glm::ivec3(glm::floor(p / s.desc.voxel_size));
+  // Clamped before the conversion (undefined past the int range); the world
+  // is at most 2^world_log2 voxels wide, so a clamped point is outside it.
+  glm::vec3 v = glm::clamp(glm::floor(p / s.desc.voxel_size), glm::vec3(-1.0e9f), glm::vec3(1.0e9f));
+  glm::ivec3 fine = glm::ivec3(v);
   glm::ivec3 key = fine >> s.desc.chunk_log2;
   auto it = s.resident.find(key);
   if (it == s.resident.end() || !it->second.volume.generation) return k_empty;
