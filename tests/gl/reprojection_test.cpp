@@ -61,6 +61,39 @@ RenderSettings reprojecting() {
   return s;
 }
 
+// One frame of a flight: the reprojecting renderer's figures, the full
+// render's, and the PSNR of the reused image against the full one.
+struct FlightFrame {
+  gl::RendererStats reused, full;
+  double psnr = 0.0;
+};
+
+// Flies `cameras` with a reprojecting renderer beside one that casts every
+// pixel (the reference), the tree uploaded to both; reused surfaces
+// confirmed (`verify`) or trusted. Empty if a renderer failed.
+std::vector<FlightFrame> fly(std::unique_ptr<gl::Renderer> reusing, std::unique_ptr<gl::Renderer> full, const Svo& svo,
+                             const std::vector<Camera>& cameras, int size, bool verify) {
+  std::vector<FlightFrame> frames;
+  if (!reusing || !full || !reusing->upload(svo).ok() || !full->upload(svo).ok()) return frames;
+  RenderSettings settings = reprojecting();
+  settings.reprojection_verify = verify;
+  RenderSettings cast_all = settings;
+  cast_all.reprojection = false;
+  for (const Camera& camera : cameras) {
+    FlightFrame f;
+    if (!reusing->render(camera, settings, size, size).ok()) return {};
+    f.reused = finished_stats(*reusing);
+    if (!full->render(camera, cast_all, size, size).ok()) return {};
+    f.full = finished_stats(*full);
+    auto reused = reusing->read_color();
+    auto truth = full->read_color();
+    if (!reused.ok() || !truth.ok()) return {};
+    f.psnr = psnr(*reused, *truth);
+    frames.push_back(f);
+  }
+  return frames;
+}
+
 // Past the refresh period too: a still view reuses every sample on its own
 // ray, which is exact, so the refresh never has anything to renew.
 TEST_F(GlTest, StaticViewCastsNothingAfterTheFirstFrame) {
@@ -118,24 +151,13 @@ TEST_F(GlTest, StrafingCameraShowsWhatComesIntoView) {
   std::vector<Camera> cameras = sample_camera_path(path, 30);
   for (bool verify : {true, false}) {
     SCOPED_TRACE(verify ? "confirmed" : "trusted");
-    auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-    auto full = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-    ASSERT_TRUE(renderer && full);
-    ASSERT_TRUE(renderer->upload(svo).ok() && full->upload(svo).ok());
-    RenderSettings settings = reprojecting();
-    settings.reprojection_verify = verify;
-    RenderSettings cast_all = settings;
-    cast_all.reprojection = false;
+    auto frames = fly(make_renderer({.color_format = gl::ColorFormat::rgba32f}),
+                      make_renderer({.color_format = gl::ColorFormat::rgba32f}), svo, cameras, size, verify);
+    ASSERT_EQ(frames.size(), cameras.size());
     double worst = INFINITY;
-    for (std::size_t i = 0; i < cameras.size(); ++i) {
-      ASSERT_TRUE(renderer->render(cameras[i], settings, size, size).ok());
-      ASSERT_TRUE(full->render(cameras[i], cast_all, size, size).ok());
-      auto reused = renderer->read_color();
-      auto truth = full->read_color();
-      ASSERT_TRUE(reused.ok() && truth.ok());
-      double db = psnr(*reused, *truth);
-      worst = std::min(worst, db);
-      EXPECT_GE(db, 40.0) << "frame " << i;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      worst = std::min(worst, frames[i].psnr);
+      EXPECT_GE(frames[i].psnr, 40.0) << "frame " << i;
     }
     std::printf("[ REPROJ   ] strafe, %s: worst PSNR %.1f dB\n", verify ? "confirmed" : "trusted", worst);
   }
@@ -173,24 +195,13 @@ TEST_F(GlTest, SmoothFlightReusesMostPixelsCloseToFullRenders) {
   std::uint64_t rays[2] = {0, 0};
   for (bool verify : {true, false}) {
     SCOPED_TRACE(verify ? "confirmed" : "trusted");
-    auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-    auto full = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-    ASSERT_TRUE(renderer && full);
-    ASSERT_TRUE(renderer->upload(svo).ok() && full->upload(svo).ok());
-    RenderSettings settings = reprojecting();
-    settings.reprojection_verify = verify;
-    RenderSettings cast_all = settings;
-    cast_all.reprojection = false;
+    auto frames = fly(make_renderer({.color_format = gl::ColorFormat::rgba32f}),
+                      make_renderer({.color_format = gl::ColorFormat::rgba32f}), svo, cameras, size, verify);
+    ASSERT_EQ(frames.size(), cameras.size());
     double recast = 0.0, verified = 0.0, worst = INFINITY, mean_psnr = 0.0;
-    for (std::size_t i = 0; i < cameras.size(); ++i) {
-      ASSERT_TRUE(renderer->render(cameras[i], settings, size, size).ok());
-      gl::RendererStats s = finished_stats(*renderer);
-      ASSERT_TRUE(full->render(cameras[i], cast_all, size, size).ok());
-      gl::RendererStats f = finished_stats(*full);
-      auto reused = renderer->read_color();
-      auto truth = full->read_color();
-      ASSERT_TRUE(reused.ok() && truth.ok());
-      double db = psnr(*reused, *truth);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const gl::RendererStats &s = frames[i].reused, &f = frames[i].full;
+      double db = frames[i].psnr;
       if (i == 0) {
         EXPECT_EQ(s.frame.primary_rays, f.frame.primary_rays);
         EXPECT_EQ(db, INFINITY);
