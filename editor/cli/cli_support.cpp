@@ -31,6 +31,14 @@ bool same_file(const std::string& a, const std::string& b) {
   return !ea && !eb && pa == pb;
 }
 
+Status check_extension(const std::string& what, const std::string& path, const std::vector<std::string>& extensions) {
+  auto named = [&](const std::string& ext) { return editor::has_extension(std::filesystem::path(path).filename().string(), ext); };
+  if (extensions.empty() || std::any_of(extensions.begin(), extensions.end(), named)) return {};
+  std::string list;
+  for (const std::string& e : extensions) list += (list.empty() ? "" : ", ") + e;
+  return Error{what + " must end in " + list};
+}
+
 Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const OutputFile& o = outputs[i];
@@ -41,14 +49,7 @@ Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<s
     if (std::filesystem::is_directory(p, ec)) return Error{what + ": is a directory, not a file"};
     std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
     if (!std::filesystem::is_directory(dir, ec)) return Error{what + ": directory " + dir.string() + " does not exist"};
-    if (!o.extensions.empty()) {
-      auto named = [&](const std::string& ext) { return editor::has_extension(p.filename().string(), ext); };
-      if (std::none_of(o.extensions.begin(), o.extensions.end(), named)) {
-        std::string list;
-        for (const std::string& e : o.extensions) list += (list.empty() ? "" : ", ") + e;
-        return Error{what + ": the file name must end in " + list};
-      }
-    }
+    if (Status s = check_extension(what + ": the file name", o.path, o.extensions); !s) return s;
     for (const std::string& in : inputs) {
       if (!in.empty() && same_file(o.path, in)) return Error{what + ": is the input " + in + " (it would be replaced)"};
     }

@@ -38,6 +38,10 @@ struct OutputFile {
 // would replace) or as another output (one would overwrite the other).
 Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs);
 
+// `what` + " must end in .png, .exr, ..." unless `path`'s file name ends in
+// one of `extensions` (any name when it is empty).
+Status check_extension(const std::string& what, const std::string& path, const std::vector<std::string>& extensions);
+
 // Two names of one file: compared after resolving ".", ".." and links (the
 // file need not exist yet).
 bool same_file(const std::string& a, const std::string& b);

@@ -386,11 +386,8 @@ int run_render(const RenderOptions& opt) {
     auto first = frame_name(frame_pattern(opt), 1);
     if (!first) return fail(k_cmd, first.error().message, k_exit_usage);
     // The frames' format (their folders are made as they are written).
-    auto named = [&](const std::string& ext) { return editor::has_extension(*first, ext); };
-    if (std::none_of(k_image_extensions.begin(), k_image_extensions.end(), named)) {
-      std::string list;
-      for (const std::string& e : k_image_extensions) list += (list.empty() ? "" : ", ") + e;
-      return fail(k_cmd, "-o " + frame_pattern(opt) + ": frame names must end in " + list, k_exit_usage);
+    if (Status s = check_extension("-o " + frame_pattern(opt) + ": frame names", *first, k_image_extensions); !s) {
+      return fail(k_cmd, s.error().message, k_exit_usage);
     }
   } else {
     outputs.push_back({"-o", image_output(opt), k_image_extensions});

@@ -147,6 +147,25 @@ TEST_F(GlTest, EveryRenderModeMatchesTheCpuImage) {
   }
 }
 
+// One frame of `svo` on the CPU reference and on a float-colour renderer:
+// the CPU frame, and the GPU's colours (empty if the GPU failed).
+struct TwoFrames {
+  CpuFrame cpu;
+  std::vector<glm::vec3> gpu;
+};
+
+TwoFrames render_both(const Svo& svo, const Camera& camera, const RenderSettings& settings, int width, int height) {
+  TwoFrames f;
+  auto cpu = render_cpu(svo, camera, settings, {.width = width, .height = height});
+  auto renderer = gl::Renderer::create({.color_format = gl::ColorFormat::rgba32f});
+  if (!cpu || !renderer || !(*renderer)->upload(svo).ok() || !(*renderer)->render(camera, settings, width, height).ok()) {
+    return f;
+  }
+  f.cpu = std::move(*cpu);
+  if (auto color = (*renderer)->read_color()) f.gpu = std::move(*color);
+  return f;
+}
+
 // Straight away from the sun (it stands behind the camera) the half vector
 // is the view direction, and dot(v, h) rounds above 1 for some pixels: the
 // GPU's pow() of that negative base gave NaN, drawn black.
@@ -155,22 +174,16 @@ TEST_F(GlTest, PixelsFacingAwayFromTheSunAreFiniteAndMatchTheCpu) {
   generator.boxes.push_back({{0, 0, 0}, {63, 63, 39}, make_payload({0.7f, 0.6f, 0.5f}, {0.0f, 0.0f, 1.0f})});  // facing +z
   auto svo = build(generator, build_desc(6, Branching::b8));
   ASSERT_TRUE(svo.ok());
-  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-  ASSERT_NE(renderer, nullptr);
-  ASSERT_TRUE(renderer->upload(*svo).ok());
   Camera camera = look_at({0.5f, 0.5f, 3.0f}, {0.5f, 0.5f, 0.5f}, 1.0f);  // 65 pixels within a degree
   RenderSettings settings;
   settings.sun_direction = {0.0f, 0.0f, 1.0f};
-  auto cpu = render_cpu(*svo, camera, settings, {.width = 65, .height = 65});
-  ASSERT_TRUE(cpu.ok());
-  ASSERT_TRUE(renderer->render(camera, settings, 65, 65).ok());
-  auto color = renderer->read_color();
-  ASSERT_TRUE(color.ok());
+  TwoFrames f = render_both(*svo, camera, settings, 65, 65);
+  ASSERT_EQ(f.gpu.size(), 65u * 65u);
   std::size_t not_finite = 0;
-  for (const glm::vec3& c : *color) not_finite += std::isfinite(c.x + c.y + c.z) ? 0 : 1;
+  for (const glm::vec3& c : f.gpu) not_finite += std::isfinite(c.x + c.y + c.z) ? 0 : 1;
   EXPECT_EQ(not_finite, 0u);
   HitDiff diff;
-  compare_colors(*cpu, *color, diff);
+  compare_colors(f.cpu, f.gpu, diff);
   EXPECT_LT(diff.max_color_error, 1e-4f);
 }
 
@@ -180,20 +193,13 @@ TEST_F(GlTest, ColourOfAFrameOfSeveralReadBandsMatchesTheCpuImage) {
   BoxesGenerator generator(33u, 7, 10, 6);
   auto svo = build(generator, build_desc(7, Branching::b8));
   ASSERT_TRUE(svo.ok());
-  auto renderer = make_renderer({.color_format = gl::ColorFormat::rgba32f});
-  ASSERT_NE(renderer, nullptr);
-  ASSERT_TRUE(renderer->upload(*svo).ok());
   constexpr int k_width = 512, k_height = 600;  // 512 x 16 bytes a row: bands of 512 rows
   Camera camera = look_at({1.7f, 1.3f, 1.9f}, {0.5f, 0.45f, 0.5f});
   RenderSettings settings;  // shaded: the sky's colour differs from row to row
-  auto cpu = render_cpu(*svo, camera, settings, {.width = k_width, .height = k_height});
-  ASSERT_TRUE(cpu.ok());
-  ASSERT_TRUE(renderer->render(camera, settings, k_width, k_height).ok());
-  auto color = renderer->read_color();
-  ASSERT_TRUE(color.ok()) << color.error().message;
-  ASSERT_EQ(color->size(), cpu->color.size());
+  TwoFrames f = render_both(*svo, camera, settings, k_width, k_height);
+  ASSERT_EQ(f.gpu.size(), static_cast<std::size_t>(k_width * k_height));
   HitDiff diff;
-  compare_colors(*cpu, *color, diff);
+  compare_colors(f.cpu, f.gpu, diff);
   EXPECT_LT(diff.max_color_error, 1e-4f);
 }
 

@@ -83,6 +83,11 @@ NodePages::NodePages(const RendererDesc& desc)
   zero_texture_ = buffer_texture(zero_page_.id(), "octaray nodes (empty page)");
 }
 
+std::string NodePages::over_block_limit(std::uint64_t bytes) const {
+  return std::to_string(bytes) + " bytes, over the " + std::to_string(block_limit_) +
+         "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)";
+}
+
 Result<NodePaging> NodePages::paging_for(std::uint64_t words) const {
   if (storage_paging_.holds(words)) return storage_paging_;
   if (texture_paging_.holds(words)) return texture_paging_;

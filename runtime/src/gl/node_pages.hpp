@@ -40,6 +40,9 @@ class NodePages {
   // The largest storage buffer range a shader is given: the context's
   // limit, or desc.max_storage_block_bytes where smaller (at least one word).
   std::uint64_t block_limit() const { return block_limit_; }
+  // "N bytes, over the L-byte storage block limit (...)": why a buffer of
+  // `bytes` is refused.
+  std::string over_block_limit(std::uint64_t bytes) const;
   // How a tree of `words` words is split: storage pages where they hold it,
   // else buffer textures. Error: neither holds it (the message names the
   // limits that bound them).

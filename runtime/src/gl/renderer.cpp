@@ -312,8 +312,7 @@ RenderSettings Renderer::Impl::fit_history(const RenderSettings& settings, int w
   if (!settings.reprojection || bytes <= nodes.block_limit()) return settings;
   if (history_refused != pixels) {
     log(LogLevel::warning, "render: reprojection is off for " + std::to_string(width) + "x" + std::to_string(height) +
-                               " frames: their history needs " + std::to_string(bytes) + " bytes, over the " +
-                               std::to_string(nodes.block_limit()) + "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)");
+                               " frames: their history needs " + nodes.over_block_limit(bytes));
   }
   history_refused = pixels;
   RenderSettings fitted = settings;
@@ -331,9 +330,8 @@ void Renderer::Impl::fit_beam(shader::FrameParams& f, int width, int height) {
   std::uint64_t key = pixel_count(width, height) * 64 + static_cast<std::uint64_t>(tile);
   if (beam_refused != key) {
     log(LogLevel::warning, "render: the beam pre-pass is off for " + std::to_string(width) + "x" + std::to_string(height) +
-                               " frames in tiles of " + std::to_string(tile) + ": its tiles need " + std::to_string(bytes) +
-                               " bytes, over the " + std::to_string(nodes.block_limit()) +
-                               "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes)");
+                               " frames in tiles of " + std::to_string(tile) + ": its tiles need " +
+                               nodes.over_block_limit(bytes));
   }
   beam_refused = key;
   f.svo_grid.z = 0;
@@ -471,9 +469,7 @@ Status Renderer::Impl::raycast_world(const Target& target, const World& world, c
   for (const auto& [what, bytes] : buffers) {
     if (bytes > nodes.block_limit()) {
       previous_world.valid = false;
-      return Error{std::string("the world's ") + what + " need " + std::to_string(bytes) + " bytes, over the " +
-                   std::to_string(nodes.block_limit()) +
-                   "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes): draw fewer "
+      return Error{std::string("the world's ") + what + " need " + nodes.over_block_limit(bytes) + ": draw fewer "
                    "instances or a smaller image"};
     }
   }
@@ -718,9 +714,7 @@ Result<std::vector<PixelHit>> Renderer::read_hits() {
   int w = impl_->latest.width, h = impl_->latest.height;
   if (!impl_->hits_complete) {
     return Error{"read_hits: the hit records of a " + std::to_string(w) + "x" + std::to_string(h) + " frame need " +
-                 std::to_string(pixel_count(w, h) * sizeof(HitRecord)) + " bytes, over the " +
-                 std::to_string(impl_->nodes.block_limit()) +
-                 "-byte storage block limit (GL_MAX_SHADER_STORAGE_BLOCK_SIZE or max_storage_block_bytes); the frame wrote none past it"};
+                 impl_->nodes.over_block_limit(pixel_count(w, h) * sizeof(HitRecord)) + "; the frame wrote none past it"};
   }
   std::vector<HitRecord> records(pixel_count(w, h));
   glGetNamedBufferSubData(impl_->hits.id(), 0, static_cast<GLsizeiptr>(records.size() * sizeof(HitRecord)), records.data());
