@@ -148,11 +148,14 @@ std::string memory_hint(const std::string& message) {
   return message + (memory ? " (--max-memory MIB sets it)" : "");
 }
 
-// Saves the tree and prints what was made (a table, or JSON).
+// Saves the tree and prints what was made (a table, or JSON). A signal
+// before the rename leaves nothing written.
 int save_and_report(const BuildOptions& opt, const Svo& svo, const BuildStats& stats, Json source, const std::string& scene,
-                    const std::string& load) {
+                    const std::string& load, const SignalCancel& cancel) {
   std::filesystem::path output(opt.output);
-  if (Status saved = save_svo(svo, output); !saved) return fail("build", saved.error().message, k_exit_error);
+  Status saved = save_svo(svo, output, cancel.flag());
+  if (cancel.requested() && !saved) return fail("build", "cancelled", cancel.exit_code());
+  if (!saved) return fail("build", saved.error().message, k_exit_error);
   std::error_code ec;
   std::uint64_t file_bytes = std::filesystem::file_size(output, ec);
   if (ec) file_bytes = 0;
@@ -172,21 +175,21 @@ int run_rebranch(const BuildOptions& opt, std::optional<Branching> branching) {
     std::fprintf(stderr, "octaray build: warning: --depth, --solid and --param are ignored: %s is built already\n",
                  opt.scene.c_str());
   }
+  SignalCancel cancel;
   auto t0 = std::chrono::steady_clock::now();
   Result<Svo> tree = load_svo(opt.scene);
   if (!tree) return fail(k_cmd, tree.error().message, k_exit_error);
   double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   BuildStats stats;
-  SigintCancel cancel;
   Result<Svo> svo = rebranch(*tree, {.branching = branching.value_or(tree->branching()), .dag = opt.dag, .threads = opt.threads,
                                      .cancel = cancel.flag(), .max_bytes = opt.max_memory_mib << 20}, &stats);
-  if (cancel.requested()) return fail(k_cmd, "cancelled", k_exit_cancelled);
+  if (cancel.requested()) return fail(k_cmd, "cancelled", cancel.exit_code());
   if (!svo) return fail(k_cmd, memory_hint(svo.error().message), k_exit_error);
   std::string from = "branching " + std::to_string(static_cast<int>(tree->branching()));
   Json source = {{"name", opt.scene}, {"svo", {{"path", opt.scene}, {"branching", static_cast<int>(tree->branching())},
                                                {"load_ms", load_ms}}}};
   return save_and_report(opt, *svo, stats, std::move(source), opt.scene + "  (rebranched from " + from + ")",
-                         fixed(load_ms, 1) + " ms (read and validate)");
+                         fixed(load_ms, 1) + " ms (read and validate)", cancel);
 }
 
 int run_build(const BuildOptions& opt) {
@@ -206,7 +209,7 @@ int run_build(const BuildOptions& opt) {
   Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params, {.solid_fill = opt.solid});
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_error);
 
-  SigintCancel cancel;
+  SignalCancel cancel;
   BuildStats stats;
   Result<Svo> svo = Error{"not built"};
   {
@@ -222,11 +225,11 @@ int run_build(const BuildOptions& opt) {
     };
     svo = build(*scene->generator, desc, &stats);
   }
-  if (cancel.requested()) return fail(k_cmd, "cancelled", k_exit_cancelled);
+  if (cancel.requested()) return fail(k_cmd, "cancelled", cancel.exit_code());
   if (!svo) return fail(k_cmd, memory_hint(svo.error().message), k_exit_error);
 
   std::string load = scene->mesh ? fixed(scene->mesh->load_ms, 1) + " ms (parse, decode, bin triangles)" : "-";
-  return save_and_report(opt, *svo, stats, source_json(*scene, opt), scene->name + "  " + params_text(*scene), load);
+  return save_and_report(opt, *svo, stats, source_json(*scene, opt), scene->name + "  " + params_text(*scene), load, cancel);
 }
 
 }  // namespace

@@ -2,22 +2,30 @@
 
 #include <algorithm>
 #include <cctype>
+#include <iterator>
 #include <csignal>
 #include <cstdio>
 #include <signal.h>
 #include <unistd.h>
 
+#include "octaray/atomic_file.hpp"
 #include "scene_source.hpp"
 
 namespace octaray::cli {
 namespace {
 
-// Written by the signal handler: must be a lock-free atomic to be async-signal-safe.
-std::atomic<bool> g_sigint{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-struct sigaction g_previous_sigint {};
+// Written by the signal handler: must be lock-free atomics to be async-signal-safe.
+std::atomic<bool> g_cancel{false};
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+constexpr int k_cancel_signals[] = {SIGINT, SIGTERM, SIGHUP};
+struct sigaction g_previous[std::size(k_cancel_signals)] {};
 
-extern "C" void on_sigint(int) { g_sigint.store(true); }
+extern "C" void on_cancel_signal(int signal) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, signal);
+  g_cancel.store(true);
+}
 
 bool looks_numeric(const std::string& s) {
   return !s.empty() && (std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '-' || s.front() == '+');
@@ -44,11 +52,7 @@ Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<s
     const OutputFile& o = outputs[i];
     std::string what = o.option + " " + o.path;
     if (o.path.empty()) return Error{o.option + ": an output file name is required"};
-    std::filesystem::path p(o.path);
-    std::error_code ec;
-    if (std::filesystem::is_directory(p, ec)) return Error{what + ": is a directory, not a file"};
-    std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
-    if (!std::filesystem::is_directory(dir, ec)) return Error{what + ": directory " + dir.string() + " does not exist"};
+    if (Status s = check_output_path(o.path); !s) return Error{o.option + " " + s.error().message};
     if (Status s = check_extension(what + ": the file name", o.path, o.extensions); !s) return s;
     for (const std::string& in : inputs) {
       if (!in.empty() && same_file(o.path, in)) return Error{what + ": is the input " + in + " (it would be replaced)"};
@@ -168,19 +172,24 @@ void ProgressBar::finish() {
   enabled_ = false;
 }
 
-SigintCancel::SigintCancel() {
-  g_sigint.store(false);
+SignalCancel::SignalCancel() {
+  g_cancel.store(false);
+  g_signal.store(0);
   struct sigaction action {};
-  action.sa_handler = on_sigint;
+  action.sa_handler = on_cancel_signal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;  // the second Ctrl-C is not caught: it ends the process
-  sigaction(SIGINT, &action, &g_previous_sigint);
+  action.sa_flags = SA_RESETHAND;  // the second signal is not caught: it ends the process
+  for (std::size_t i = 0; i < std::size(k_cancel_signals); ++i) sigaction(k_cancel_signals[i], &action, &g_previous[i]);
 }
 
-SigintCancel::~SigintCancel() { sigaction(SIGINT, &g_previous_sigint, nullptr); }
+SignalCancel::~SignalCancel() {
+  for (std::size_t i = 0; i < std::size(k_cancel_signals); ++i) sigaction(k_cancel_signals[i], &g_previous[i], nullptr);
+}
 
-const std::atomic<bool>* SigintCancel::flag() const { return &g_sigint; }
+const std::atomic<bool>* SignalCancel::flag() const { return &g_cancel; }
 
-bool SigintCancel::requested() const { return g_sigint.load(); }
+bool SignalCancel::requested() const { return g_cancel.load(); }
+
+int SignalCancel::exit_code() const { return 128 + (g_signal.load() > 0 ? g_signal.load() : SIGINT); }
 
 }  // namespace octaray::cli

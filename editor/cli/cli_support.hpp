@@ -1,5 +1,5 @@
 // octaray CLI: helpers every command uses: error reporting, number and byte
-// formatting, aligned tables, the stderr progress bar and Ctrl-C handling.
+// formatting, aligned tables, the stderr progress bar and cancelling signals.
 #pragma once
 
 #include <atomic>
@@ -102,20 +102,24 @@ class ProgressBar {
   Clock::time_point last_draw_{};
 };
 
-// While alive, SIGINT (Ctrl-C) sets flag() instead of killing the process;
-// a second Ctrl-C gets the default action (exit at once). The destructor
-// restores the previous handler. One instance at a time.
-class SigintCancel {
+// While alive, SIGINT (Ctrl-C), SIGTERM (kill, timeout) and SIGHUP (the
+// terminal closed) set flag() instead of ending the process, so the work
+// stops at its next check and nothing half-made is left; a second signal of
+// the same kind gets the default action (exit at once). The destructor
+// restores the previous handlers. One instance at a time.
+class SignalCancel {
  public:
-  SigintCancel();
-  ~SigintCancel();
-  SigintCancel(const SigintCancel&) = delete;
-  SigintCancel& operator=(const SigintCancel&) = delete;
+  SignalCancel();
+  ~SignalCancel();
+  SignalCancel(const SignalCancel&) = delete;
+  SignalCancel& operator=(const SignalCancel&) = delete;
 
-  // For BuildDesc::cancel.
+  // For BuildDesc::cancel and save_svo().
   const std::atomic<bool>* flag() const;
-  // True once Ctrl-C was pressed.
+  // True once a signal arrived.
   bool requested() const;
+  // 128 + the first signal's number, as shells report it (130 for Ctrl-C).
+  int exit_code() const;
 };
 
 }  // namespace octaray::cli

@@ -12,7 +12,7 @@ namespace octaray::cli {
 inline constexpr int k_exit_ok = 0;
 inline constexpr int k_exit_error = 1;       // bad input: unknown scene, unreadable or corrupt file
 inline constexpr int k_exit_usage = 2;       // bad arguments
-inline constexpr int k_exit_cancelled = 130;  // Ctrl-C (128 + SIGINT), as shells report it
+inline constexpr int k_exit_cancelled = 130;  // Ctrl-C (128 + SIGINT); SignalCancel::exit_code() gives 143 for SIGTERM
 
 // A registered subcommand: its parser and what to do when it was chosen.
 struct Command {

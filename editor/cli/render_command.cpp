@@ -140,13 +140,14 @@ Result<editor::SceneFile> scene_for(const RenderOptions& opt, editor::SceneFile 
 
 // The tree to render: loaded from the .svo, or built from the generator
 // (scene-file parameters first, then --param overrides) or the mesh.
-Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, std::string& label) {
+Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, const SignalCancel& cancel, std::string& label) {
   if (!scene.svo.empty()) {
     label = scene.svo.string();
     Result<Svo> tree = load_svo(scene.svo);
     // --branching on a tree: the same voxels rebranched, not ignored (a DAG stays a DAG).
     if (!tree || !opt.branching || tree->branching() == scene.branching) return tree;
-    return rebranch(*tree, {.branching = scene.branching, .dag = tree->shares_blocks(), .threads = opt.threads});
+    return rebranch(*tree, {.branching = scene.branching, .dag = tree->shares_blocks(), .threads = opt.threads,
+                            .cancel = cancel.flag()});
   }
   std::vector<std::string> assignments;
   std::string spec = scene.generator;
@@ -164,13 +165,11 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, s
   auto source = editor::resolve_scene(spec, assignments, {.solid_fill = scene.solid_fill});
   if (!source) return source.error();
   label = source->name + " " + std::to_string(1 << scene.depth) + "^3";
-  SigintCancel cancel;
   ProgressBar bar("building " + label, stderr_is_terminal());
   BuildDesc desc{.depth = scene.depth, .branching = scene.branching, .dag = scene.dag, .threads = opt.threads,
                  .on_progress = [&bar](double f) { bar.update(f); }, .cancel = cancel.flag()};
   auto svo = build(*source->generator, desc);
   bar.finish();
-  if (cancel.requested()) return Error{"cancelled"};
   return svo;
 }
 
@@ -293,7 +292,7 @@ Status check_frames(const std::string& pattern, int count, const std::vector<std
 // Renders every frame of a camera path: on the GPU through one renderer,
 // so reprojection carries from frame to frame; on the CPU each frame in full.
 int run_path(const RenderOptions& opt, const CameraPath& path, const editor::SceneFile& scene, const Svo& svo,
-             const std::string& label) {
+             const std::string& label, const SignalCancel& cancel) {
   constexpr std::string_view k_cmd = "render";
   std::string pattern = frame_pattern(opt);
   std::vector<Camera> cameras = sample_camera_path(path, opt.frames);
@@ -320,6 +319,7 @@ int run_path(const RenderOptions& opt, const CameraPath& path, const editor::Sce
   Json frames = Json::array();
   double recast = 0.0;
   for (std::size_t i = 0; i < cameras.size(); ++i) {
+    if (cancel.requested()) return fail(k_cmd, "cancelled after " + std::to_string(i) + " frames", cancel.exit_code());
     CpuFrame frame{scene.width, scene.height, {}, {}, {}};
     Json passes;  // GPU time per pass
     if (renderer) {
@@ -402,18 +402,21 @@ int run_render(const RenderOptions& opt) {
       return fail(k_cmd, s.error().message, k_exit_usage);
     }
   }
+  SignalCancel cancel;
   std::string label;
-  auto svo = tree_for(*scene, opt, label);
-  if (!svo) return fail(k_cmd, svo.error().message, svo.error().message == "cancelled" ? k_exit_cancelled : k_exit_error);
+  auto svo = tree_for(*scene, opt, cancel, label);
+  if (cancel.requested()) return fail(k_cmd, "cancelled", cancel.exit_code());
+  if (!svo) return fail(k_cmd, svo.error().message, k_exit_error);
   if (!opt.path.empty()) {
     RenderOptions with_frames = opt;
     if (with_frames.frames == 0) with_frames.frames = k_default_frames;
-    return run_path(with_frames, *path, *scene, *svo, label);
+    return run_path(with_frames, *path, *scene, *svo, label, cancel);
   }
 
   std::string backend;
   auto frame = render_frame(*svo, *scene, opt, backend);
   if (!frame) return fail(k_cmd, frame.error().message, k_exit_error);
+  if (cancel.requested()) return fail(k_cmd, "cancelled", cancel.exit_code());  // nothing written yet
   std::string output = image_output(opt);
   if (Status s = save_image(output, frame->width, frame->height, frame->color); !s) return fail(k_cmd, s.error().message, k_exit_error);
   if (!opt.aov.empty()) {

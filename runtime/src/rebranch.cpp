@@ -32,6 +32,10 @@
 namespace octaray {
 namespace {
 
+// The most nodes a DAG may expand to: a tree of more needs more than the
+// 2^32 node words a tree can address (two words a node).
+constexpr std::uint64_t k_max_expanded_nodes = std::uint64_t{1} << 32;
+
 // An input node and the log2 edge of its cube.
 struct Ref {
   Node node;
@@ -213,6 +217,15 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
                  std::to_string(desc.threads) + ")"};
   }
   if (tree.depth() < 1) return Error{"rebranch: the tree has no grid (depth 0)"};
+  // A tree from a DAG: the walk visits every node of the DAG's tree form,
+  // so one too large for any tree is refused before the walk (a 1 KB DAG
+  // can stand for 2^60 voxels, whose nodes may even merge again as written).
+  if (!desc.dag && tree.shares_blocks()) {
+    if (std::uint64_t nodes = expanded_node_count(tree); nodes > k_max_expanded_nodes) {
+      return Error{"rebranch: expanding this DAG gives a tree of " + std::to_string(nodes) + " nodes, more than a tree holds (" +
+                   std::to_string(k_max_expanded_nodes) + "); keep it a DAG (--dag)"};
+    }
+  }
   auto start = std::chrono::steady_clock::now();
   const int bits = bits_per_axis(desc.branching);
   const int levels = levels_for(tree.depth(), desc.branching);

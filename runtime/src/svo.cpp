@@ -4,6 +4,7 @@
 
 #include <cassert>
 #include <map>
+#include <unordered_map>
 
 #include "bit_count.hpp"
 
@@ -56,6 +57,30 @@ std::uint64_t stored_node_count(std::span<const std::uint32_t> words, int bits) 
     nodes += (block_word_count(words, at, bits) - OCTARAY_BLOCK_HEADER_WORDS(bits)) / OCTARAY_NODE_WORDS;
   }
   return nodes;
+}
+
+std::uint64_t expanded_node_count(const Svo& svo) {
+  if (svo.root().is_leaf()) return 1;
+  if (!svo.shares_blocks()) return svo.node_count();
+  std::span<const std::uint32_t> words = svo.words();
+  const int bits = svo.bits();
+  auto add = [](std::uint64_t a, std::uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; };
+  // Child blocks precede their parents (validate_svo() holds every tree to
+  // it), so one pass in word order sees each block's children first.
+  std::unordered_map<std::uint32_t, std::uint64_t> below;  // block offset -> its nodes and all beneath them
+  for (std::uint32_t at = 0; at < words.size(); at += block_word_count(words, at, bits)) {
+    std::uint64_t nodes = 0;
+    std::uint32_t end = at + block_word_count(words, at, bits);
+    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits); n < end; n += OCTARAY_NODE_WORDS) {
+      nodes = add(nodes, 1);
+      if (words[n + 1] == OCTARAY_LEAF) continue;
+      auto it = below.find(words[n + 1]);
+      if (it != below.end()) nodes = add(nodes, it->second);
+    }
+    below[at] = nodes;
+  }
+  auto it = below.find(svo.root().child);
+  return add(1, it == below.end() ? 0 : it->second);
 }
 
 Svo::Svo(SvoHeader header, std::vector<std::uint32_t> words)

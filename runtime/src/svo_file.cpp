@@ -221,11 +221,11 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string&
   return finish(head->header, std::move(words), what);
 }
 
-Status save_svo(const Svo& svo, const std::filesystem::path& path) {
+Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::atomic<bool>* cancel) {
   // Only what load_svo() takes back (an empty Svo{} has depth 0).
   if (Status s = validate_svo(svo.header(), svo.words()); !s) return Error{path.string() + ": not saved: " + s.error().message};
   std::vector<std::uint8_t> bytes = serialize_svo(svo);
-  return write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), cancel);
 }
 
 // Reads the node words straight into the tree's buffer (no copy of the file

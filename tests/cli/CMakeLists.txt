@@ -118,6 +118,15 @@ if(OCTARAY_TIMEOUT)
              EXPECT "cancelled" ABSENT ${work}/cancel.svo)
 endif()
 
+# Outputs that are not writable regular files are refused before any work;
+# signals and dead processes leave nothing behind; a DAG too large to expand.
+foreach(case stats_json_fifo build_fifo render_fifo link_to_device dangling_link read_only stale_temporary sigterm
+             dag_expansion)
+  add_test(NAME cli.hostile.${case} COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DTOOL=$<TARGET_FILE:cli_test_tool>
+                                            -DDIR=${work}/hostile -DCASE=${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_outputs.cmake)
+  set_tests_properties(cli.hostile.${case} PROPERTIES LABELS cli TIMEOUT 120)
+endforeach()
+
 # render: every kind of scene source, AOV and stats files, and clear errors.
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 cli_expect(render_builtin 0 "${cli}|render|sphere|--depth|5|--width|40|--height|30|-o|${work}/sphere.png|--aov|${work}/sphere_aov.exr|--stats-json|${work}/sphere_stats.json"

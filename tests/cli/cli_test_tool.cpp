@@ -3,6 +3,7 @@
 //
 //   cli_test_tool sphere-count D        solid voxels of the default sphere scene
 //   cli_test_tool corrupt IN.svo DIR    writes damaged copies of IN.svo into DIR
+//   cli_test_tool fractal-dag OUT.svo   a valid 2 KB depth-20 DAG of 2^60 solid voxels
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -60,6 +61,33 @@ int corrupt(const std::string& in, const std::string& dir) {
   return ok ? 0 : 1;
 }
 
+// The .svo format written by hand (header, words, FNV-1a checksum; see
+// docs and layout.h): a depth-20 branching-8 DAG whose 20 full blocks each
+// point all 8 children at the block below, so it stands for a solid
+// 2^20-voxel cube whose tree form has sum(8^k, k = 0..20) nodes.
+int fractal_dag(const std::string& out) {
+  const std::uint32_t solid = 0x12340101u, leaf = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> words;
+  std::uint32_t below = leaf;
+  for (int level = 0; level < 20; ++level) {
+    auto at = static_cast<std::uint32_t>(words.size());
+    words.push_back(0xFFu);  // mask: all 8 children
+    for (int c = 0; c < 8; ++c) words.insert(words.end(), {solid, below});
+    below = at;
+  }
+  std::vector<char> bytes(64 + words.size() * 4 + 8, 0);
+  auto put32 = [&](std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); };
+  std::memcpy(bytes.data(), "OCTASVO", 8);
+  const std::uint32_t one = 0x3F800000u;  // 1.0f
+  std::uint32_t fields[] = {1, 8, 20, 20, solid, below, 20 * 8 + 1, static_cast<std::uint32_t>(words.size()), 0, 0, 0, one, one, one};
+  for (std::size_t i = 0; i < std::size(fields); ++i) put32(8 + 4 * i, fields[i]);
+  std::memcpy(bytes.data() + 64, words.data(), words.size() * 4);
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i + 8 < bytes.size(); ++i) h = (h ^ static_cast<std::uint8_t>(bytes[i])) * 0x100000001b3ull;
+  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+  return write(out, bytes) ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,6 +98,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc == 4 && std::strcmp(argv[1], "corrupt") == 0) return corrupt(argv[2], argv[3]);
-  std::fprintf(stderr, "usage: cli_test_tool sphere-count D | corrupt IN.svo DIR\n");
+  if (argc == 3 && std::strcmp(argv[1], "fractal-dag") == 0) return fractal_dag(argv[2]);
+  std::fprintf(stderr, "usage: cli_test_tool sphere-count D | corrupt IN.svo DIR | fractal-dag OUT.svo\n");
   return 2;
 }

@@ -591,5 +591,55 @@ TEST(Rebranch, KeepsTheBoundsAndRejectsBadInput) {
   EXPECT_NE(threads.error().message.find("threads must be 0..1024 (got -1)"), std::string::npos);
 }
 
+// A DAG's tree form is counted without expanding it: the same count as the
+// tree rebranch() expands it to.
+TEST(Rebranch, ExpandedNodeCountIsTheExpandedTreesNodeCount) {
+  auto scene = procgen::make_scene("menger");
+  ASSERT_TRUE(scene.ok());
+  for (Branching br : k_branchings) {
+    Svo dag = build_ok(**scene, {.depth = 6, .branching = br, .dag = true});
+    ASSERT_TRUE(dag.shares_blocks());
+    auto tree = rebranch(dag, {.branching = br});
+    ASSERT_TRUE(tree.ok()) << tree.error().message;
+    EXPECT_LT(dag.node_count(), tree->node_count());
+    EXPECT_EQ(expanded_node_count(dag), tree->node_count()) << static_cast<int>(br);
+    EXPECT_EQ(expanded_node_count(*tree), tree->node_count());
+  }
+}
+
+// A 2 KB DAG of depth 20 whose 20 shared full blocks stand for 2^60 solid
+// voxels (their nodes merge again as they are written, so the walk's memory
+// never grows): expanding it to a tree is refused at once, by its count,
+// where the walk would never end; kept a DAG it rebranches.
+TEST(Rebranch, ADagTooLargeToExpandIsRefusedBeforeTheWalk) {
+  const Payload solid = 0x12340101u;
+  std::vector<std::uint32_t> w;
+  std::uint32_t below = OCTARAY_LEAF;
+  for (int level = 0; level < 20; ++level) {  // each full block's children all point at the block below
+    auto at = static_cast<std::uint32_t>(w.size());
+    w.push_back(0xFFu);
+    for (int c = 0; c < 8; ++c) w.insert(w.end(), {solid, below});
+    below = at;
+  }
+  SvoHeader h;
+  h.branching = Branching::b8, h.depth = 20, h.levels = 20;
+  h.root = {solid, below};
+  h.node_count = 20 * 8 + 1;
+  auto loaded = deserialize_svo(serialize_svo(Svo(h, w)), "fractal.svo");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  std::uint64_t expected = 0;
+  for (int k = 0; k <= 20; ++k) expected += std::uint64_t{1} << (3 * k);
+  EXPECT_EQ(expanded_node_count(*loaded), expected);
+  for (int threads : {1, 2}) {
+    auto tree = rebranch(*loaded, {.branching = Branching::b8, .threads = threads});
+    ASSERT_FALSE(tree.ok());
+    EXPECT_EQ(tree.error().message, "rebranch: expanding this DAG gives a tree of " + std::to_string(expected) +
+                                        " nodes, more than a tree holds (4294967296); keep it a DAG (--dag)");
+  }
+  auto wide = rebranch(*loaded, {.branching = Branching::b64, .dag = true});
+  ASSERT_TRUE(wide.ok()) << wide.error().message;
+  EXPECT_EQ(wide->solid_voxels(), std::uint64_t{1} << 60);
+}
+
 }  // namespace
 }  // namespace octaray

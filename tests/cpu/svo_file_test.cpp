@@ -3,6 +3,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "octaray/atomic_file.hpp"
 #include "octaray/builder.hpp"
@@ -328,6 +331,106 @@ TEST(AtomicFile, SaveKeepsSymlinksAndPermissions) {
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string().find(".tmp") == std::string::npos ? 1 : 100;
   EXPECT_EQ(files, 2u);  // the target and the link, no temporary
+  fs::remove_all(dir);
+}
+
+// The output policy: only regular files are replaced (never a device, pipe
+// or folder), nor a read-only file; a dangling link gets the file it names.
+TEST(AtomicFile, OnlyWritableRegularFilesAreReplaced) {
+  namespace fs = std::filesystem;
+  auto dir = temp_dir() / "outputs";
+  fs::create_directories(dir);
+  auto refused = [](const fs::path& p, const char* expect) {
+    Status s = check_output_path(p);
+    ASSERT_FALSE(s.ok()) << p;
+    EXPECT_NE(s.error().message.find(expect), std::string::npos) << s.error().message;
+  };
+  // Devices are only checked here, never written to.
+  refused("/dev/null", "/dev/null: is a character device; octaray replaces only regular files");
+  fs::create_symlink("/dev/null", dir / "null.json");
+  refused(dir / "null.json", "null.json (a link to /dev/null): is a character device");
+  refused(dir, "is a directory");
+  refused(dir / "missing" / "x.svo", "does not exist");
+
+  fs::path fifo = dir / "pipe.svo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  Status into_fifo = save_svo(small_tree(), fifo);
+  ASSERT_FALSE(into_fifo.ok());
+  EXPECT_NE(into_fifo.error().message.find("pipe.svo: is a pipe (FIFO)"), std::string::npos) << into_fifo.error().message;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+
+  fs::path locked = dir / "locked.json";
+  ASSERT_TRUE(write_file_atomic(locked, "kept\n").ok());
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read, fs::perm_options::replace);
+  Status over_locked = write_file_atomic(locked, "new\n");
+  ASSERT_FALSE(over_locked.ok());
+  EXPECT_NE(over_locked.error().message.find("locked.json: is read-only; not replaced"), std::string::npos)
+      << over_locked.error().message;
+  EXPECT_EQ(*read_file(locked), "kept\n");
+
+  // A dangling link: the file it names is made, and the link stays a link.
+  fs::create_directories(dir / "real");
+  fs::create_symlink(fs::path("real") / "made.json", dir / "dangling.json");
+  ASSERT_TRUE(write_file_atomic(dir / "dangling.json", "made\n").ok());
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "dangling.json")));
+  EXPECT_EQ(*read_file(dir / "real" / "made.json"), "made\n");
+  // A loop of links is an error, not a hang.
+  fs::create_symlink("loop_b", dir / "loop_a");
+  fs::create_symlink("loop_a", dir / "loop_b");
+  refused(dir / "loop_a", "too many levels of symbolic links");
+  fs::remove_all(dir);
+}
+
+// Cancelled before the rename, a save writes nothing and leaves no
+// temporary; temporaries of a killed process go with the next save.
+TEST(AtomicFile, CancelWritesNothingAndStaleTemporariesAreRemoved) {
+  namespace fs = std::filesystem;
+  auto dir = temp_dir() / "stale";
+  fs::create_directories(dir);
+  fs::path out = dir / "tree.svo";
+  ASSERT_TRUE(save_svo(small_tree(), out).ok());
+  auto before = fs::file_size(out);
+  std::atomic<bool> cancel{true};
+  Status cancelled = save_svo(small_tree(Branching::b64, 5), out, &cancel);
+  ASSERT_FALSE(cancelled.ok());
+  EXPECT_NE(cancelled.error().message.find("tree.svo: not saved: cancelled"), std::string::npos) << cancelled.error().message;
+  EXPECT_EQ(fs::file_size(out), before);
+  Status cancelled_text = write_file_atomic(dir / "new.json", "x", &cancel);
+  ASSERT_FALSE(cancelled_text.ok());
+  EXPECT_FALSE(fs::exists(dir / "new.json"));
+
+  pid_t child = ::fork();  // a process that has ended: its pid names no process now
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);
+  fs::path dead = dir / ("tree.tmp" + std::to_string(child) + "-7.svo");
+  fs::path alive = dir / ("tree.tmp" + std::to_string(::getppid()) + "-0.svo");
+  fs::path other = dir / ("tree.tmpnotapid-1.svo");
+  for (const fs::path& p : {dead, alive, other}) ASSERT_TRUE(write_file_atomic(p, "partial").ok());
+  ASSERT_TRUE(save_svo(small_tree(), out).ok());
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(alive));
+  EXPECT_TRUE(fs::exists(other));
+  std::size_t temporaries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) temporaries += e.path().filename().string().find(".tmp") != std::string::npos;
+  EXPECT_EQ(temporaries, 2u);  // the live process's and the one not named by a save
+  fs::remove_all(dir);
+}
+
+// Inputs are read only from regular files, up to a stated size.
+TEST(AtomicFile, ReadFileRefusesPipesAndOversizedFiles) {
+  namespace fs = std::filesystem;
+  auto dir = temp_dir() / "inputs";
+  fs::create_directories(dir);
+  ASSERT_TRUE(write_file_atomic(dir / "big.json", std::string(100, ' ')).ok());
+  auto big = read_file(dir / "big.json", 99);
+  ASSERT_FALSE(big.ok());
+  EXPECT_NE(big.error().message.find("big.json: 100 bytes, over the limit of 99 bytes"), std::string::npos) << big.error().message;
+  EXPECT_EQ(read_file(dir / "big.json", 100)->size(), 100u);
+  ASSERT_EQ(::mkfifo((dir / "pipe.json").c_str(), 0600), 0);
+  auto pipe = read_file(dir / "pipe.json");
+  ASSERT_FALSE(pipe.ok());
+  EXPECT_NE(pipe.error().message.find("is not a regular file"), std::string::npos) << pipe.error().message;
   fs::remove_all(dir);
 }
 

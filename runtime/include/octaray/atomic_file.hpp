@@ -1,9 +1,20 @@
-// octaray: files written whole or not at all. Everything octaray saves goes
-// to a temporary name beside the target and is renamed over it, so a crash
-// or a full disk never leaves a user's file half-written. Small files are
-// read whole, with one error wording for a missing or unreadable file.
+// octaray: files written whole or not at all, and read within stated bounds.
+//
+// The output policy every writer follows (trees, images, scene files, JSON):
+// - a save writes a temporary file beside the target and renames it over the
+//   target, so a crash or a full disk never leaves a user's file half-written;
+// - it replaces only a regular file, never a device, pipe, socket or folder,
+//   nor a read-only file (no write permission for its owner);
+// - through a symlink it writes the file the link names (dangling or not):
+//   the link stays a link;
+// - a cancel (Ctrl-C) before the rename leaves nothing written;
+// - temporaries that a killed process left beside the target are removed by
+//   the next save to that name.
+// Inputs are read only from regular files and up to a stated size.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -12,22 +23,43 @@
 
 namespace octaray {
 
-// A temporary name beside `path` (beside its target, for a symlink) that
-// keeps its extension ("a/b.png" -> "a/b.tmp<pid>.png"), for writers that
-// choose the format by extension.
+// Whether a save may write `path`: Error "PATH: is a directory", "is not a
+// regular file (...)", "is read-only ...", "folder F does not exist", or a
+// symlink chain that does not end. Writers check it before writing and again
+// before the rename; call it up front to fail before long work.
+Status check_output_path(const std::filesystem::path& path);
+
+// The file a save to `path` replaces or creates: the end of a symlink chain
+// (the link stays a link), else `path` itself.
+std::filesystem::path save_target(const std::filesystem::path& path);
+
+// A temporary name beside the save target that keeps `path`'s extension
+// ("a/b.png" -> "a/b.tmp<pid>-<n>.png"), for writers that choose the format
+// by extension. Removes such temporaries of processes that no longer run.
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
-// Renames `tmp` over `path` (over the file a symlink names: the link stays)
-// after flushing it to disk, with the replaced file's permissions; on
-// failure removes `tmp` and names `path`.
-Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path);
-// Writes `bytes` to `path` through a temporary file and a rename.
-Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+// Renames `tmp` over the save target of `path` after flushing it to disk,
+// with the replaced file's permissions. Refuses (and removes `tmp`) when
+// check_output_path() fails now, or when `cancel` is set: Error
+// "PATH: not saved: cancelled".
+Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path,
+                    const std::atomic<bool>* cancel = nullptr);
+
+// Writes `bytes` to `path` through a temporary file and a rename, in large
+// blocks; `cancel` is checked between blocks and before the rename.
+Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
+                         const std::atomic<bool>* cancel = nullptr);
+
 // Whether `path` names a regular file (after symlinks) that can be read
 // whole: Error "PATH: cannot open (missing or unreadable)", or "PATH: is a
 // directory" / "is not a regular file" (a device or pipe may never end).
 Status check_regular_file(const std::filesystem::path& path);
-// The whole of `path` (scene files, camera paths), with the errors of
-// check_regular_file.
-Result<std::string> read_file(const std::filesystem::path& path);
+
+// Text inputs (scene files, camera paths) are at most this large.
+inline constexpr std::uint64_t k_max_text_file_bytes = std::uint64_t{16} << 20;
+
+// The whole of `path`, a regular file of at most `max_bytes` (opened without
+// blocking, so a file swapped for a pipe after the check is refused too).
+Result<std::string> read_file(const std::filesystem::path& path, std::uint64_t max_bytes = k_max_text_file_bytes);
 
 }  // namespace octaray

@@ -101,6 +101,10 @@ struct CellBox {
 // unvisited inner node counts whole). Cheap for culling.
 CellBox occupied_cells(const Svo& svo, std::uint32_t node_budget = 4096);
 
+// Nodes of the tree with every shared block expanded: a DAG's tree form
+// (node_count() for a tree), saturating at UINT64_MAX. What expanding a DAG
+// costs, known before the walk (a 1 KB DAG can stand for 2^60 voxels).
+std::uint64_t expanded_node_count(const Svo& svo);
 // Words of the child block starting at `offset` (header + nodes).
 std::uint32_t block_word_count(std::span<const std::uint32_t> words, std::uint32_t offset, int bits);
 // Rank of `slot` among the set bits of the block's mask (its packed index).

@@ -1,6 +1,7 @@
 // octaray: .svo files: header, node words, checksum (little-endian).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -19,9 +20,11 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo);
 Result<Svo> deserialize_svo(std::span<const std::uint8_t> bytes, const std::string& what = "buffer");
 
 // Writes a tree to `path` through a temporary file and a rename, so an
-// existing file is never left half-written. Errors: a tree validate_svo()
-// refuses (load_svo would), an unwritable path.
-Status save_svo(const Svo& svo, const std::filesystem::path& path);
+// existing file is never left half-written, and only as atomic_file.hpp's
+// output policy allows. Errors: a tree validate_svo() refuses (load_svo
+// would), a path the policy refuses or cannot write, `cancel` set before the
+// rename (nothing is written).
+Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::atomic<bool>* cancel = nullptr);
 // Reads and validates a tree; the Error names the file and the fault.
 Result<Svo> load_svo(const std::filesystem::path& path);
 

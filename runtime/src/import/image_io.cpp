@@ -12,6 +12,7 @@ namespace {
 
 Status write_then_rename(const std::filesystem::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
                          const void* pixels) {
+  if (Status s = check_output_path(path); !s) return s;
   std::filesystem::path tmp = temporary_path_for(path);
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) return Error{path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")"};
