@@ -28,6 +28,7 @@ struct BuildOptions {
   std::uint64_t max_memory_mib = 0;  // 0: the builder's default (3/4 of physical memory)
   bool json = false;
   bool solid = false;
+  bool allow_outside_uris = false;
   std::vector<std::string> params;
 };
 
@@ -206,7 +207,8 @@ int run_build(const BuildOptions& opt) {
   if (editor::has_extension(opt.scene, ".svo")) return run_rebranch(opt, chosen);
   if (opt.solid && !editor::is_mesh_path(opt.scene)) return fail(k_cmd, "--solid applies to meshes (.gltf, .glb)", k_exit_usage);
   const int depth = opt.depth.value_or(10);
-  Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params, {.solid_fill = opt.solid});
+  Result<editor::SceneSource> scene = editor::resolve_scene(opt.scene, opt.params,
+                                                               {.solid_fill = opt.solid, .allow_outside_folder = opt.allow_outside_uris});
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_error);
 
   SignalCancel cancel;
@@ -254,6 +256,8 @@ Command add_build_command(CLI::App& app) {
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   sub->add_flag("--json", opt->json, "Print the statistics as JSON");
   sub->add_flag("--solid", opt->solid, "Mesh: fill the inside of a closed mesh (an open one stays a surface)");
+  sub->add_flag("--allow-outside-uris", opt->allow_outside_uris,
+                "Mesh: let buffer and image URIs name files outside the model's folder (trusted models only)");
   sub->add_option("-p,--param", opt->params, "Scene parameter NAME=VALUE (repeatable)")->allow_extra_args(false);
   sub->footer(scenes_footer());
   return {sub, [opt] { return run_build(*opt); }};

@@ -178,8 +178,12 @@ SignalCancel::SignalCancel() {
   struct sigaction action {};
   action.sa_handler = on_cancel_signal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;  // the second signal is not caught: it ends the process
-  for (std::size_t i = 0; i < std::size(k_cancel_signals); ++i) sigaction(k_cancel_signals[i], &action, &g_previous[i]);
+  for (std::size_t i = 0; i < std::size(k_cancel_signals); ++i) {
+    // A second Ctrl-C ends the process at once; SIGTERM and SIGHUP may come
+    // twice for one request (timeout signals the child and its group).
+    action.sa_flags = k_cancel_signals[i] == SIGINT ? SA_RESETHAND : 0;
+    sigaction(k_cancel_signals[i], &action, &g_previous[i]);
+  }
 }
 
 SignalCancel::~SignalCancel() {

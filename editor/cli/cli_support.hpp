@@ -104,8 +104,9 @@ class ProgressBar {
 
 // While alive, SIGINT (Ctrl-C), SIGTERM (kill, timeout) and SIGHUP (the
 // terminal closed) set flag() instead of ending the process, so the work
-// stops at its next check and nothing half-made is left; a second signal of
-// the same kind gets the default action (exit at once). The destructor
+// stops at its next check and nothing half-made is left; a second Ctrl-C
+// gets the default action (exit at once; SIGKILL does so for the others:
+// timeout sends SIGTERM to a child twice). The destructor
 // restores the previous handlers. One instance at a time.
 class SignalCancel {
  public:

@@ -37,6 +37,7 @@ struct RenderOptions {
   std::optional<std::string> camera_pos, camera_target, mode;
   int shadows = -1;  // -1: as the scene says; 0 off; 1 on
   bool solid = false;
+  bool allow_outside_uris = false;
   std::vector<std::string> params;
   std::string aov, stats_json;
   std::string backend = "auto";  // auto: gpu where a GL 4.5 context can be made, else cpu
@@ -162,7 +163,8 @@ Result<Svo> tree_for(const editor::SceneFile& scene, const RenderOptions& opt, c
     }
   }
   assignments.insert(assignments.end(), opt.params.begin(), opt.params.end());
-  auto source = editor::resolve_scene(spec, assignments, {.solid_fill = scene.solid_fill});
+  auto source = editor::resolve_scene(spec, assignments, {.solid_fill = scene.solid_fill,
+                                                            .allow_outside_folder = opt.allow_outside_uris});
   if (!source) return source.error();
   label = source->name + " " + std::to_string(1 << scene.depth) + "^3";
   ProgressBar bar("building " + label, stderr_is_terminal());
@@ -455,6 +457,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_flag_callback("--shadows", [opt] { opt->shadows = 1; }, "Hard shadows from the sun (the default)");
   sub->add_flag_callback("--no-shadows", [opt] { opt->shadows = 0; }, "No shadow rays");
   sub->add_flag("--solid", opt->solid, "Mesh: fill the inside of a closed mesh");
+  sub->add_flag("--allow-outside-uris", opt->allow_outside_uris,
+                "Mesh: let buffer and image URIs name files outside the model's folder (trusted models only)");
   sub->add_option("--threads", opt->threads, "Worker threads; 0 = all cores")->check(CLI::Range(0, 1024));
   sub->add_option("--backend", opt->backend, "gpu (headless OpenGL 4.5), cpu, or auto: gpu where it works")
       ->check(CLI::IsMember({"auto", "gpu", "cpu"}))

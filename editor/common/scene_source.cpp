@@ -162,7 +162,8 @@ Result<SceneSource> resolve_scene(std::string_view spec, const std::vector<std::
     if (!assignments.empty()) {
       return Error{"parameter " + in_quotes(assignments.front()) + ": meshes have no parameters (" + std::string(spec) + ")"};
     }
-    auto mesh = load_gltf_generator({.path = std::filesystem::path(spec), .solid_fill = options.solid_fill});
+    auto mesh = load_gltf_generator({.path = std::filesystem::path(spec), .solid_fill = options.solid_fill,
+                                      .allow_outside_folder = options.allow_outside_folder});
     if (!mesh) return mesh.error();
     SceneSource source;
     source.kind = SceneKind::mesh;

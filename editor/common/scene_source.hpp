@@ -24,7 +24,8 @@ enum class SceneKind { builtin, mesh };
 
 // How a mesh source is voxelised (ignored for built-in scenes).
 struct SourceOptions {
-  bool solid_fill = false;  // fill closed meshes (MeshDesc::solid_fill)
+  bool solid_fill = false;            // fill closed meshes (MeshDesc::solid_fill)
+  bool allow_outside_folder = false;  // URIs may name files outside the mesh's folder (MeshDesc)
 };
 
 // A resolved scene: ready to hand to octaray::build().

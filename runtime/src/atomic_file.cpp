@@ -188,31 +188,49 @@ Status check_regular_file(const fs::path& path) {
   return {};
 }
 
-Result<std::string> read_file(const fs::path& path, std::uint64_t max_bytes) {
-  if (Status s = check_regular_file(path); !s) return s.error();
+namespace {
+
+// Reads a regular file of at most `max_bytes` into `out` (a std::string or
+// byte vector): the error names the file and the fault.
+template <class Bytes>
+Status read_whole(const fs::path& path, std::uint64_t max_bytes, Bytes& out) {
+  if (Status s = check_regular_file(path); !s) return s;
   int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return Error{path.string() + ": cannot open (missing or unreadable)"};
   struct stat st {};
-  std::string text;
   std::string fault;
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     fault = "is not a regular file";
   } else if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
     fault = std::to_string(st.st_size) + " bytes, over the limit of " + std::to_string(max_bytes) + " bytes for this kind of file";
   } else {
-    text.resize(static_cast<std::size_t>(st.st_size));
+    out.resize(static_cast<std::size_t>(st.st_size));
     std::size_t done = 0;
-    while (done < text.size()) {
-      ssize_t got = ::read(fd, text.data() + done, text.size() - done);
+    while (done < out.size()) {
+      ssize_t got = ::read(fd, reinterpret_cast<char*>(out.data()) + done, out.size() - done);
       if (got < 0 && errno == EINTR) continue;
       if (got <= 0) break;
       done += static_cast<std::size_t>(got);
     }
-    if (done != text.size()) fault = "read error";
+    if (done != out.size()) fault = "read error";
   }
   ::close(fd);
   if (!fault.empty()) return Error{path.string() + ": " + fault};
+  return {};
+}
+
+}  // namespace
+
+Result<std::string> read_file(const fs::path& path, std::uint64_t max_bytes) {
+  std::string text;
+  if (Status s = read_whole(path, max_bytes, text); !s) return s.error();
   return text;
+}
+
+Result<std::vector<std::uint8_t>> read_binary_file(const fs::path& path, std::uint64_t max_bytes) {
+  std::vector<std::uint8_t> bytes;
+  if (Status s = read_whole(path, max_bytes, bytes); !s) return s.error();
+  return bytes;
 }
 
 }  // namespace octaray

@@ -119,9 +119,10 @@ if(OCTARAY_TIMEOUT)
 endif()
 
 # Outputs that are not writable regular files are refused before any work;
-# signals and dead processes leave nothing behind; a DAG too large to expand.
+# signals and dead processes leave nothing behind; a DAG too large to expand;
+# glTF URIs outside the model's folder, or naming a pipe or a folder.
 foreach(case stats_json_fifo build_fifo render_fifo link_to_device dangling_link read_only stale_temporary sigterm
-             dag_expansion)
+             dag_expansion gltf_uri_outside gltf_uri_fifo gltf_uri_folder)
   add_test(NAME cli.hostile.${case} COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DTOOL=$<TARGET_FILE:cli_test_tool>
                                             -DDIR=${work}/hostile -DCASE=${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_outputs.cmake)
   set_tests_properties(cli.hostile.${case} PROPERTIES LABELS cli TIMEOUT 120)

@@ -4,6 +4,9 @@
 //   cli_test_tool sphere-count D        solid voxels of the default sphere scene
 //   cli_test_tool corrupt IN.svo DIR    writes damaged copies of IN.svo into DIR
 //   cli_test_tool fractal-dag OUT.svo   a valid 2 KB depth-20 DAG of 2^60 solid voxels
+//   cli_test_tool external-gltf DIR URI DIR/model.gltf: one triangle in an external
+//                                       buffer named URI; its bytes in DIR/inside.bin
+//                                       and DIR/../outside.bin
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -88,6 +91,20 @@ int fractal_dag(const std::string& out) {
   return write(out, bytes) ? 0 : 1;
 }
 
+int external_gltf(const std::string& dir, const std::string& uri) {
+  const float corners[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::vector<char> bin(sizeof corners);
+  std::memcpy(bin.data(), corners, sizeof corners);
+  std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+                     R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                     R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",)"
+                     R"("min":[0,0,0],"max":[1,1,0]}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
+                     R"("buffers":[{"byteLength":36,"uri":")" + uri + R"("}]})";
+  bool ok = write(dir + "/model.gltf", std::vector<char>(json.begin(), json.end())) && write(dir + "/inside.bin", bin) &&
+            write(dir + "/../outside.bin", bin);
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,6 +116,7 @@ int main(int argc, char** argv) {
   }
   if (argc == 4 && std::strcmp(argv[1], "corrupt") == 0) return corrupt(argv[2], argv[3]);
   if (argc == 3 && std::strcmp(argv[1], "fractal-dag") == 0) return fractal_dag(argv[2]);
-  std::fprintf(stderr, "usage: cli_test_tool sphere-count D | corrupt IN.svo DIR | fractal-dag OUT.svo\n");
+  if (argc == 4 && std::strcmp(argv[1], "external-gltf") == 0) return external_gltf(argv[2], argv[3]);
+  std::fprintf(stderr, "usage: cli_test_tool sphere-count D | corrupt IN.svo DIR | fractal-dag OUT.svo | external-gltf DIR URI\n");
   return 2;
 }

@@ -90,6 +90,60 @@ TEST(GltfFormats, ExternalBufferNextToTheFile) {
   std::filesystem::remove_all(dir);
 }
 
+// External URIs resolve inside the model's folder only (after symlinks),
+// name regular files within the size limits, and say why when they do not;
+// a pipe never hangs the load. MeshDesc::allow_outside_folder lifts the
+// folder rule for trusted models.
+TEST(GltfFormats, UrisStayInsideTheModelsFolder) {
+  namespace fs = std::filesystem;
+  SoupMesh soup = random_soup(5, 100);
+  GltfWriter w;
+  w.add_node({{"mesh", w.add_mesh(w.add_vec3(soup.corners))}});
+  w.set_scene({0});
+  fs::path dir = fs::temp_directory_path() / ("octaray_gltf_uris_" + std::to_string(::getpid()));
+  fs::path model = dir / "model";
+  fs::create_directories(model / "sub");
+  auto write_bin = [&](const fs::path& p) {
+    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(w.buffer().data()), w.buffer().size());
+  };
+  write_bin(dir / "secret.bin");
+  write_bin(model / "inside.bin");
+  fs::create_symlink("../secret.bin", model / "link.bin");
+  ASSERT_EQ(::mkfifo((model / "pipe.bin").c_str(), 0600), 0);
+  auto load = [&](const std::string& uri, MeshDesc desc) {
+    w.doc()["buffers"] = {{{"byteLength", w.buffer().size()}, {"uri", uri}}};
+    std::vector<std::uint8_t> text = w.gltf();
+    std::ofstream(model / "mesh.gltf", std::ios::binary).write(reinterpret_cast<const char*>(text.data()), text.size());
+    desc.path = model / "mesh.gltf";
+    desc.transform = k_identity;
+    return load_gltf_generator(desc);
+  };
+  auto refused = [&](const std::string& uri, const std::string& expect, MeshDesc desc = {}) {
+    auto r = load(uri, desc);
+    ASSERT_FALSE(r.ok()) << uri;
+    EXPECT_NE(r.error().message.find(expect), std::string::npos) << uri << ": " << r.error().message;
+  };
+  for (const std::string& uri : {"inside.bin", "sub/../inside.bin", "./inside.bin"}) {
+    auto r = load(uri, {});
+    ASSERT_TRUE(r.ok()) << uri << ": " << r.error().message;
+    EXPECT_EQ((*r)->triangles().size(), 100u);
+  }
+  const std::string outside = "names a file outside the model's folder";
+  refused("../secret.bin", "URI '../secret.bin' " + outside);
+  refused((dir / "secret.bin").string(), "is an absolute path; glTF URIs are relative to the model's file");
+  refused("link.bin", "URI 'link.bin' " + outside);  // a link inside that leads out
+  refused("%2e%2e/secret.bin", outside);             // percent-encoded ".."
+  for (const std::string& uri : {"../secret.bin", "link.bin"}) {
+    auto trusted = load(uri, {.allow_outside_folder = true});
+    EXPECT_TRUE(trusted.ok()) << trusted.error().message;
+  }
+  refused("pipe.bin", "URI 'pipe.bin' names a pipe, socket or device, not a regular file");
+  refused("sub", "URI 'sub' names a directory, not a file");
+  refused("inside.bin", "over the limit of 1000 bytes", {.max_file_bytes = 1000});  // the buffer (1200 bytes), not the .gltf
+  refused("inside.bin", "its JSON is ", {.max_json_bytes = 64});
+  fs::remove_all(dir);
+}
+
 // ---- bad input ---------------------------------------------------------------------
 
 // Each fault is reported by an Error that names it; none crashes.

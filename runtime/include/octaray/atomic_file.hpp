@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "octaray/result.hpp"
 
@@ -61,5 +62,7 @@ inline constexpr std::uint64_t k_max_text_file_bytes = std::uint64_t{16} << 20;
 // The whole of `path`, a regular file of at most `max_bytes` (opened without
 // blocking, so a file swapped for a pipe after the check is refused too).
 Result<std::string> read_file(const std::filesystem::path& path, std::uint64_t max_bytes = k_max_text_file_bytes);
+// The same for binary files (meshes, their buffers and images).
+Result<std::vector<std::uint8_t>> read_binary_file(const std::filesystem::path& path, std::uint64_t max_bytes);
 
 }  // namespace octaray

@@ -50,6 +50,11 @@ struct MeshDesc {
   float margin = 0.02f;                         // fit: free space on each side, in unit-cube units, 0 <= margin < 0.5
   std::uint32_t max_triangles = 1u << 24;       // a scene with more triangles is an Error (memory guard)
   std::uint32_t max_texture_pixels = 1u << 26;  // a larger image is an Error (memory guard)
+  // External buffers and images are read from the model's folder (or below
+  // it, after symlinks) only; true lets URIs name any file (trusted models).
+  bool allow_outside_folder = false;
+  std::uint64_t max_json_bytes = std::uint64_t{256} << 20;  // the JSON (data: URIs inside it), else an Error
+  std::uint64_t max_file_bytes = std::uint64_t{2} << 30;    // the file itself, an external buffer or image
 };
 // The fit: the scene's world bounding box is scaled uniformly (aspect kept) so
 // its longest side spans 1 - 2 x margin, and centred in the unit cube.

@@ -10,22 +10,74 @@
 #include "gltf_scene_reader.hpp"
 #include "mesh_generator_impl.hpp"
 #include "mesh_topology.hpp"
+#include "octaray/atomic_file.hpp"
 #include "octaray/log.hpp"
 #include "tinygltf_config.hpp"
 
 namespace octaray {
 namespace {
 
-// File callbacks for memory loads: every external URI is refused.
-tinygltf::FsCallbacks no_files() {
-  tinygltf::FsCallbacks fs{};
-  fs.FileExists = [](const std::string&, void*) { return false; };
-  fs.ExpandFilePath = [](const std::string& path, void*) { return path; };
-  fs.ReadWholeFile = [](std::vector<unsigned char>*, std::string* err, const std::string& path, void*) {
-    if (err) *err += "external file '" + path + "' refused when loading from memory";
+namespace fs = std::filesystem;
+
+// Where a model's external buffers and images may come from: files in the
+// model's folder (or below it, after every symlink), unless the caller
+// allows any path. Models come from strangers (mods, downloads); a URI such
+// as "../../etc/passwd" must not read the machine's files. The first
+// refusal is kept so the error says why rather than "file not found".
+struct UriPolicy {
+  std::string base_dir;  // as handed to tinygltf: candidates it joins to it
+  fs::path folder;       // the same, canonical; empty: a memory load, no files at all
+  bool allow_outside = false;
+  std::uint64_t max_bytes = 0;
+  std::string refusal;
+
+  // Whether tinygltf may read `candidate`: base_dir joined to a URI, or "./"
+  // joined to it (tinygltf's second try, in the working directory: never ours).
+  bool admits(const std::string& candidate) {
+    if (folder.empty()) return refuse("external file '" + candidate + "' refused when loading from memory");
+    if (candidate.compare(0, base_dir.size() + 1, base_dir + "/") != 0) return false;  // the second try, in "."
+    std::string uri = candidate.substr(base_dir.size() + 1);
+    if (!uri.empty() && uri.front() == '/') {  // tinygltf would look for it below the folder
+      return refuse("URI '" + uri + "' is an absolute path; glTF URIs are relative to the model's file");
+    }
+    std::error_code ec;
+    fs::path resolved = fs::weakly_canonical(candidate, ec);
+    if (ec) return false;
+    auto [end, rest] = std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end());
+    if (!allow_outside && end != folder.end()) {
+      return refuse("URI '" + uri + "' names a file outside the model's folder " + folder.string() +
+                    " (refused; MeshDesc::allow_outside_folder or --allow-outside-uris allows it)");
+    }
+    fs::file_status st = fs::status(resolved, ec);
+    if (ec || !fs::exists(st)) return false;  // tinygltf says "File not found"
+    if (fs::is_directory(st)) return refuse("URI '" + uri + "' names a directory, not a file");
+    if (!fs::is_regular_file(st)) return refuse("URI '" + uri + "' names a pipe, socket or device, not a regular file");
+    return true;
+  }
+  bool refuse(std::string why) {
+    if (refusal.empty()) refusal = std::move(why);
     return false;
+  }
+};
+
+tinygltf::FsCallbacks policy_files(UriPolicy& policy) {
+  tinygltf::FsCallbacks fs{};
+  fs.FileExists = [](const std::string& path, void* p) { return static_cast<UriPolicy*>(p)->admits(path); };
+  fs.ExpandFilePath = [](const std::string& path, void*) { return path; };  // no ~ or $VAR expansion
+  fs.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& path, void* p) {
+    auto& policy = *static_cast<UriPolicy*>(p);
+    if (!policy.admits(path)) return false;
+    auto bytes = read_binary_file(path, policy.max_bytes);  // a regular file still, within the limit
+    if (!bytes) {
+      policy.refuse(bytes.error().message);
+      if (err) *err += bytes.error().message;
+      return false;
+    }
+    *out = std::move(*bytes);
+    return true;
   };
   fs.WriteWholeFile = [](std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; };
+  fs.user_data = &policy;
   return fs;
 }
 
@@ -78,17 +130,28 @@ Result<tinygltf::Model> parse(std::span<const std::uint8_t> bytes, const std::st
   tinygltf::TinyGLTF gltf;
   import::ImageDecodeContext images{&model, desc.max_texture_pixels};
   gltf.SetImageLoader(import::decode_gltf_image, &images);
-  if (base_dir.empty()) gltf.SetFsCallbacks(no_files());
+  UriPolicy policy{base_dir, {}, desc.allow_outside_folder, desc.max_file_bytes, {}};
+  std::error_code ec;
+  if (!base_dir.empty()) policy.folder = fs::weakly_canonical(base_dir, ec);
+  if (ec) return Error{source + ": cannot resolve its folder " + base_dir + " (" + ec.message() + ")"};
+  gltf.SetFsCallbacks(policy_files(policy));
   std::string err, warn;
   auto size = static_cast<unsigned int>(bytes.size());
   bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  if (json_depth(json_text(bytes, binary)) > k_max_json_depth) {
+  // Data URIs live in the JSON and cost about five times their size to decode.
+  std::span<const std::uint8_t> json = json_text(bytes, binary);
+  if (json.size() > desc.max_json_bytes) {
+    return Error{source + ": its JSON is " + std::to_string(json.size()) + " bytes, over the limit of " +
+                 std::to_string(desc.max_json_bytes) + " (MeshDesc::max_json_bytes)"};
+  }
+  if (json_depth(json) > k_max_json_depth) {
     return Error{source + ": JSON nested deeper than " + std::to_string(k_max_json_depth) + " levels"};
   }
   bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, base_dir)
                    : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()), size,
                                               base_dir);
   if (!warn.empty()) log(LogLevel::warning, source + ": " + one_line(warn));
+  if (!ok && !policy.refusal.empty()) return Error{source + ": " + policy.refusal};
   if (!ok) return Error{source + ": " + (err.empty() ? "not a glTF file" : one_line(err))};
   return model;
 }
@@ -161,18 +224,11 @@ Result<std::unique_ptr<MeshGenerator>> load(std::span<const std::uint8_t> bytes,
 Result<std::unique_ptr<MeshGenerator>> load_gltf_generator(const MeshDesc& desc) {
   std::string source = desc.path.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(desc.path, ec)) {
-    return Error{source + (std::filesystem::exists(desc.path, ec) ? ": not a regular file" : ": no such file")};
-  }
-  std::uintmax_t size = std::filesystem::file_size(desc.path, ec);
-  if (ec || size > UINT_MAX) return Error{source + (ec ? ": cannot read the file size" : ": larger than 4 GiB")};
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  std::ifstream in(desc.path, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
-    return Error{source + ": cannot read the file"};
-  }
+  if (!fs::exists(desc.path, ec)) return Error{source + ": no such file"};
+  auto bytes = read_binary_file(desc.path, std::min<std::uint64_t>(desc.max_file_bytes, UINT_MAX));
+  if (!bytes) return bytes.error();
   std::string base_dir = desc.path.parent_path().string();
-  return load(bytes, source, base_dir.empty() ? "." : base_dir, desc);
+  return load(*bytes, source, base_dir.empty() ? "." : base_dir, desc);
 }
 
 Result<std::unique_ptr<MeshGenerator>> load_gltf_generator_from_memory(std::span<const std::uint8_t> bytes,
