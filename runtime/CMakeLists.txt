@@ -15,6 +15,7 @@ add_library(octaray_core
   src/cpu_raycaster.cpp
   src/fly_camera.cpp
   src/atomic_file.cpp
+  src/json_check.cpp
   src/world.cpp
   src/world_draw.cpp
   src/world_raycaster.cpp

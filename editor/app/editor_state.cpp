@@ -57,7 +57,7 @@ Status EditorState::adopt(SceneFile scene) {
     if (!is_mesh_path(scene.mesh.string())) return Error{scene.mesh.string() + ": a mesh must be a .gltf or .glb file"};
   } else if (scene.svo.empty()) {
     const procgen::SceneDesc* desc = procgen::find_scene(scene.generator);
-    if (!desc) return Error{"unknown scene '" + scene.generator + "'"};
+    if (!desc) return Error{"unknown scene '" + printable(scene.generator) + "'"};
     scene.params = filled_params(*desc, scene.params);
     if (Status s = procgen::check_params(*desc, scene.params); !s) return s;
   }
@@ -124,7 +124,7 @@ Status EditorState::save_scene(const std::filesystem::path& path) {
 
 Status EditorState::set_generator(std::string_view name) {
   const procgen::SceneDesc* desc = procgen::find_scene(name);
-  if (!desc) return Error{"unknown scene '" + std::string(name) + "' (known: " + builtin_scene_names() + ")"};
+  if (!desc) return Error{"unknown scene '" + printable(name) + "' (known: " + builtin_scene_names() + ")"};
   // Picking the generator already shown keeps its parameters.
   if (scene_.generator == desc->name && scene_.svo.empty() && scene_.mesh.empty()) return {};
   scene_.generator = desc->name;

@@ -66,8 +66,15 @@ Status check_outputs(const std::vector<OutputFile>& outputs, const std::vector<s
 
 int fail(std::string_view command, std::string_view message, int code) {
   std::fflush(stdout);
-  std::fprintf(stderr, "octaray %.*s: error: %.*s\n", static_cast<int>(command.size()), command.data(),
-               static_cast<int>(message.size()), message.data());
+  // Whole, whatever it quotes: lines stay lines, other control bytes are escaped.
+  std::string text;
+  for (std::size_t at = 0; at <= message.size();) {
+    std::size_t end = std::min(message.find('\n', at), message.size());
+    if (at > 0) text.push_back('\n');
+    text.append(printable(message.substr(at, end - at)));
+    at = end + 1;
+  }
+  std::fprintf(stderr, "octaray %.*s: error: %s\n", static_cast<int>(command.size()), command.data(), text.c_str());
   return code;
 }
 

@@ -1,6 +1,7 @@
 #include "scene_file.hpp"
 
 #include "octaray/atomic_file.hpp"
+#include "octaray/json_check.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -33,7 +34,8 @@ class Reader {
   bool has(const char* key) const { return object_.contains(key); }
   const Json& at(const char* key) const { return object_.at(key); }
   std::string where(const std::string& key) const {
-    std::string p = path_.empty() ? key : key.empty() ? path_ : path_ + "." + key;
+    std::string k = printable(key);  // keys come from the file
+    std::string p = path_.empty() ? k : k.empty() ? path_ : path_ + "." + k;
     return p.empty() ? "" : p + ": ";
   }
 
@@ -115,7 +117,7 @@ Status read_generator(const Reader& r, SceneFile& scene) {
   if (!r.at("name").is_string()) return Error{r.where("name") + "must be a scene name"};
   scene.generator = r.at("name").get<std::string>();
   const procgen::SceneDesc* desc = procgen::find_scene(scene.generator);
-  if (!desc) return Error{r.where("name") + "unknown scene '" + scene.generator + "'"};
+  if (!desc) return Error{r.where("name") + "unknown scene '" + printable(scene.generator) + "'"};
   if (!r.has("params")) return {};
   const Json& params = r.at("params");
   if (!params.is_object()) return Error{r.where("params") + "must be an object"};
@@ -123,7 +125,7 @@ Status read_generator(const Reader& r, SceneFile& scene) {
     std::string key = r.where("params." + it.key());
     const procgen::ParamDesc* p = nullptr;
     for (const auto& d : desc->params) p = d.name == it.key() ? &d : p;
-    if (!p) return Error{key + "unknown parameter of scene '" + scene.generator + "'"};
+    if (!p) return Error{key + "unknown parameter of scene '" + printable(scene.generator) + "'"};
     glm::vec3 value(0.0f);
     if (p->type == procgen::ParamType::color) {
       Reader one(params, r.where("params").empty() ? "params" : "generator.params");
@@ -232,6 +234,7 @@ Camera scene_camera(const SceneFile& scene) {
 }
 
 Result<SceneFile> parse_scene_json(const std::string& text, const std::string& what) {
+  if (Status s = check_json_text(text, what); !s) return s.error();
   Json root = Json::parse(text, nullptr, false);
   if (root.is_discarded()) return Error{what + ": not valid JSON"};
   Reader top(root, "");
@@ -240,6 +243,9 @@ Result<SceneFile> parse_scene_json(const std::string& text, const std::string& w
   auto fail = [&](const Status& s) { return Error{what + ": " + s.error().message}; };
   if (Status s = top.check_object(); !s) return fail(s);
   if (Status s = top.unknown_keys({"octaray_scene", "generator", "build", "camera", "render"}); !s) return fail(s);
+  if (!top.has("octaray_scene")) {
+    return Error{what + ": not an octaray scene file (no \"octaray_scene\": " + std::to_string(k_scene_file_version) + " marker)"};
+  }
   int version = k_scene_file_version;
   if (Status s = top.integer("octaray_scene", version, k_scene_file_version, k_scene_file_version); !s) return fail(s);
   if (top.has("generator")) {

@@ -13,7 +13,7 @@ namespace {
 
 std::string in_quotes(std::string_view s) {
   std::string out(1, '\'');  // built up in place: GCC 12 warns (-Wrestrict) on "'" + std::string
-  out.append(s).push_back('\'');
+  out.append(printable(s)).push_back('\'');
   return out;
 }
 

@@ -96,7 +96,7 @@ Result<std::unique_ptr<Generator>> make_scene(std::string_view name, const Param
   const auto it = std::find_if(entries.begin(), entries.end(),
                                [&](const SceneEntry& e) { return e.desc.name == name; });
   if (it == entries.end()) {
-    return Error{"unknown scene '" + std::string(name) + "' (built-in: " + scene_list() + ")"};
+    return Error{"unknown scene '" + printable(name) + "' (built-in: " + scene_list() + ")"};
   }
   if (Status status = check_params(it->desc, params); !status) return status.error();
   Params resolved = default_params(it->desc);

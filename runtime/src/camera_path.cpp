@@ -1,4 +1,5 @@
 #include "octaray/camera_path.hpp"
+#include "octaray/json_check.hpp"
 
 #include "finite.hpp"
 #include "octaray/atomic_file.hpp"
@@ -88,12 +89,13 @@ std::vector<Camera> sample_camera_path(const CameraPath& path, int frames) {
 }
 
 Result<CameraPath> parse_camera_path(const std::string& text, const std::string& what) {
+  if (Status s = check_json_text(text, what); !s) return s.error();
   Json root = Json::parse(text, nullptr, false);
   auto fail = [&](const std::string& m) { return Error{what + ": " + m}; };
   if (root.is_discarded()) return fail("not valid JSON");
   if (!root.is_object()) return fail("must be a JSON object");
   for (auto it = root.begin(); it != root.end(); ++it) {
-    if (it.key() != "octaray_camera_path" && it.key() != "duration" && it.key() != "keys") return fail(it.key() + ": unknown key");
+    if (it.key() != "octaray_camera_path" && it.key() != "duration" && it.key() != "keys") return fail(printable(it.key()) + ": unknown key");
   }
   if (root.contains("octaray_camera_path") && root["octaray_camera_path"] != 1) return fail("octaray_camera_path: unsupported version");
   CameraPath path;
@@ -119,7 +121,7 @@ Result<CameraPath> parse_camera_path(const std::string& text, const std::string&
         if (name == "fov") key.fov_y_degrees = it->get<float>();
         else key.time = it->get<double>();
       } else {
-        return fail(where + "." + name + ": unknown key");
+        return fail(where + "." + printable(name) + ": unknown key");
       }
     }
     if (!j.contains("position") || !j.contains("target")) return fail(where + ": needs position and target");

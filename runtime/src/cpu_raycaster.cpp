@@ -18,7 +18,7 @@ Result<RenderMode> render_mode_from_string(std::string_view name) {
   for (RenderMode m : {RenderMode::shaded, RenderMode::normals, RenderMode::iterations, RenderMode::depth, RenderMode::lod}) {
     if (name == to_string(m)) return m;
   }
-  return Error{"unknown render mode '" + std::string(name) + "' (shaded, normals, iterations, depth, lod)"};
+  return Error{"unknown render mode '" + printable(name) + "' (shaded, normals, iterations, depth, lod)"};
 }
 
 std::string_view to_string(RenderMode mode) {

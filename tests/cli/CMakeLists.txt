@@ -151,6 +151,14 @@ cli_expect(render_out_of_range nonzero "${cli}|render|${data}/out_of_range.json|
            EXPECT "render.lod_bias: must be in 0..64")
 cli_expect(render_bad_param nonzero "${cli}|render|${data}/bad_param.json|-o|${work}/param.png"
            EXPECT "generator.params.radius: must be a number")
+# Scene files are refused without their marker or with a key given twice;
+# names quoted from them are escaped, never cut at a NUL or sent to the terminal.
+cli_expect(render_no_marker 1 "${cli}|render|${data}/no_marker.json|-o|${work}/nm.png"
+           EXPECT "no_marker.json: not an octaray scene file \\(no \"octaray_scene\": 1 marker\\)" ABSENT ${work}/nm.png)
+cli_expect(render_duplicate_key 1 "${cli}|render|${data}/duplicate_key.json|-o|${work}/dk.png"
+           EXPECT "duplicate_key.json: render.exposure: duplicate key" ABSENT ${work}/dk.png)
+cli_expect(render_nul_in_name 1 "${cli}|render|${data}/nul_name.json|-o|${work}/nul.png"
+           EXPECT "unknown scene 'sph\\\\x00ere\\\\x1b.2J'" ABSENT ${work}/nul.png)
 cli_expect(render_broken_json nonzero "${cli}|render|${data}/broken.json|-o|${work}/broken.png" EXPECT "not valid JSON")
 cli_expect(render_missing_scene_file 1 "${cli}|render|${work}/none.json|-o|${work}/none.png" EXPECT "none.json: cannot open")
 cli_expect(render_bad_mode nonzero "${cli}|render|sphere|--depth|4|--mode|wireframe|-o|${work}/m.png" EXPECT "unknown render mode 'wireframe'")

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "octaray/camera_path.hpp"
+#include "octaray/json_check.hpp"
 
 namespace octaray {
 namespace {
@@ -156,6 +157,33 @@ TEST(CameraPath, BadInputNamesTheFault) {
   auto missing = load_camera_path("/nonexistent/path.json");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("cannot open"), std::string::npos);
+}
+
+// Every JSON file octaray reads: a key given twice is an error naming its
+// path (a parser would keep one silently); so is a syntax error.
+TEST(JsonCheck, DuplicateKeysAndSyntaxErrorsNameTheirPlace) {
+  EXPECT_TRUE(check_json_text(R"({"a": 1, "b": [1, {"a": 2}], "c": {"a": 3}})", "f.json").ok());
+  auto message = [](std::string_view text) {
+    Status s = check_json_text(text, "f.json");
+    return s.ok() ? std::string("accepted") : s.error().message;
+  };
+  EXPECT_EQ(message(R"({"a": 1, "a": 2})"), "f.json: a: duplicate key");
+  EXPECT_EQ(message(R"({"keys": [{"t": 0}, {"t": 1, "fov": 40, "fov": 50}]})"), "f.json: keys[1].fov: duplicate key");
+  EXPECT_EQ(message(R"({"render": {"x": [[1], [2, {"y": 1, "y": 1}]]}})"), "f.json: render.x[1][1].y: duplicate key");
+  EXPECT_EQ(message(R"({"a": 1,)"), "f.json: not valid JSON (at byte 9)");  // the end of the text
+  auto path = parse_camera_path(R"({"duration": 1, "duration": 2, "keys": []})", "p.json");
+  ASSERT_FALSE(path.ok());
+  EXPECT_EQ(path.error().message, "p.json: duration: duplicate key");
+}
+
+// Names quoted in messages keep every byte visible: a NUL no longer cuts
+// the message short, an escape sequence is not sent to the terminal.
+TEST(JsonCheck, QuotedNamesArePrintable) {
+  EXPECT_EQ(printable(std::string("sph\0ere\x1b[2J\x7f\n", 13)), "sph\\x00ere\\x1b[2J\\x7f\\x0a");
+  EXPECT_EQ(printable("r\xc3\xa9gion"), "r\xc3\xa9gion");  // UTF-8 stays as it is
+  auto path = parse_camera_path(R"({"dur\u0000ation": 1})", "p.json");
+  ASSERT_FALSE(path.ok());
+  EXPECT_EQ(path.error().message, "p.json: dur\\x00ation: unknown key");
 }
 
 }  // namespace

@@ -379,7 +379,7 @@ TEST(EditorState, BookmarksLiveInTheSceneFile) {
   auto bad = load_scene_file(data("bad_bookmark.json"));
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("camera.bookmarks[0].fov: unknown key"), std::string::npos) << bad.error().message;
-  auto on_target = parse_scene_json(R"({"camera": {"position": [1, 1, 1], "target": [1, 1, 1]}})", "s.json");
+  auto on_target = parse_scene_json(R"({"octaray_scene": 1, "camera": {"position": [1, 1, 1], "target": [1, 1, 1]}})", "s.json");
   ASSERT_FALSE(on_target);
   EXPECT_NE(on_target.error().message.find("camera.target: must differ from position"), std::string::npos)
       << on_target.error().message;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -12,6 +13,24 @@ namespace octaray {
 struct Error {
   std::string message;
 };
+
+// `text` fit to quote in a message (a scene name, a key from a file): each
+// control byte (NUL, newline, a terminal escape) and DEL as \xNN, so a
+// message is never cut short at a NUL nor drawn by a terminal as commands.
+inline std::string printable(std::string_view text) {
+  static constexpr char k_hex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    auto b = static_cast<unsigned char>(c);
+    if (b >= 0x20 && b != 0x7f) {
+      out.push_back(c);
+    } else {
+      out += {'\\', 'x', k_hex[b >> 4], k_hex[b & 15]};
+    }
+  }
+  return out;
+}
 
 // A value or an Error. Test with `if (!r)`, read with `*r` / `r->`, and the
 // error with `r.error()`. Thread-safety: a plain value.
