@@ -379,6 +379,8 @@ int run_render(const RenderOptions& opt) {
   if (!base) return fail(k_cmd, base.error().message, k_exit_error);
   auto scene = scene_for(opt, std::move(*base));
   if (!scene) return fail(k_cmd, scene.error().message, k_exit_usage);
+  // Before the build: a frame past the limits would fail after it.
+  if (Status s = check_frame_size(scene->width, scene->height); !s) return fail(k_cmd, s.error().message, k_exit_usage);
   // Everything that can be checked before the build and the render.
   Result<CameraPath> path = Error{"no --path"};
   std::vector<OutputFile> outputs;

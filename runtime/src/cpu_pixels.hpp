@@ -15,8 +15,8 @@
 namespace octaray {
 
 // The checks every CPU frame makes before it allocates: threads 0..k_max_render_threads,
-// and a colour and hit buffer that fit in the machine's physical memory (a
-// 16384 x 16384 frame takes about 12 GiB).
+// and a colour and hit buffer within half the machine's physical memory
+// (the caller keeps copies: an image to save, a history).
 Status check_cpu_frame(const CpuRenderDesc& desc);
 
 // What one pixel cast.

@@ -56,9 +56,9 @@ Status check_cpu_frame(const CpuRenderDesc& desc) {
   std::uint64_t pixels = static_cast<std::uint64_t>(std::max(desc.width, 0)) * static_cast<std::uint64_t>(std::max(desc.height, 0));
   std::uint64_t bytes = pixels * (sizeof(glm::vec3) + sizeof(PixelHit));
   std::uint64_t physical = physical_memory_bytes();
-  if (physical > 0 && bytes > physical) {
+  if (physical > 0 && bytes > physical / 2) {
     return Error{"a " + std::to_string(desc.width) + "x" + std::to_string(desc.height) + " CPU frame needs " +
-                 std::to_string(bytes >> 20) + " MiB, more than this machine's " + std::to_string(physical >> 20) + " MiB"};
+                 std::to_string(bytes >> 20) + " MiB, more than half this machine's " + std::to_string(physical >> 20) + " MiB"};
   }
   return {};
 }

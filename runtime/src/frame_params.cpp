@@ -24,11 +24,22 @@ glm::mat4 world_from_grid(const SvoHeader& svo, const VolumeTransform& transform
          glm::scale(glm::mat4(1.0f), extent / cells);
 }
 
+Status check_frame_size(int width, int height) {
+  std::string size = "image size " + std::to_string(width) + "x" + std::to_string(height);
+  if (width < 1 || height < 1 || width > k_max_frame_side || height > k_max_frame_side) {
+    return Error{size + " is outside 1.." + std::to_string(k_max_frame_side)};
+  }
+  std::uint64_t pixels = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+  if (pixels > k_max_frame_pixels) {
+    return Error{size + " has " + std::to_string(pixels) + " pixels, over the limit of " + std::to_string(k_max_frame_pixels) +
+                 " (8192x8192)"};
+  }
+  return {};
+}
+
 Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, const RenderSettings& settings,
                                     int width, int height, const VolumeTransform& transform) {
-  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
-    return Error{"image size " + std::to_string(width) + "x" + std::to_string(height) + " is outside 1..16384"};
-  }
+  if (Status s = check_frame_size(width, height); !s) return s.error();
   if (Status s = check_settings(settings); !s) return s.error();
   if (!finite(camera.position)) return Error{"camera position is not finite"};
   glm::vec4 q(camera.orientation.x, camera.orientation.y, camera.orientation.z, camera.orientation.w);

@@ -122,7 +122,7 @@ endif()
 # signals and dead processes leave nothing behind; a DAG too large to expand;
 # glTF URIs outside the model's folder, or naming a pipe or a folder.
 foreach(case stats_json_fifo build_fifo render_fifo link_to_device dangling_link read_only stale_temporary sigterm
-             dag_expansion gltf_uri_outside gltf_uri_fifo gltf_uri_folder)
+             dag_expansion gltf_uri_outside gltf_uri_fifo gltf_uri_folder scene_file_too_large)
   add_test(NAME cli.hostile.${case} COMMAND ${CMAKE_COMMAND} -DOCTARAY=${cli} -DTOOL=$<TARGET_FILE:cli_test_tool>
                                             -DDIR=${work}/hostile -DCASE=${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_outputs.cmake)
   set_tests_properties(cli.hostile.${case} PROPERTIES LABELS cli TIMEOUT 120)
@@ -164,6 +164,9 @@ cli_expect(render_missing_scene_file 1 "${cli}|render|${work}/none.json|-o|${wor
 cli_expect(render_bad_mode nonzero "${cli}|render|sphere|--depth|4|--mode|wireframe|-o|${work}/m.png" EXPECT "unknown render mode 'wireframe'")
 cli_expect(render_bad_camera nonzero "${cli}|render|sphere|--depth|4|--camera-pos|1,2|-o|${work}/c.png" EXPECT "--camera-pos: expected x,y,z")
 cli_expect(render_nan_camera nonzero "${cli}|render|sphere|--depth|4|--camera-pos|nan,0,0|-o|${work}/c.png" EXPECT "--camera-pos")
+# A frame past the stated limits is refused before the tree is built.
+cli_expect(render_frame_too_large 2 "${cli}|render|sphere|--depth|9|--width|16384|--height|16384|-o|${work}/huge.png"
+           EXPECT "image size 16384x16384 has 268435456 pixels, over the limit of 67108864" REJECT "building" ABSENT ${work}/huge.png)
 cli_expect(render_bad_extension nonzero "${cli}|render|sphere|--depth|4|--width|8|--height|8|-o|${work}/x.notanimage" EXPECT "x.notanimage")
 
 # glTF meshes: build, info and render straight from a .gltf, and scene files

@@ -108,6 +108,12 @@ elseif(CASE STREQUAL "dag_expansion")
   expect_exit(1 "expanding this DAG gives a tree of 1317624576693539401 nodes.*keep it a DAG \\(--dag\\)")
   run(${OCTARAY} build ${dir}/fractal.svo --dag --branching 64 -o ${dir}/wide.svo)
   expect_exit(0 "wide.svo")
+elseif(CASE STREQUAL "scene_file_too_large")
+  # A 17 MiB scene file (sparse) is refused by its size, before it is read.
+  file(WRITE ${dir}/huge.json "{")
+  execute_process(COMMAND truncate -s 17M ${dir}/huge.json)
+  run(${OCTARAY} render ${dir}/huge.json -o ${dir}/huge.png)
+  expect_exit(1 "huge.json: 17825792 bytes, over the limit of 16777216 bytes")
 elseif(CASE MATCHES "^gltf_uri_")
   # A glTF's buffer URI that leads out of its folder, names a pipe or a folder.
   file(MAKE_DIRECTORY ${dir}/model/sub)

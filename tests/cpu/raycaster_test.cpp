@@ -412,5 +412,29 @@ TEST(Raycaster, BitCountIsThePopulationCount) {
   for (std::uint32_t w : words) ASSERT_EQ(shader::bitCount(w), std::popcount(w)) << std::hex << w;
 }
 
+// Frame sizes have one stated limit for every renderer, checked before any
+// buffer is allocated: a 16384x16384 CPU frame ran for minutes and was
+// killed at 14.5 GB.
+TEST(RaycasterCpu, FramesPastTheStatedLimitsAreRefusedUpFront) {
+  EXPECT_TRUE(check_frame_size(8192, 8192).ok());
+  EXPECT_TRUE(check_frame_size(16384, 4096).ok());
+  EXPECT_TRUE(check_frame_size(1, 1).ok());
+  auto message = [](int w, int h) {
+    Status s = check_frame_size(w, h);
+    return s.ok() ? std::string("accepted") : s.error().message;
+  };
+  EXPECT_EQ(message(16384, 16384), "image size 16384x16384 has 268435456 pixels, over the limit of 67108864 (8192x8192)");
+  EXPECT_EQ(message(8193, 8192), "image size 8193x8192 has 67117056 pixels, over the limit of 67108864 (8192x8192)");
+  EXPECT_EQ(message(16385, 1), "image size 16385x1 is outside 1..16384");
+  EXPECT_EQ(message(0, 10), "image size 0x10 is outside 1..16384");
+  test::BlobGenerator gen(1, 3);
+  auto svo = build(gen, {.depth = 3});
+  ASSERT_TRUE(svo.ok());
+  Camera camera = look_at(glm::vec3(2.0f), glm::vec3(0.5f));
+  auto frame = render_cpu(*svo, camera, {}, {.width = 16384, .height = 16384});
+  ASSERT_FALSE(frame.ok());
+  EXPECT_EQ(frame.error().message, message(16384, 16384));
+}
+
 }  // namespace
 }  // namespace octaray

@@ -179,7 +179,7 @@ struct Renderer::Impl {
   Impl(const RendererDesc& d, ShaderProgram raycast_program, ShaderProgram present_program, ShaderProgram beam_program,
        ShaderProgram splat_depth_program, ShaderProgram splat_pick_program, ShaderProgram world_program);
 
-  Target own_target(int width, int height);
+  Result<Target> own_target(int width, int height);
   void reserve_hits(std::uint64_t pixels);
   RenderSettings fit_history(const RenderSettings& settings, int width, int height);
   void fit_beam(shader::FrameParams& f, int width, int height);
@@ -250,11 +250,27 @@ Renderer::Impl::Impl(const RendererDesc& d, ShaderProgram raycast_p, ShaderProgr
   glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
 
-Target Renderer::Impl::own_target(int width, int height) {
+// The renderer's own colour texture at this size: an Error where the GPU
+// cannot hold it (GL_MAX_TEXTURE_SIZE, or its memory: glTextureStorage2D
+// then leaves the texture without storage, and the frame would go nowhere).
+Result<Target> Renderer::Impl::own_target(int width, int height) {
   GLenum format = desc.color_format == ColorFormat::rgba32f ? GL_RGBA32F : GL_RGBA16F;
   if (own.texture && own.width == width && own.height == height) return own;
+  std::string size = std::to_string(width) + "x" + std::to_string(height);
+  GLint max_side = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_side);
+  if (width > max_side || height > max_side) {
+    return Error{"a " + size + " frame is larger than this GPU's textures (GL_MAX_TEXTURE_SIZE " + std::to_string(max_side) + ")"};
+  }
+  own = {};
   own_color = make_texture(GL_TEXTURE_2D);  // immutable storage: a new size is a new texture
   glTextureStorage2D(own_color.id(), 1, format, width, height);
+  GLint stored = 0;
+  glGetTextureParameteriv(own_color.id(), GL_TEXTURE_IMMUTABLE_FORMAT, &stored);
+  if (!stored) {
+    own_color = {};
+    return Error{"the GPU cannot allocate a " + size + " colour target (out of memory)"};
+  }
   label(GL_TEXTURE, own_color.id(), "octaray color");
   own = Target{own_color.id(), format, width, height};
   return own;
@@ -609,7 +625,9 @@ Status Renderer::render(const Camera& camera, const RenderSettings& settings, in
   if (!impl_->svo) return Error{"render: no volume uploaded (call upload() first)"};
   auto setup = make_frame_setup(*impl_->svo, camera, settings, width, height, transform);
   if (!setup) return Error{"render: " + setup.error().message};
-  impl_->raycast(impl_->own_target(width, height), *setup, settings, transform);
+  auto target = impl_->own_target(width, height);
+  if (!target) return Error{"render: " + target.error().message};
+  impl_->raycast(*target, *setup, settings, transform);
   return {};
 }
 
@@ -629,9 +647,9 @@ Status Renderer::render(const World& world, const Camera& camera, const RenderSe
   if (Status s = make_world_draw(world, camera, settings, width, height, impl_->draw); !s) {
     return Error{"render: " + s.error().message};
   }
-  if (Status s = impl_->raycast_world(impl_->own_target(width, height), world, settings); !s) {
-    return Error{"render: " + s.error().message};
-  }
+  auto target = impl_->own_target(width, height);
+  if (!target) return Error{"render: " + target.error().message};
+  if (Status s = impl_->raycast_world(*target, world, settings); !s) return Error{"render: " + s.error().message};
   impl_->draw_stale = false;
   return {};
 }
