@@ -21,15 +21,16 @@ option(OCTARAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(OCTARAY_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/gltf_fuzz.cpp)" OFF)
 
 if(OCTARAY_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(OCTARAY_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "OCTARAY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
-  # Coverage instrumentation and ASan for everything the fuzz targets link.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # Coverage instrumentation and ASan + UBSan for everything the fuzz targets
+  # link; every sanitizer finding ends the run (UBSan would report and go on).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -3,7 +3,8 @@
 // that loads is voxelised too (a small build with solid fill), so the octree,
 // the inside labels and the attribute lookups meet the fuzzed data as well.
 //
-// Build (clang 14 with libclang-rt-14-dev; ASan + UBSan + libFuzzer) and run
+// Build (clang 14 with libclang-rt-14-dev; ASan + UBSan + libFuzzer, every
+// finding fatal: -DOCTARAY_FUZZ=ON adds -fno-sanitize-recover=all) and run
 // for a minute, seeded with the small files in tests/fuzz/corpus:
 //   cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 //     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DOCTARAY_FUZZ=ON \
