@@ -8,6 +8,7 @@
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <utility>
 
 namespace octaray {
 namespace {
@@ -151,32 +152,64 @@ Status replace_with(const fs::path& tmp, const fs::path& path, const std::atomic
   return {};
 }
 
-Status write_file_atomic(const fs::path& path, std::string_view bytes, const std::atomic<bool>* cancel) {
-  if (Status s = check_output_path(path); !s) return s;
+AtomicFileWriter::AtomicFileWriter(fs::path path, fs::path tmp, int fd, const std::atomic<bool>* cancel)
+    : path_(std::move(path)), tmp_(std::move(tmp)), fd_(fd), cancel_(cancel) {}
+
+AtomicFileWriter::AtomicFileWriter(AtomicFileWriter&& other) noexcept
+    : path_(std::move(other.path_)), tmp_(std::move(other.tmp_)), fd_(std::exchange(other.fd_, -1)), cancel_(other.cancel_) {
+  other.tmp_.clear();
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  std::error_code ignored;
+  if (!tmp_.empty()) fs::remove(tmp_, ignored);
+}
+
+Result<AtomicFileWriter> AtomicFileWriter::open(const fs::path& path, const std::atomic<bool>* cancel) {
+  if (Status s = check_output_path(path); !s) return s.error();
   fs::path tmp = temporary_path_for(path);
   // O_EXCL: a name planted at the temporary (a link) is never followed.
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) return Error{path.string() + ": cannot open for writing (" + std::strerror(errno) + ")"};
-  auto give_up = [&](const std::string& why) {
-    ::close(fd);
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return Status(Error{path.string() + ": " + why});
-  };
+  return AtomicFileWriter(path, tmp, fd, cancel);
+}
+
+Status AtomicFileWriter::fail(const std::string& why) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  std::error_code ignored;
+  fs::remove(tmp_, ignored);
+  tmp_.clear();
+  return Error{path_.string() + ": " + why};
+}
+
+Status AtomicFileWriter::write(std::string_view bytes) {
+  if (fd_ < 0) return Error{path_.string() + ": not open for writing"};
   for (std::size_t done = 0; done < bytes.size();) {
-    if (cancel && cancel->load()) return give_up("not saved: cancelled");
+    if (cancel_ && cancel_->load()) return fail("not saved: cancelled");
     std::size_t n = std::min(k_write_block, bytes.size() - done);
-    ssize_t wrote = ::write(fd, bytes.data() + done, n);
+    ssize_t wrote = ::write(fd_, bytes.data() + done, n);
     if (wrote < 0 && errno == EINTR) continue;
-    if (wrote <= 0) return give_up(std::string("write failed (") + std::strerror(wrote < 0 ? errno : ENOSPC) + ")");
+    if (wrote <= 0) return fail(std::string("write failed (") + std::strerror(wrote < 0 ? errno : ENOSPC) + ")");
     done += static_cast<std::size_t>(wrote);
   }
-  if (::close(fd) != 0) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return Error{path.string() + ": write failed (" + std::strerror(errno) + ")"};
-  }
-  return replace_with(tmp, path, cancel);
+  return {};
+}
+
+Status AtomicFileWriter::commit() {
+  if (fd_ < 0) return Error{path_.string() + ": not open for writing"};
+  int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) return fail(std::string("write failed (") + std::strerror(errno) + ")");
+  fs::path tmp = std::exchange(tmp_, fs::path());
+  return replace_with(tmp, path_, cancel_);  // removes the temporary on failure
+}
+
+Status write_file_atomic(const fs::path& path, std::string_view bytes, const std::atomic<bool>* cancel) {
+  auto file = AtomicFileWriter::open(path, cancel);
+  if (!file) return file.error();
+  if (Status s = file->write(bytes); !s) return s;
+  return file->commit();
 }
 
 Status check_regular_file(const fs::path& path) {

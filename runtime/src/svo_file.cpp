@@ -149,10 +149,12 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
   return {};
 }
 
-std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
+namespace {
+
+// The 64 header bytes of a tree's file.
+std::vector<std::uint8_t> header_bytes(const Svo& svo) {
   const SvoHeader& h = svo.header();
-  std::span<const std::uint32_t> words = svo.words();
-  std::vector<std::uint8_t> out(k_header_bytes + words.size() * 4 + k_checksum_bytes, 0);
+  std::vector<std::uint8_t> out(k_header_bytes, 0);
   std::memcpy(out.data(), k_magic, sizeof(k_magic));
   put(out, 8, OCTARAY_FORMAT_VERSION);
   put(out, 12, static_cast<std::uint32_t>(h.branching));
@@ -161,8 +163,17 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
   put(out, 24, h.root.payload);
   put(out, 28, h.root.child);
   put(out, 32, h.node_count);
-  put(out, 36, static_cast<std::uint32_t>(words.size()));
+  put(out, 36, static_cast<std::uint32_t>(svo.words().size()));
   for (int a = 0; a < 3; ++a) put(out, 40 + 4 * a, h.bounds_min[a]), put(out, 52 + 4 * a, h.bounds_max[a]);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
+  std::span<const std::uint32_t> words = svo.words();
+  std::vector<std::uint8_t> out = header_bytes(svo);
+  out.resize(k_header_bytes + words.size() * 4 + k_checksum_bytes);
   if (!words.empty()) std::memcpy(out.data() + k_header_bytes, words.data(), words.size() * 4);
   std::size_t body = out.size() - k_checksum_bytes;
   put(out, body, fnv1a(out.data(), body));
@@ -224,8 +235,24 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string&
 Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::atomic<bool>* cancel) {
   // Only what load_svo() takes back (an empty Svo{} has depth 0).
   if (Status s = validate_svo(svo.header(), svo.words()); !s) return Error{path.string() + ": not saved: " + s.error().message};
-  std::vector<std::uint8_t> bytes = serialize_svo(svo);
-  return write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), cancel);
+  // Streamed: each piece of the node words is summed while in cache and
+  // written from the tree itself (no copy of the file in memory).
+  auto file = AtomicFileWriter::open(path, cancel);
+  if (!file) return file.error();
+  auto text = [](const std::uint8_t* p, std::size_t n) { return std::string_view(reinterpret_cast<const char*>(p), n); };
+  std::vector<std::uint8_t> head = header_bytes(svo);
+  std::uint64_t sum = fnv1a(head.data(), head.size());
+  if (Status s = file->write(text(head.data(), head.size())); !s) return s;
+  const auto* words = reinterpret_cast<const std::uint8_t*>(svo.words().data());
+  const std::size_t bytes = svo.words().size() * 4;
+  constexpr std::size_t k_piece = std::size_t{1} << 20;
+  for (std::size_t at = 0; at < bytes; at += k_piece) {
+    std::size_t n = std::min(k_piece, bytes - at);
+    sum = fnv1a(words + at, n, sum);
+    if (Status s = file->write(text(words + at, n)); !s) return s;
+  }
+  if (Status s = file->write(text(reinterpret_cast<const std::uint8_t*>(&sum), sizeof sum)); !s) return s;
+  return file->commit();
 }
 
 // Reads the node words straight into the tree's buffer (no copy of the file

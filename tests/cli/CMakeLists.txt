@@ -128,6 +128,14 @@ foreach(case stats_json_fifo build_fifo render_fifo link_to_device dangling_link
   set_tests_properties(cli.hostile.${case} PROPERTIES LABELS cli TIMEOUT 120)
 endforeach()
 
+# Ctrl-C during the save (it was ignored: exit 0 and the file written).
+find_program(OCTARAY_BASH bash)
+if(OCTARAY_BASH)
+  add_test(NAME cli.cancel_during_save COMMAND ${OCTARAY_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/cancel_during_save.sh ${cli}
+                                               ${work}/cancel_save)
+  set_tests_properties(cli.cancel_during_save PROPERTIES LABELS cli TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
 # render: every kind of scene source, AOV and stats files, and clear errors.
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 cli_expect(render_builtin 0 "${cli}|render|sphere|--depth|5|--width|40|--height|30|-o|${work}/sphere.png|--aov|${work}/sphere_aov.exr|--stats-json|${work}/sphere_stats.json"

@@ -46,8 +46,34 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 Status replace_with(const std::filesystem::path& tmp, const std::filesystem::path& path,
                     const std::atomic<bool>* cancel = nullptr);
 
-// Writes `bytes` to `path` through a temporary file and a rename, in large
-// blocks; `cancel` is checked between blocks and before the rename.
+// A file written in pieces to a temporary beside its target, then renamed
+// over it by commit(); dropped (the temporary removed) by the destructor or
+// by any failed step. `cancel` is checked between blocks and before the
+// rename. Not copyable; one thread at a time.
+class AtomicFileWriter {
+ public:
+  // Error: check_output_path() refuses `path`, or the temporary cannot be made.
+  static Result<AtomicFileWriter> open(const std::filesystem::path& path, const std::atomic<bool>* cancel = nullptr);
+  AtomicFileWriter(AtomicFileWriter&& other) noexcept;
+  AtomicFileWriter& operator=(AtomicFileWriter&&) = delete;
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  ~AtomicFileWriter();
+
+  // Appends `bytes` (written in blocks of at most 8 MiB).
+  Status write(std::string_view bytes);
+  // Closes the temporary and renames it over the target (replace_with()).
+  Status commit();
+
+ private:
+  AtomicFileWriter(std::filesystem::path path, std::filesystem::path tmp, int fd, const std::atomic<bool>* cancel);
+  Status fail(const std::string& why);
+
+  std::filesystem::path path_, tmp_;
+  int fd_ = -1;
+  const std::atomic<bool>* cancel_ = nullptr;
+};
+
+// Writes `bytes` to `path` through an AtomicFileWriter.
 Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes,
                          const std::atomic<bool>* cancel = nullptr);
 
