@@ -3,7 +3,6 @@
 #include <glm/common.hpp>
 
 #include <cassert>
-#include <map>
 #include <unordered_map>
 
 #include "bit_count.hpp"
@@ -161,43 +160,36 @@ LevelCounts Svo::level_counts() const {
 }
 
 std::uint64_t Svo::solid_voxels() const {
-  int b = bits();
-  int grid = 1 << depth();
-  std::map<std::pair<std::uint32_t, int>, std::uint64_t> memo;  // blocks wholly inside the grid
-  // Volume of the node at `origin`, level `level`, clipped to the grid.
-  auto volume = [&](auto&& self, const Node& node, glm::ivec3 origin, int level) -> std::uint64_t {
-    int log2_size = (levels() - level) * b;
-    std::uint64_t size = 1ull << log2_size;
-    bool inside = origin.x + size <= static_cast<std::uint64_t>(grid) &&
-                  origin.y + size <= static_cast<std::uint64_t>(grid) &&
-                  origin.z + size <= static_cast<std::uint64_t>(grid);
-    if (node.is_leaf()) {
-      if (node.payload == k_empty) return 0;
-      std::uint64_t v = 1;
-      for (int a = 0; a < 3; ++a) {
-        std::int64_t extent = std::min<std::int64_t>(static_cast<std::int64_t>(size), grid - origin[a]);
-        v *= static_cast<std::uint64_t>(std::max<std::int64_t>(extent, 0));
-      }
-      return v;
-    }
-    if (inside) {
-      auto it = memo.find({node.child, level});
-      if (it != memo.end()) return it->second;
-    }
+  const int b = bits();
+  const std::uint64_t grid = std::uint64_t{1} << depth();
+  if (root().is_leaf()) return root().payload == k_empty ? 0 : grid * grid * grid;
+  // Below the root every stored node lies inside the grid (validate_svo()
+  // refuses a root child outside it, and a child of a partial top level is
+  // inside or outside whole), so a leaf at `level` is its whole cube.
+  auto cube = [&](int level) {
+    std::uint64_t edge = std::uint64_t{1} << ((levels() - level) * b);
+    return edge * edge * edge;
+  };
+  if (!shares_blocks()) {  // every stored leaf once: the per-level counts say it all
+    LevelCounts counts = level_counts();
     std::uint64_t sum = 0;
-    int child_log2 = log2_size - b;
-    for (std::uint32_t slot = 0; slot < (1u << 3 * b); ++slot) {
-      Node c = child(node, slot);
-      if (c.payload == k_empty) continue;
-      glm::ivec3 sub(slot & ((1u << b) - 1u), (slot >> b) & ((1u << b) - 1u), slot >> 2 * b);
-      glm::ivec3 at = origin + (sub << child_log2);
-      if (at.x >= grid || at.y >= grid || at.z >= grid) continue;  // no voxel (validation refuses such a child)
-      sum += self(self, c, at, level + 1);
+    for (int level = 1; level <= levels(); ++level) sum += counts.leaves[static_cast<std::size_t>(level)] * cube(level);
+    return sum;
+  }
+  // A DAG: each block's volume once per level it is reached at.
+  std::unordered_map<std::uint64_t, std::uint64_t> memo;
+  auto volume = [&](auto&& self, std::uint32_t block, int level) -> std::uint64_t {
+    const std::uint64_t key = std::uint64_t{block} << 5 | static_cast<std::uint64_t>(level);
+    if (auto it = memo.find(key); it != memo.end()) return it->second;
+    std::uint64_t sum = 0;
+    std::uint32_t end = block + block_word_count(words_, block, b);
+    for (std::uint32_t n = block + OCTARAY_BLOCK_HEADER_WORDS(b); n < end; n += OCTARAY_NODE_WORDS) {
+      sum += words_[n + 1] == OCTARAY_LEAF ? cube(level) : self(self, words_[n + 1], level + 1);
     }
-    if (inside) memo[{node.child, level}] = sum;
+    memo.emplace(key, sum);
     return sum;
   };
-  return volume(volume, root(), glm::ivec3(0), 0);
+  return volume(volume, root().child, 1);
 }
 
 CellBox occupied_cells(const Svo& svo, std::uint32_t node_budget) {

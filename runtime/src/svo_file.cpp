@@ -53,10 +53,31 @@ Error fault(const std::string& what, const std::string& message) { return Error{
 
 std::string str(std::uint64_t v) { return std::to_string(v); }
 
-// Walks the blocks front to back; checks each and returns the height of the
-// deepest block chain, so the caller can bound it by the header's levels.
-Status check_blocks(std::span<const std::uint32_t> words, int bits, std::vector<std::uint32_t>& starts,
-                    std::vector<std::uint8_t>& heights) {
+// The blocks seen so far: where each starts (one bit a word) and the height
+// of its deepest chain, found in O(1) by word offset (two block starts lie
+// at least one header and one node apart, so offset / that is one slot each).
+class BlockStarts {
+ public:
+  BlockStarts(std::size_t words, int bits)
+      : stride_(OCTARAY_BLOCK_HEADER_WORDS(bits) + OCTARAY_NODE_WORDS), start_((words + 63) / 64), height_(words / stride_ + 1) {}
+  void add(std::uint32_t at, std::uint8_t height) {
+    start_[at >> 6] |= std::uint64_t{1} << (at & 63u);
+    height_[at / stride_] = height;
+  }
+  bool is_block(std::uint32_t at) const {
+    return (at >> 6) < start_.size() && ((start_[at >> 6] >> (at & 63u)) & 1u) != 0;
+  }
+  std::uint8_t height(std::uint32_t at) const { return height_[at / stride_]; }
+
+ private:
+  std::uint32_t stride_;
+  std::vector<std::uint64_t> start_;
+  std::vector<std::uint8_t> height_;
+};
+
+// Walks the blocks front to back; checks each and records its height (the
+// deepest block chain below it), so the caller can bound it by the levels.
+Status check_blocks(std::span<const std::uint32_t> words, int bits, BlockStarts& starts) {
   std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits);
   std::size_t at = 0;
   while (at < words.size()) {
@@ -79,13 +100,11 @@ Status check_blocks(std::span<const std::uint32_t> words, int bits, std::vector<
       std::uint32_t child = words[n + 1];
       if (child == OCTARAY_LEAF) continue;
       if (child >= at) return Error{where + ": child offset " + str(child) + " is not before its parent"};
-      auto it = std::lower_bound(starts.begin(), starts.end(), child);
-      if (it == starts.end() || *it != child) return Error{where + ": child offset " + str(child) + " is not a block"};
-      height = std::max<std::uint8_t>(height, heights[it - starts.begin()] + 1);
+      if (!starts.is_block(child)) return Error{where + ": child offset " + str(child) + " is not a block"};
+      height = std::max<std::uint8_t>(height, starts.height(child) + 1);
       if (height > OCTARAY_MAX_LEVELS) return Error{where + ": deeper than " + str(OCTARAY_MAX_LEVELS) + " levels"};
     }
-    starts.push_back(static_cast<std::uint32_t>(at));
-    heights.push_back(height);
+    starts.add(static_cast<std::uint32_t>(at), height);
     at = end;
   }
   return {};
@@ -117,9 +136,8 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
     }
   }
   if (words.size() >= 0xFFFFFFF0u) return Error{"node buffer too large"};
-  std::vector<std::uint32_t> starts;
-  std::vector<std::uint8_t> heights;
-  if (Status s = check_blocks(words, bits, starts, heights); !s) return s;
+  BlockStarts starts(words.size(), bits);
+  if (Status s = check_blocks(words, bits, starts); !s) return s;
   std::uint64_t stored = stored_node_count(words, bits);
   if (h.node_count != stored + 1) {
     return Error{"node count " + str(h.node_count) + " does not match the " + str(stored + 1) + " nodes stored"};
@@ -129,10 +147,9 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
     return {};
   }
   if (h.root.payload == k_empty) return Error{"root has children but an empty payload"};
-  auto it = std::lower_bound(starts.begin(), starts.end(), h.root.child);
-  if (it == starts.end() || *it != h.root.child) return Error{"root child offset " + str(h.root.child) + " is not a block"};
-  if (heights[it - starts.begin()] > h.levels) {
-    return Error{"tree is " + str(heights[it - starts.begin()]) + " levels deep but the header says " + str(h.levels)};
+  if (!starts.is_block(h.root.child)) return Error{"root child offset " + str(h.root.child) + " is not a block"};
+  if (starts.height(h.root.child) > h.levels) {
+    return Error{"tree is " + str(starts.height(h.root.child)) + " levels deep but the header says " + str(h.levels)};
   }
   // A 64- or 512-wide root may be larger than the grid (a partial top
   // level); the builder leaves its children outside the grid empty. Below

@@ -91,6 +91,26 @@ TEST(Builder, MatchesBruteForceAndIsCanonical) {
   }
 }
 
+// solid_voxels() (a sum over leaves for a tree, over shared blocks for a
+// DAG) against a voxel-by-voxel count, at odd depths too (partial top levels).
+TEST(Builder, SolidVoxelsIsTheVoxelByVoxelCount) {
+  for (int depth : {1, 4, 5}) {
+    for (auto& gen : random_generators(7 + depth, depth)) {
+      for (Branching br : k_branchings) {
+        for (bool dag : {false, true}) {
+          Svo svo = build_ok(*gen, {.depth = depth, .branching = br, .dag = dag});
+          const int n = 1 << depth;
+          std::uint64_t count = 0;
+          for (int z = 0; z < n; ++z)
+            for (int y = 0; y < n; ++y)
+              for (int x = 0; x < n; ++x) count += svo.payload_at({x, y, z}) != k_empty;
+          EXPECT_EQ(svo.solid_voxels(), count) << "depth " << depth << " branching " << static_cast<int>(br) << " dag " << dag;
+        }
+      }
+    }
+  }
+}
+
 TEST(Builder, BranchingsAgreeOnEveryLevelCount) {
   test::BlobGenerator gen(5, 6);
   std::uint64_t solid = 0;
