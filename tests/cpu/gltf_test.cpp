@@ -510,6 +510,32 @@ TEST(GltfSolidFill, OpenMeshFallsBackToSurfaceWithWarning) {
   EXPECT_EQ(sampled_voxels(**filled, 5), brute_force_voxels((*filled)->triangles(), 5));
 }
 
+// A closed 12-triangle file (found by tests/fuzz/gltf_fuzz.cpp): a node
+// matrix with a projective row stretches its cube into slivers 1e36 long
+// that meet near one point, so no inside label can be decided: each of the octree's
+// subtrees stops trying after 64 (every try cost up to 32 x 32 path tests:
+// 1.5 s and 14 s under the sanitizers for 1 KB), and the fill is dropped
+// with a warning: the voxels are those of the surface alone.
+TEST(GltfSolidFill, UndecidableInsideFallsBackToSurface) {
+  std::filesystem::path path = std::filesystem::path(OCTARAY_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "slow_labels.glb";
+  std::vector<std::string> warnings;
+  set_log_callback([&](LogLevel level, std::string_view m) {
+    if (level == LogLevel::warning) warnings.emplace_back(m);
+  });
+  auto mesh = load_gltf_generator({.path = path, .solid_fill = true});
+  set_log_callback({});
+  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+  EXPECT_TRUE((*mesh)->stats().closed);
+  EXPECT_FALSE((*mesh)->stats().solid_filled);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("could not be decided robustly (faces that coincide or cross); solid_fill is ignored"),
+            std::string::npos)
+      << warnings[0];
+  auto surface = load_gltf_generator({.path = path});  // what the fill falls back to
+  ASSERT_TRUE(surface.ok()) << surface.error().message;
+  EXPECT_EQ(sampled_voxels(**mesh, 5), sampled_voxels(**surface, 5));
+}
+
 TEST(GltfSolidFill, SameTreeForEveryThreadCount) {
   std::filesystem::path path = model_path("spot/spot_textured.glb");
   REQUIRE_MODEL(path);

@@ -195,8 +195,14 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   stats.octree_nodes = static_cast<std::uint32_t>(impl->octree.node_count());
   stats.octree_levels = impl->octree.levels();
   stats.octree_references = impl->octree.reference_count();
-  if (impl->octree.unresolved_labels() > 0) {
-    log(LogLevel::warning, source + ": " + std::to_string(impl->octree.unresolved_labels()) +
+  const std::size_t unresolved = impl->octree.unresolved_labels();
+  if (unresolved >= import::TriangleOctree::Desc{}.max_unresolved) {
+    impl->fill = stats.solid_filled = false;
+    log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
+                               " inside labels could not be decided robustly (faces that coincide or cross); "
+                               "solid_fill is ignored and only its surface is voxelised");
+  } else if (unresolved > 0) {
+    log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
                                " inside labels could not be decided robustly; the fill may be wrong near them");
   }
   stats.load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

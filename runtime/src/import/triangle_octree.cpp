@@ -198,6 +198,10 @@ Label OctreeBuilder::root_label() const {
 // cross it.
 Label OctreeBuilder::child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
                                  const List& parent_triangles) const {
+  if (tree.unresolved >= desc_.max_unresolved) {  // this subtree's labels are not to be trusted anyway
+    ++tree.unresolved;
+    return {parent.inside, 0};
+  }
   glm::dvec3 start = probe_point(parent_cube, parent.probe);
   for (int k = 0; k < k_probe_points; ++k) {
     if (auto odd = path_parity(start, probe_point(child_cube, k), triangles_, parent_triangles, parent_cube)) {

@@ -24,6 +24,10 @@ class TriangleOctree {
     int max_level = 10;           // deepest level (cells 2^-max_level wide)
     std::size_t split_above = 8;  // a node with more triangles than this splits
     bool label_inside = false;    // compute even-odd inside labels (closed meshes only)
+    // Labels each of the root's eight subtrees tries to decide (each costs up
+    // to 32 x 32 path tests) before it stops trying: faces that coincide or
+    // cross everywhere (a 1 KB hostile file) made it take seconds.
+    std::size_t max_unresolved = 64;
   };
 
   // The node a query ends in: the query's own cell, or a leaf above it.
