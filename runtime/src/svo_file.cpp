@@ -20,7 +20,10 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <cerrno>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace octaray {
 namespace {
@@ -277,16 +280,30 @@ Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::at
 Result<Svo> load_svo(const std::filesystem::path& path) {
   if (Status s = check_regular_file(path); !s) return s.error();
   const std::string what = path.string();
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
-  if (!f) return Error{what + ": cannot open (missing or unreadable)"};
-  std::streamoff size = f.tellg();
-  if (size < 0) return Error{what + ": cannot read"};
-  f.seekg(0);
+  // Opened without blocking and checked again: a file swapped for a pipe
+  // after the check above is refused, not waited on.
+  int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return Error{what + ": cannot open (missing or unreadable)"};
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return Error{what + ": is not a regular file"};
+  const auto size = static_cast<std::uint64_t>(st.st_size);
   std::array<std::uint8_t, k_header_bytes> header{};
-  auto read = [&](void* to, std::size_t n) { return n == 0 || f.read(static_cast<char*>(to), static_cast<std::streamsize>(n)); };
-  std::size_t head_bytes = std::min<std::size_t>(header.size(), static_cast<std::size_t>(size));
+  auto read = [&](void* to, std::size_t n) {
+    for (std::size_t done = 0; done < n;) {
+      ssize_t got = ::read(fd, static_cast<char*>(to) + done, n - done);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return false;
+      done += static_cast<std::size_t>(got);
+    }
+    return true;
+  };
+  std::size_t head_bytes = static_cast<std::size_t>(std::min<std::uint64_t>(header.size(), size));
   if (!read(header.data(), head_bytes)) return Error{what + ": read failed"};
-  auto head = read_head(std::span(header.data(), head_bytes), static_cast<std::uint64_t>(size), what);
+  auto head = read_head(std::span(header.data(), head_bytes), size, what);
   if (!head) return head.error();
   // In chunks that stay in cache while they are summed and appended (the
   // buffer is never zero-filled first).

@@ -35,8 +35,10 @@ struct UriPolicy {
   // joined to it (tinygltf's second try, in the working directory: never ours).
   bool admits(const std::string& candidate) {
     if (folder.empty()) return refuse("external file '" + candidate + "' refused when loading from memory");
-    if (candidate.compare(0, base_dir.size() + 1, base_dir + "/") != 0) return false;  // the second try, in "."
-    std::string uri = candidate.substr(base_dir.size() + 1);
+    // tinygltf joins with a '/' unless base_dir ends in one ("/" itself).
+    const std::string prefix = !base_dir.empty() && base_dir.back() == '/' ? base_dir : base_dir + "/";
+    if (candidate.compare(0, prefix.size(), prefix) != 0) return false;  // the second try, in "."
+    std::string uri = candidate.substr(prefix.size());
     if (!uri.empty() && uri.front() == '/') {  // tinygltf would look for it below the folder
       return refuse("URI '" + uri + "' is an absolute path; glTF URIs are relative to the model's file");
     }
