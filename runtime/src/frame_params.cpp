@@ -25,13 +25,14 @@ glm::mat4 world_from_grid(const SvoHeader& svo, const VolumeTransform& transform
 }
 
 Status check_frame_size(int width, int height) {
-  std::string size = "image size " + std::to_string(width) + "x" + std::to_string(height);
+  // Every frame passes here: no message is made (nothing allocated) unless one is due.
+  auto size = [&] { return "image size " + std::to_string(width) + "x" + std::to_string(height); };
   if (width < 1 || height < 1 || width > k_max_frame_side || height > k_max_frame_side) {
-    return Error{size + " is outside 1.." + std::to_string(k_max_frame_side)};
+    return Error{size() + " is outside 1.." + std::to_string(k_max_frame_side)};
   }
   std::uint64_t pixels = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
   if (pixels > k_max_frame_pixels) {
-    return Error{size + " has " + std::to_string(pixels) + " pixels, over the limit of " + std::to_string(k_max_frame_pixels) +
+    return Error{size() + " has " + std::to_string(pixels) + " pixels, over the limit of " + std::to_string(k_max_frame_pixels) +
                  " (8192x8192)"};
   }
   return {};
