@@ -22,6 +22,7 @@
 #include <cstring>
 #include <cerrno>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -202,6 +203,16 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
 
 namespace {
 
+// Asks the kernel to back a large buffer with huge pages where it can
+// (transparent huge pages in madvise mode): a 578 MB tree otherwise takes
+// 141k page faults of 4 KiB as it is read. Best effort.
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::uintptr_t k_page = 4096;
+  auto lo = (reinterpret_cast<std::uintptr_t>(data) + k_page - 1) & ~(k_page - 1);
+  auto hi = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(k_page - 1);
+  if (hi > lo + (std::uintptr_t{2} << 20)) (void)::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+}
+
 // What the 64 header bytes say, checked against the file's size.
 struct Head {
   SvoHeader header;
@@ -309,6 +320,7 @@ Result<Svo> load_svo(const std::filesystem::path& path) {
   // buffer is never zero-filled first).
   std::vector<std::uint32_t> words;
   words.reserve(head->word_count);
+  advise_huge_pages(words.data(), words.capacity() * 4);
   std::uint64_t sum = fnv1a(header.data(), header.size());
   std::vector<std::uint32_t> chunk(std::min<std::size_t>(head->word_count, std::size_t{1} << 16));
   for (std::size_t left = head->word_count; left > 0;) {
