@@ -41,6 +41,7 @@
 #include <tbb/task_arena.h>
 
 #include "child_blocks.hpp"
+#include "huge_pages.hpp"
 #include "octaray/morton.hpp"
 
 namespace octaray {
@@ -390,6 +391,7 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
     if (!top.cancelled() && !overflow &&
         gauge.admits(wanted > words.capacity() ? wanted * 4ull : 0)) {
       words.reserve(wanted);
+      advise_huge_pages(words.data() + words.size(), (words.capacity() - words.size()) * 4);
       top.set_split(Walker::Mode::assemble, split, &tasks, &decisions);
       root = top.build(0, glm::ivec3(0));
       if (top.overflowed()) overflow = true;

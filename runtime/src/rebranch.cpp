@@ -26,6 +26,7 @@
 #include <tbb/task_arena.h>
 
 #include "child_blocks.hpp"
+#include "huge_pages.hpp"
 #include "octaray/builder.hpp"
 #include "octaray/morton.hpp"
 
@@ -263,6 +264,7 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
     overflow = total >= k_max_words;
     if (!overflow && !top.cancelled() && !gauge.over() && gauge.admits((total + above) * 4ull)) {
       top.words().reserve(total + above);
+      advise_huge_pages(top.words().data(), top.words().capacity() * 4);
       peak_bytes += top.words().capacity() * 4ull;
       top.set_split(Rebrancher::Mode::assemble, split, &tasks);
       root = top.run();

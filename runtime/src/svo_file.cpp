@@ -13,6 +13,7 @@
 #include "octaray/svo_file.hpp"
 
 #include "bit_count.hpp"
+#include "huge_pages.hpp"
 #include "octaray/atomic_file.hpp"
 
 #include <algorithm>
@@ -22,7 +23,6 @@
 #include <cstring>
 #include <cerrno>
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -202,16 +202,6 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
 }
 
 namespace {
-
-// Asks the kernel to back a large buffer with huge pages where it can
-// (transparent huge pages in madvise mode): a 578 MB tree otherwise takes
-// 141k page faults of 4 KiB as it is read. Best effort.
-void advise_huge_pages(void* data, std::size_t bytes) {
-  constexpr std::uintptr_t k_page = 4096;
-  auto lo = (reinterpret_cast<std::uintptr_t>(data) + k_page - 1) & ~(k_page - 1);
-  auto hi = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(k_page - 1);
-  if (hi > lo + (std::uintptr_t{2} << 20)) (void)::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-}
 
 // What the 64 header bytes say, checked against the file's size.
 struct Head {
