@@ -28,14 +28,11 @@
 #include "child_blocks.hpp"
 #include "huge_pages.hpp"
 #include "octaray/builder.hpp"
+#include "octaray/limits.hpp"
 #include "octaray/morton.hpp"
 
 namespace octaray {
 namespace {
-
-// The most nodes a DAG may expand to: a tree of more needs more than the
-// 2^32 node words a tree can address (two words a node).
-constexpr std::uint64_t k_max_expanded_nodes = std::uint64_t{1} << 32;
 
 // An input node and the log2 edge of its cube.
 struct Ref {

@@ -123,7 +123,7 @@ TEST(GltfFormats, UrisStayInsideTheModelsFolder) {
     ASSERT_FALSE(r.ok()) << uri;
     EXPECT_NE(r.error().message.find(expect), std::string::npos) << uri << ": " << r.error().message;
   };
-  for (const std::string& uri : {"inside.bin", "sub/../inside.bin", "./inside.bin"}) {
+  for (const char* uri : {"inside.bin", "sub/../inside.bin", "./inside.bin"}) {
     auto r = load(uri, {});
     ASSERT_TRUE(r.ok()) << uri << ": " << r.error().message;
     EXPECT_EQ((*r)->triangles().size(), 100u);
@@ -133,7 +133,7 @@ TEST(GltfFormats, UrisStayInsideTheModelsFolder) {
   refused((dir / "secret.bin").string(), "is an absolute path; glTF URIs are relative to the model's file");
   refused("link.bin", "URI 'link.bin' " + outside);  // a link inside that leads out
   refused("%2e%2e/secret.bin", outside);             // percent-encoded ".."
-  for (const std::string& uri : {"../secret.bin", "link.bin"}) {
+  for (const char* uri : {"../secret.bin", "link.bin"}) {
     auto trusted = load(uri, {.allow_outside_folder = true});
     EXPECT_TRUE(trusted.ok()) << trusted.error().message;
   }

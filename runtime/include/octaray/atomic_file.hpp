@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "octaray/limits.hpp"
 #include "octaray/result.hpp"
 
 namespace octaray {
@@ -81,9 +82,6 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
 // whole: Error "PATH: cannot open (missing or unreadable)", or "PATH: is a
 // directory" / "is not a regular file" (a device or pipe may never end).
 Status check_regular_file(const std::filesystem::path& path);
-
-// Text inputs (scene files, camera paths) are at most this large.
-inline constexpr std::uint64_t k_max_text_file_bytes = std::uint64_t{16} << 20;
 
 // The whole of `path`, a regular file of at most `max_bytes` (opened without
 // blocking, so a file swapped for a pipe after the check is refused too).

@@ -37,6 +37,7 @@
 #include <span>
 
 #include "octaray/generator.hpp"
+#include "octaray/limits.hpp"
 #include "octaray/result.hpp"
 
 namespace octaray {
@@ -53,8 +54,8 @@ struct MeshDesc {
   // External buffers and images are read from the model's folder (or below
   // it, after symlinks) only; true lets URIs name any file (trusted models).
   bool allow_outside_folder = false;
-  std::uint64_t max_json_bytes = std::uint64_t{256} << 20;  // the JSON (data: URIs inside it), else an Error
-  std::uint64_t max_file_bytes = std::uint64_t{2} << 30;    // the file itself, an external buffer or image
+  std::uint64_t max_json_bytes = k_max_gltf_json_bytes;  // the JSON (data: URIs inside it), else an Error
+  std::uint64_t max_file_bytes = k_max_mesh_file_bytes;  // the file itself, an external buffer or image
 };
 // The fit: the scene's world bounding box is scaled uniformly (aspect kept) so
 // its longest side spans 1 - 2 x margin, and centred in the unit cube.

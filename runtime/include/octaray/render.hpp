@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "octaray/camera.hpp"
+#include "octaray/limits.hpp"
 #include "octaray/result.hpp"
 #include "octaray/svo.hpp"
 
@@ -60,14 +61,9 @@ struct RenderSettings {
 // Errors for NaN or out-of-range settings, naming the field.
 Status check_settings(const RenderSettings& settings);
 
-// The largest frame any renderer takes: each side at most k_max_frame_side
-// pixels, and at most k_max_frame_pixels in all (8192 x 8192; a CPU frame
-// holds 56 bytes a pixel, 3.5 GiB there). A GPU may allow less
-// (GL_MAX_TEXTURE_SIZE, its memory): the GL renderer says so as an Error.
-inline constexpr int k_max_frame_side = 16384;
-inline constexpr std::uint64_t k_max_frame_pixels = std::uint64_t{1} << 26;
-// Error "image size WxH ..." past those limits; callers check it up front,
-// before building what they will render.
+// Error "image size WxH ..." past k_max_frame_side or k_max_frame_pixels
+// (limits.hpp); callers check it up front, before building what they will
+// render. A GPU may allow less (the GL renderer says so as an Error).
 Status check_frame_size(int width, int height);
 
 // Where a volume sits: world = transform * (bounds_min + v * (bounds_max -
