@@ -125,7 +125,7 @@ OCTARAY_FN bool beam_occupied(NodeBuf buf, uint block, int bits, ivec3 lo, int l
       for (int x = 0; x < n; ++x) {
         ivec3 c = lo + ivec3(x, y, z) * (1 << child_log2);
         uint slot = svo_child_slot(c, child_log2, bits);
-        if (((svo_word(buf, block + (slot >> 5u)) >> (slot & 31u)) & 1u) != 0u) return true;
+        if (((svo_solid_word(buf, block, bits, slot >> 5u) >> (slot & 31u)) & 1u) != 0u) return true;
       }
     }
   }
@@ -213,12 +213,12 @@ OCTARAY_FN BeamResult beam_trace(NodeBuf buf, SvoInfo svo, BeamFrustum b, int ma
     uint block = s_block[sp];
     uint payload = 0u;
     if (sub == svo.bits) {  // a real child of the node
-      uint at = svo_child_at(buf, block, svo.bits, svo_child_slot(lo, log2, svo.bits));
-      if (at == OCTARAY_LEAF) continue;
+      uvec2 node = svo_child_at(buf, svo, block, svo_child_slot(lo, log2, svo.bits));
+      if (node.x == 0u) continue;
       level += 1;
       sub = 0;
-      payload = svo_word(buf, at);
-      block = svo_word(buf, at + 1u);
+      payload = node.x;
+      block = node.y;
     }
     r.steps += 1;
     v = beam_visit(buf, svo, b, lo, log2, level, sub, payload, block, best);
@@ -286,10 +286,10 @@ OCTARAY_FN TraceStart beam_start_node(NodeBuf buf, SvoInfo svo, BeamFrustum b, f
     bool one_child = true;
     for (int a = 0; a < 3; ++a) one_child = one_child && (cell_lo[a] >> child_log2) == (cell_hi[a] >> child_log2);
     if (!one_child) break;
-    uint at = svo_child_at(buf, block, svo.bits, svo_child_slot(cell_lo, child_log2, svo.bits));
-    if (at == OCTARAY_LEAF) break;
+    uvec2 node = svo_child_at(buf, svo, block, svo_child_slot(cell_lo, child_log2, svo.bits));
+    if (node.x == 0u) break;
     s.level += 1;
-    s.chain[s.level] = uvec2(svo_word(buf, at), svo_word(buf, at + 1u));
+    s.chain[s.level] = node;
     s.lo = cell_lo & ivec3(~((1 << child_log2) - 1));
   }
   return s;

@@ -17,12 +17,14 @@ struct FrameParams {
   ivec4 svo_root;    // x: root payload, y: root child word (as int bits), z: levels, w: bits per axis
   ivec4 svo_grid;    // x: depth; y: shadows on; z: beam tile edge in pixels (0 = no beam pre-pass);
                      // w: beam step bound per tile
+  ivec4 svo_extra;   // x: interior payload (as int bits); yzw: unused
 };
 
 OCTARAY_FN SvoInfo frame_svo(FrameParams f) {
   SvoInfo s;
   s.root_payload = uint(f.svo_root.x);
   s.root_child = uint(f.svo_root.y);
+  s.interior = uint(f.svo_extra.x);
   s.levels = f.svo_root.z;
   s.bits = f.svo_root.w;
   s.depth = f.svo_grid.x;

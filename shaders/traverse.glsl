@@ -17,6 +17,7 @@
 struct SvoInfo {
   uint root_payload;
   uint root_child;
+  uint interior;  // payload of hidden children (layout.h)
   int levels;  // tree levels below the root
   int bits;    // bits per axis per level: 1, 2, 3 (branching 8, 64, 512)
   int depth;   // 2^depth finest voxels per axis
@@ -53,24 +54,61 @@ OCTARAY_FN uint svo_child_slot(ivec3 cell, int child_log2, int bits) {
   return sub.x | (sub.y << uint(bits)) | (sub.z << uint(2 * bits));
 }
 
-// Word offset of child `slot` in the block at `block`, or OCTARAY_LEAF when absent.
-OCTARAY_FN uint svo_child_at(NodeBuf buf, uint block, int bits, uint slot) {
-  uint w = slot >> 5u;
-  uint mask = svo_word(buf, block + w);
+// Child `slot` of the node whose child value is `child` (layout.h): its
+// (payload, child value); payload 0 when the child is empty.
+OCTARAY_FN uvec2 svo_child_at(NodeBuf buf, SvoInfo svo, uint child, uint slot) {
   uint bit = slot & 31u;
-  if (((mask >> bit) & 1u) == 0u) return OCTARAY_LEAF;
-  uint rank = uint(bitCount(mask & ((1u << bit) - 1u)));
-  if (bits == 3) {
-    rank += (svo_word(buf, block + 16u + (w >> 1u)) >> ((w & 1u) * 16u)) & 0xFFFFu;
-  } else if (bits == 2 && w == 1u) {
-    rank += uint(bitCount(svo_word(buf, block)));
+  uint below = (1u << bit) - 1u;
+  uint a;
+  uint b;
+  uint block;
+  uint rank_b = 0u;      // b bits in the mask words before this one
+  uint rank_inner = 0u;  // payload words, and a & b bits in the mask words before this one
+  if (svo.bits == 1) {
+    uint word = svo_word(buf, child);
+    a = word & 0xFFu;
+    b = (word >> 8u) & 0xFFu;
+    uint link = word >> 16u;
+    block = link <= OCTARAY_FAR_LINK ? child - link : svo_word(buf, child + (link - OCTARAY_FAR_LINK));
+    rank_inner = uint(bitCount(b));
+  } else if (svo.bits == 2) {
+    uint w = slot >> 5u;
+    block = child;
+    uint a0 = svo_word(buf, block);
+    uint b0 = svo_word(buf, block + 2u);
+    uint b1 = svo_word(buf, block + 3u);
+    a = w == 1u ? svo_word(buf, block + 1u) : a0;
+    b = w == 1u ? b1 : b0;
+    rank_b = w == 1u ? uint(bitCount(b0)) : 0u;
+    rank_inner = uint(bitCount(b0) + bitCount(b1)) + (w == 1u ? uint(bitCount(a0 & b0)) : 0u);
+  } else {
+    uint w = slot >> 5u;
+    block = child;
+    a = svo_word(buf, block + w);
+    b = svo_word(buf, block + 16u + w);
+    uint shift = (w & 1u) * 16u;
+    rank_b = (svo_word(buf, block + 32u + (w >> 1u)) >> shift) & 0xFFFFu;
+    rank_inner = (svo_word(buf, block + 40u + (w >> 1u)) >> shift) & 0xFFFFu;
   }
-  return block + OCTARAY_BLOCK_HEADER_WORDS(bits) + rank * OCTARAY_NODE_WORDS;
+  if ((((a | b) >> bit) & 1u) == 0u) return uvec2(0u, OCTARAY_LEAF);
+  if (((b >> bit) & 1u) == 0u) return uvec2(svo.interior, OCTARAY_LEAF);
+  uint first = block + OCTARAY_BLOCK_HEADER_WORDS(svo.bits);
+  uint payload = svo_word(buf, first + rank_b + uint(bitCount(b & below)));
+  if (((a >> bit) & 1u) == 0u) return uvec2(payload, OCTARAY_LEAF);
+  uint at = first + rank_inner + uint(bitCount(a & b & below));
+  if (svo.bits == 1) return uvec2(payload, at);
+  return uvec2(payload, svo_word(buf, at));
+}
+
+// A child is solid where either mask has its bit: mask word w read as a | b.
+OCTARAY_FN uint svo_solid_word(NodeBuf buf, uint block, int bits, uint w) {
+  uint n = OCTARAY_MASK_WORDS(bits);
+  return svo_word(buf, block + w) | svo_word(buf, block + n + w);
 }
 
 // Log2 of the largest aligned cube inside a node of `block` that holds `cell`
 // and none of its children, given that the child slot holding `cell` (edge
-// 2^child_log2) is empty: a 64- or 512-wide node's mask is read as octree
+// 2^child_log2) is empty: a 64- or 512-wide node's masks are read as octree
 // levels, so a ray leaves empty space inside a wide node in octree-sized
 // steps rather than one child at a time.
 OCTARAY_FN int svo_empty_log2(NodeBuf buf, uint block, int bits, ivec3 cell, int child_log2) {
@@ -81,17 +119,17 @@ OCTARAY_FN int svo_empty_log2(NodeBuf buf, uint block, int bits, ivec3 cell, int
   if (bits == 2) {
     // slot = x | y << 2 | z << 4; word z >> 1 holds x, y and z & 1.
     uint group = 0x00330033u << ((sx & 2u) + 4u * (sy & 2u));
-    if ((svo_word(buf, block + (sz >> 1u)) & group) != 0u) return child_log2;
+    if ((svo_solid_word(buf, block, bits, sz >> 1u) & group) != 0u) return child_log2;
     return child_log2 + 1;
   }
   // bits 3: slot = x | y << 3 | z << 6; word (y >> 2) | z << 1 holds x and y & 3.
   uint w = (sy >> 2u) | ((sz & 6u) << 1u);
   uint pair = 0x303u << ((sx & 6u) + 8u * (sy & 2u));
-  if (((svo_word(buf, block + w) | svo_word(buf, block + w + 2u)) & pair) != 0u) return child_log2;
+  if (((svo_solid_word(buf, block, bits, w) | svo_solid_word(buf, block, bits, w + 2u)) & pair) != 0u) return child_log2;
   uint quad = 0x0F0F0F0Fu << (sx & 4u);
   uint w4 = (sy >> 2u) | ((sz & 4u) << 1u);
-  uint any = svo_word(buf, block + w4) | svo_word(buf, block + w4 + 2u) | svo_word(buf, block + w4 + 4u) |
-             svo_word(buf, block + w4 + 6u);
+  uint any = svo_solid_word(buf, block, bits, w4) | svo_solid_word(buf, block, bits, w4 + 2u) |
+             svo_solid_word(buf, block, bits, w4 + 4u) | svo_solid_word(buf, block, bits, w4 + 6u);
   return (any & quad) != 0u ? child_log2 + 1 : child_log2 + 2;
 }
 
@@ -245,11 +283,11 @@ OCTARAY_FN TraceHit svo_trace_from(NodeBuf buf, SvoInfo svo, TraceRay ray, Trace
     }
     if (!is_leaf) {
       int child_log2 = node_log2 - svo.bits;
-      uint at = svo_child_at(buf, child, svo.bits, svo_child_slot(cell, child_log2, svo.bits));
-      if (at != OCTARAY_LEAF) {
+      uvec2 next_node = svo_child_at(buf, svo, child, svo_child_slot(cell, child_log2, svo.bits));
+      if (next_node.x != 0u) {
         level += 1;
-        stack_payload[level] = svo_word(buf, at);
-        stack_child[level] = svo_word(buf, at + 1u);
+        stack_payload[level] = next_node.x;
+        stack_child[level] = next_node.y;
         continue;
       }
       // An empty child: skip its cube, or the larger empty cube around it.

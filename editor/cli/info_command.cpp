@@ -18,7 +18,7 @@ struct InfoOptions {
 };
 
 // One row per tree level; bytes are what that level's child blocks occupy
-// in the node buffer (the root lives in the file header).
+// in the node buffer (level 0: the root's child word at branching 8).
 struct LevelRow {
   int level = 0;
   std::uint64_t edge = 0;  // voxels along one edge of a node at this level
@@ -36,7 +36,7 @@ std::vector<LevelRow> level_rows(const Svo& svo) {
     row.blocks = counts.blocks[level];
     row.nodes = counts.nodes[level];
     row.leaves = counts.leaves[level];
-    row.bytes = level == 0 ? 0 : 4ull * (row.blocks * OCTARAY_BLOCK_HEADER_WORDS(bits) + row.nodes * OCTARAY_NODE_WORDS);
+    row.bytes = 4ull * counts.words[level];
     rows.push_back(row);
   }
   return rows;

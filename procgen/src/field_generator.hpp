@@ -144,6 +144,7 @@ class FieldGenerator final : public Generator {
   }
 
   const F& field() const { return field_; }
+  Payload interior_payload() const override { return interior_.empty() ? k_empty : interior_[0]; }
 
   Payload sample(glm::ivec3 v, int depth) const override {
     const double h = voxel_edge(depth);

@@ -36,6 +36,7 @@
 #include <new>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -108,14 +109,15 @@ class Walker {
   struct Task {
     glm::ivec3 origin{0};
     std::vector<std::uint32_t> words;
-    Node root;
+    PackedNode root;
     std::uint64_t samples = 0, classifies = 0, shared = 0, table_bytes = 0;
   };
 
   Walker(const Generator& gen, const BuildDesc& desc, Progress& progress, MemoryGauge& gauge,
          std::vector<std::uint32_t>& out)
       : gen_(gen), depth_(desc.depth), bits_(bits_per_axis(desc.branching)),
-        levels_(levels_for(desc.depth, desc.branching)), dag_(desc.dag), cancel_(desc.cancel), progress_(progress),
+        levels_(levels_for(desc.depth, desc.branching)), dag_(desc.dag),
+        format_{bits_, gen.interior_payload()}, cancel_(desc.cancel), progress_(progress),
         gauge_(gauge), out_(out), stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {}
   // The word buffer outlives the walk (its share stays in the gauge until
   // absorb() or the splice frees it); the DAG table does not.
@@ -128,7 +130,7 @@ class Walker {
     mode_ = mode, split_level_ = split_level, tasks_ = tasks, decisions_ = decisions;
   }
 
-  Node build(int level, glm::ivec3 origin) {
+  PackedNode build(int level, glm::ivec3 origin) {
     int log2_size = (levels_ - level) * bits_;
     int grid = 1 << depth_;
     if (origin.x >= grid || origin.y >= grid || origin.z >= grid) return {};  // partial top level
@@ -136,7 +138,7 @@ class Walker {
     if (level == levels_) {
       ++samples_;
       if (progress_.unit_log2() == 0) progress_.add_cube(origin, 0);  // a tree of few levels
-      return {gen_.sample(origin, depth_), OCTARAY_LEAF};
+      return {gen_.sample(origin, depth_), OCTARAY_LEAF, 0};
     }
     // Relaxed loads: cheap enough for every inner node, so a walk stops
     // within one node's children (at most 512 samples) of a cancel. After an
@@ -146,14 +148,14 @@ class Walker {
     Classification c = classify(VoxelBox{origin, log2_size});
     if (c.coverage != Coverage::mixed) {
       if (mode_ != Mode::assemble) progress_.add_cube(origin, log2_size);  // the replay was counted when discovered
-      return {c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
+      return {c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF, 0};
     }
     // The children of this node, in Morton order of their sub-cubes; the
     // slot of a child is its linear index x | y<<b | z<<2b.
-    Node* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
+    PackedNode* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
     build_children(level, origin, origin, log2_size, kids);
     if (log2_size == progress_.unit_log2()) progress_.add_cube(origin, log2_size);
-    return mode_ == Mode::discover ? Node{} : combine(kids);
+    return mode_ == Mode::discover ? PackedNode{} : combine(kids);
   }
 
   bool cancelled() const {
@@ -165,36 +167,34 @@ class Walker {
   std::uint64_t shared() const { return blocks_.shared(); }
   std::uint64_t table_bytes() const { return blocks_.bytes(); }
 
-  // DAG mode: appends a finished task's blocks to the output, each shared
-  // with an equal block there when there is one, frees the task's buffer and
-  // gives its root in the output.
-  Node absorb(Task& task) {
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> moved;  // (task offset, output offset), sorted
-    auto remap = [&](std::uint32_t old) {
-      auto it = std::lower_bound(moved.begin(), moved.end(), std::pair{old, 0u});
-      assert(it != moved.end() && it->first == old);  // a child is a block of the same task
-      return it->second;
+  // DAG mode: appends a finished task's blocks to the output, children
+  // before parents, each written again there (its links are relative to
+  // where it lies) and shared with an equal block there when there is one;
+  // frees the task's buffer and gives its root in the output.
+  PackedNode absorb(Task& task) {
+    std::unordered_map<std::uint32_t, PackedNode> moved;  // task block -> the node in the output
+    const std::size_t width = std::size_t{1} << (3 * bits_);
+    auto move = [&](auto&& self, const PackedNode& node) -> PackedNode {
+      if (auto it = moved.find(node.block); it != moved.end()) return it->second;
+      std::vector<PackedNode> children(width);
+      unpack_children(task.words, node, format_, children.data());
+      for (PackedNode& child : children) {
+        if (!child.is_leaf() && !overflow_) child = self(self, child);
+      }
+      PackedNode out = node;
+      if (overflow_) return out;
+      out.block = static_cast<std::uint32_t>(out_.size());
+      pack_children(out_, children.data(), format_);
+      out.block = blocks_.share(out_, out, bits_);
+      if (out_.size() > k_max_words) overflow_ = true;
+      moved.emplace(node.block, out);
+      return out;
     };
-    const std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits_);
-    for (std::uint32_t read = 0; read < task.words.size() && !overflow_;) {
-      std::uint32_t n = block_word_count(task.words, read, bits_);
-      if (out_.size() + n > k_max_words) {
-        overflow_ = true;
-        break;
-      }
-      auto offset = static_cast<std::uint32_t>(out_.size());
-      out_.insert(out_.end(), task.words.begin() + read, task.words.begin() + read + n);
-      for (std::uint32_t at = offset + header; at < offset + n; at += OCTARAY_NODE_WORDS) {
-        if (out_[at + 1] != OCTARAY_LEAF) out_[at + 1] = remap(out_[at + 1]);
-      }
-      moved.push_back({read, blocks_.share(out_, offset)});
-      read += n;
-    }
+    PackedNode root = task.root;
+    if (!root.is_leaf()) root = move(move, root);
     track();
     gauge_.release(task.words.capacity() * 4ull);
     std::vector<std::uint32_t>().swap(task.words);
-    Node root = task.root;
-    if (!root.is_leaf() && !overflow_) root.child = remap(root.child);
     return root;
   }
 
@@ -214,7 +214,7 @@ class Walker {
   // all its children that answer without a look at each (they would all
   // come out as the same leaf), so an empty or solid part of a wide node is
   // not sampled child by child. The output is the same either way.
-  void build_children(int level, glm::ivec3 node, glm::ivec3 origin, int log2, Node* kids) {
+  void build_children(int level, glm::ivec3 node, glm::ivec3 origin, int log2, PackedNode* kids) {
     int child_log2 = (levels_ - level - 1) * bits_;
     int grid = 1 << depth_;
     if (log2 == child_log2) {
@@ -223,13 +223,13 @@ class Walker {
       return;
     }
     if (origin.x >= grid || origin.y >= grid || origin.z >= grid) {  // wholly outside a partial top level
-      fill_children(kids, bits_, 1 << depth_, node, origin, log2, child_log2, Node{});
+      fill_children(kids, bits_, 1 << depth_, node, origin, log2, child_log2, PackedNode{});
       return;
     }
     if (log2 < (levels_ - level) * bits_) {  // the node's own cube was classified by build()
       Classification c = classify(VoxelBox{origin, log2});
       if (c.coverage != Coverage::mixed) {
-        Node leaf{c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF};
+        PackedNode leaf{c.coverage == Coverage::uniform ? c.payload : k_empty, OCTARAY_LEAF, 0};
         fill_children(kids, bits_, 1 << depth_, node, origin, log2, child_log2, leaf);
         if (mode_ != Mode::assemble) progress_.add_cube(origin, log2);
         return;
@@ -241,7 +241,7 @@ class Walker {
     }
   }
 
-  Node split_point(glm::ivec3 origin) {
+  PackedNode split_point(glm::ivec3 origin) {
     if (mode_ == Mode::discover) {
       tasks_->push_back(Task{origin});
       return {};
@@ -253,22 +253,21 @@ class Walker {
       overflow_ = true;
       return {};
     }
-    relocate(task.words, base, bits_);
+    relocate(task.words, task.root, base, bits_);
     out_.insert(out_.end(), task.words.begin(), task.words.end());
     track();
     gauge_.release(task.words.capacity() * 4ull);
     std::vector<std::uint32_t>().swap(task.words);  // keep peak memory near the output size
-    Node root = task.root;
-    if (!root.is_leaf()) root.child += base;
+    PackedNode root = task.root;
+    if (!root.is_leaf()) root.block += base;
     return root;
   }
 
   // Merges W finished children into a leaf, or writes them as a block.
-  Node combine(const Node* kids) {
-    auto offset = static_cast<std::uint32_t>(out_.size());
-    Node node = pack_children(out_, kids, bits_);
+  PackedNode combine(const PackedNode* kids) {
+    PackedNode node = pack_children(out_, kids, format_);
     if (node.is_leaf()) return node;
-    if (dag_) node.child = blocks_.share(out_, offset);
+    if (dag_) node.block = blocks_.share(out_, node, bits_);
     if (out_.size() > k_max_words) overflow_ = true;
     track();
     return node;
@@ -283,12 +282,13 @@ class Walker {
   const Generator& gen_;
   int depth_, bits_, levels_;
   bool dag_;
+  BlockFormat format_;
   const std::atomic<bool>* cancel_;
   Progress& progress_;
   MemoryGauge& gauge_;
   std::uint64_t share_ = 0;  // bytes reported to gauge_
   std::vector<std::uint32_t>& out_;
-  std::vector<Node> stacks_;  // (levels + 1) x W: one stack per level
+  std::vector<PackedNode> stacks_;  // (levels + 1) x W: one stack per level
   Mode mode_ = Mode::full;
   int split_level_ = -1;
   std::vector<Task>* tasks_ = nullptr;
@@ -340,7 +340,7 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
   Walker top(generator, desc, progress, gauge, words);
   std::uint64_t samples = 0, classifies = 0, shared = 0, peak_bytes = 0;
   std::atomic<bool> overflow = false;
-  Node root;
+  PackedNode root;
   if (split < 0) {
     root = top.build(0, glm::ivec3(0));
     overflow = top.overflowed();
@@ -419,7 +419,8 @@ Result<Svo> build_tree(const Generator& generator, const BuildDesc& desc, BuildS
   header.branching = desc.branching;
   header.depth = static_cast<std::uint32_t>(desc.depth);
   header.levels = static_cast<std::uint32_t>(levels);
-  header.root = root;
+  header.interior = generator.interior_payload();
+  finish_root(header, words, root);
   Svo svo = make_tree(header, std::move(words), stats);
   if (stats) {
     stats->sample_calls = samples;

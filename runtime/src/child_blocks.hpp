@@ -19,19 +19,46 @@ namespace octaray {
 // OCTARAY_LEAF and a little headroom stay above every offset.
 inline constexpr std::uint32_t k_max_words = 0xFFFFFFF0u;
 
+// A node as the writers hold it until its parent's block is written:
+// where its child block starts and, at branching 8, its children's masks
+// (they go into the child word the parent stores for it, layout.h).
+struct PackedNode {
+  Payload payload = k_empty;
+  std::uint32_t block = OCTARAY_LEAF;  // OCTARAY_LEAF: no children
+  std::uint32_t masks = 0;             // branching 8: a mask | b mask << 8
+  bool is_leaf() const { return block == OCTARAY_LEAF; }
+};
+
+// How blocks are written: the branching, and the tree's interior payload
+// (hidden children equal to it store no word).
+struct BlockFormat {
+  int bits = 1;
+  Payload interior = k_empty;
+};
+
 // The W = 2^(3 bits) children of a node in slot order (x | y << b | z << 2b):
 // one leaf when all are childless with the same payload; otherwise their
-// packed block, appended to `out`, and a parent whose payload averages the
-// solid children's.
-Node pack_children(std::vector<std::uint32_t>& out, const Node* kids, int bits);
+// block, appended to `out`, and a parent whose payload averages the solid
+// children's.
+PackedNode pack_children(std::vector<std::uint32_t>& out, const PackedNode* kids, const BlockFormat& format);
 
 // Sets every child of the node at `node` (children of edge 2^child_log2)
 // inside its sub-cube at `origin` of edge 2^log2 to `leaf`, and those
-// outside the grid of edge `grid` (a partial top level) to Node{}.
-void fill_children(Node* kids, int bits, int grid, glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, Node leaf);
+// outside the grid of edge `grid` (a partial top level) to empty.
+void fill_children(PackedNode* kids, int bits, int grid, glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2,
+                   PackedNode leaf);
 
-// Rewrites the child offsets of every block in `words` by `delta`.
-void relocate(std::span<std::uint32_t> words, std::uint32_t delta, int bits);
+// Moves the tree below `root` (a tree, not a DAG) by `delta` words: every
+// absolute offset in it (branching 8: far words; 64, 512: child words).
+void relocate(std::span<std::uint32_t> words, const PackedNode& root, std::uint32_t delta, int bits);
+
+// The finished tree: at branching 8 the root's child word (and its far
+// word) appended to `words`; the header's root set.
+void finish_root(SvoHeader& header, std::vector<std::uint32_t>& words, const PackedNode& root);
+
+// The W children of the block below `node` (written with `format`) as
+// pack_children() takes them.
+void unpack_children(std::span<const std::uint32_t> words, const PackedNode& node, const BlockFormat& format, PackedNode* kids);
 
 // The level at which a parallel walk splits into independent subtrees:
 // enough of them to balance uneven surfaces over the workers; -1 for a
@@ -100,7 +127,7 @@ std::string mebibytes(std::uint64_t bytes);
 inline std::size_t words_above_split(int bits, int split) {
   std::size_t above = 0;
   for (int l = 0; l < split; ++l) {
-    above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (2u << (3 * bits)));
+    above += (std::size_t{1} << (3 * bits * l)) * (OCTARAY_BLOCK_HEADER_WORDS(bits) + (3u << (3 * bits)) + 1u);
   }
   return above;
 }
@@ -111,16 +138,16 @@ inline std::size_t words_above_split(int bits, int split) {
 Svo make_tree(SvoHeader header, std::vector<std::uint32_t> words, BuildStats* stats);
 
 // The distinct blocks of a word buffer by content, for DAG sharing: open
-// addressing over (key, offset) slots, the key a 32-bit fold of the block's
-// FNV-1a hash that both picks the first slot and skips most word
-// comparisons; linear probing, at most half full. A block's header fixes
-// its length, so blocks of equal headers have equal lengths.
+// addressing over (key, masks, offset) slots, the key a 32-bit fold of the
+// FNV-1a hash of the block's resolved_block() content that both picks the
+// first slot and skips most comparisons; linear probing, at most half full.
 class BlockTable {
  public:
-  // The block just appended to `out` at `offset` (it ends at out's end):
-  // the offset of an equal block stored before, the new copy dropped again;
-  // else `offset`, stored from now on.
-  std::uint32_t share(std::vector<std::uint32_t>& out, std::uint32_t offset);
+  // The block just appended to `out` (it ends at out's end), `node` as
+  // pack_children() gave it: the offset of a block of equal masks and equal
+  // resolved_block() content stored before, the new copy dropped again;
+  // else node.block, stored from now on.
+  std::uint32_t share(std::vector<std::uint32_t>& out, const PackedNode& node, int bits);
   // Blocks that share() dropped.
   std::uint64_t shared() const { return shared_; }
   std::uint64_t bytes() const { return slots_.capacity() * sizeof(Slot); }
@@ -128,6 +155,7 @@ class BlockTable {
  private:
   struct Slot {
     std::uint32_t key = 0;
+    std::uint32_t masks = 0;
     std::uint32_t offset_plus_one = 0;  // 0: a free slot
     bool used() const { return offset_plus_one != 0; }
   };
@@ -138,6 +166,7 @@ class BlockTable {
   void grow();
 
   std::vector<Slot> slots_;
+  std::vector<std::uint32_t> content_, stored_content_;  // scratch of share()
   std::size_t size_ = 0;
   std::uint64_t shared_ = 0;
 };

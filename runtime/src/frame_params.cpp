@@ -77,6 +77,7 @@ Result<FrameSetup> make_frame_setup(const SvoHeader& svo, const Camera& camera, 
                 bits_per_axis(svo.branching)};
   f.svo_grid = {static_cast<int>(svo.depth), settings.shadows ? 1 : 0, settings.beam ? settings.beam_tile : 0,
                 k_beam_step_bound};
+  f.svo_extra = {static_cast<int>(svo.interior), 0, 0, 0};
   // Bounds far apart in scale (a finite box may still be 1e37 long on one
   // axis and 1 on another) can round the grid camera to inf or NaN, which
   // no traversal step handles.

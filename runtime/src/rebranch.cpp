@@ -52,7 +52,7 @@ class Rebrancher {
     Ref ref;
     glm::ivec3 origin{0};
     std::vector<std::uint32_t> words;
-    Node root;
+    PackedNode root;
     bool overflow = false;
   };
 
@@ -63,6 +63,7 @@ class Rebrancher {
         levels_(levels_for(in.depth(), desc.branching)),
         grid_(1 << in.depth()),
         dag_(desc.dag),
+        format_{bits_, in.header().interior},
         cancel_(desc.cancel),
         gauge_(gauge),
         stacks_(static_cast<std::size_t>(levels_ + 1) << (3 * bits_)) {
@@ -79,40 +80,42 @@ class Rebrancher {
   }
 
   // The output root.
-  Node run() {
+  PackedNode run() {
     Ref root = locate({in_.root(), in_.levels() * in_bits_}, glm::ivec3(0), levels_ * bits_);
     return convert(root, glm::ivec3(0), 0);
   }
 
   // The output node at `level` whose cube is at `origin`, from `r`, the
   // deepest input node holding that cube.
-  Node convert(Ref r, glm::ivec3 origin, int level) {
+  PackedNode convert(Ref r, glm::ivec3 origin, int level) {
     const int log2 = (levels_ - level) * bits_;
     // A partial top level's root reaches past the grid, where it is empty
     // (as build() makes it): a leaf input root still gets children there.
     const bool past_grid = log2 > 0 && (1 << log2) > grid_;
-    if ((r.node.is_leaf() && !past_grid) || overflow_) return {r.node.payload, OCTARAY_LEAF};
+    if ((r.node.is_leaf() && !past_grid) || overflow_) return {r.node.payload, OCTARAY_LEAF, 0};
     if (cancelled() || gauge_.over()) overflow_ = true;  // the walk stops as on an overflow
     if (mode_ != Mode::full && level == split_level_) return split_point(r, origin);
     const bool reuse = reuse_ && !r.node.is_leaf() && r.log2 == log2;
+    // Shared input blocks are told by their offset (at branching 8 each
+    // parent reaches one through its own child word).
+    const std::uint32_t input_block = reuse ? child_block(in_.words(), r.node.child, in_bits_).offset : 0;
     if (reuse) {
-      if (auto it = memo_.find(r.node.child); it != memo_.end()) {
+      if (auto it = memo_.find(input_block); it != memo_.end()) {
         blocks_ += it->second.blocks;
         memo_shared_ += it->second.blocks;  // every block of the subtree, as a DAG build counts them
         return it->second.node;
       }
     }
     const std::uint64_t blocks_before = blocks_;
-    Node* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
+    PackedNode* kids = &stacks_[static_cast<std::size_t>(level) << (3 * bits_)];
     gather(r, origin, origin, log2, log2 - bits_, level, kids);
     if (mode_ == Mode::discover) return {};
-    auto offset = static_cast<std::uint32_t>(out_.size());
-    Node node = pack_children(out_, kids, bits_);
+    PackedNode node = pack_children(out_, kids, format_);
     if (!node.is_leaf()) ++blocks_;
-    if (!node.is_leaf() && dag_) node.child = table_.share(out_, offset);
+    if (!node.is_leaf() && dag_) node.block = table_.share(out_, node, bits_);
     if (out_.size() > k_max_words) overflow_ = true;
     track();
-    if (reuse) memo_.emplace(r.node.child, Converted{node, blocks_ - blocks_before});
+    if (reuse) memo_.emplace(input_block, Converted{node, blocks_ - blocks_before});
     return node;
   }
 
@@ -144,27 +147,27 @@ class Rebrancher {
   // `r`, the deepest input node holding the sub-cube (inside the grid): the
   // sub-cube is split as an octree, in Morton order, as build() splits a
   // wide node, and an input leaf fills all of its part at once.
-  void gather(Ref r, glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, int level, Node* kids) {
+  void gather(Ref r, glm::ivec3 node, glm::ivec3 origin, int log2, int child_log2, int level, PackedNode* kids) {
     if (log2 == child_log2) {
       glm::ivec3 sub = (origin - node) >> child_log2;
       kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = convert(r, origin, level + 1);
       return;
     }
     if (r.node.is_leaf()) {
-      fill_children(kids, bits_, grid_, node, origin, log2, child_log2, {r.node.payload, OCTARAY_LEAF});
+      fill_children(kids, bits_, grid_, node, origin, log2, child_log2, {r.node.payload, OCTARAY_LEAF, 0});
       return;
     }
     for (std::uint32_t octant = 0; octant < 8; ++octant) {
       glm::ivec3 at = origin + (glm::ivec3(morton_decode(octant)) << (log2 - 1));
       if (at.x >= grid_ || at.y >= grid_ || at.z >= grid_) {
-        fill_children(kids, bits_, grid_, node, at, log2 - 1, child_log2, Node{});
+        fill_children(kids, bits_, grid_, node, at, log2 - 1, child_log2, PackedNode{});
         continue;
       }
       gather(locate(r, at, log2 - 1), node, at, log2 - 1, child_log2, level, kids);
     }
   }
 
-  Node split_point(Ref r, glm::ivec3 origin) {
+  PackedNode split_point(Ref r, glm::ivec3 origin) {
     if (mode_ == Mode::discover) {
       tasks_->push_back({r, origin});
       return {};
@@ -175,22 +178,23 @@ class Rebrancher {
       overflow_ = true;
       return {};
     }
-    relocate(task.words, base, bits_);
+    relocate(task.words, task.root, base, bits_);
     out_.insert(out_.end(), task.words.begin(), task.words.end());
     gauge_.release(task.words.capacity() * 4ull);
     std::vector<std::uint32_t>().swap(task.words);  // keep the peak near twice the output
-    Node root = task.root;
-    if (!root.is_leaf()) root.child += base;
+    PackedNode root = task.root;
+    if (!root.is_leaf()) root.block += base;
     return root;
   }
 
   const Svo& in_;
   int in_bits_, bits_, levels_, grid_;
   bool dag_;
+  BlockFormat format_;
   const std::atomic<bool>* cancel_;
   MemoryGauge& gauge_;
   std::uint64_t share_ = 0;  // bytes reported to gauge_
-  std::vector<Node> stacks_;  // (levels + 1) x W: one per output level
+  std::vector<PackedNode> stacks_;  // (levels + 1) x W: one per output level
   std::vector<std::uint32_t> out_;
   Mode mode_ = Mode::full;
   int split_level_ = -1;
@@ -199,7 +203,7 @@ class Rebrancher {
   BlockTable table_;                              // DAG output: the blocks written so far
   bool reuse_ = false;  // a DAG output of a DAG input: input blocks are converted once
   struct Converted {
-    Node node;
+    PackedNode node;
     std::uint64_t blocks = 0;  // blocks of its subtree, counted as a tree
   };
   std::unordered_map<std::uint32_t, Converted> memo_;  // input block -> its output node
@@ -232,7 +236,7 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
 
   MemoryGauge gauge(memory_limit(desc.max_bytes));
   Rebrancher top(tree, desc, gauge);
-  Node root;
+  PackedNode root;
   bool overflow = false;
   std::uint64_t peak_bytes = 0;
   if (split < 0) {
@@ -285,7 +289,7 @@ Result<Svo> rebranch_tree(const Svo& tree, const RebranchDesc& desc, BuildStats*
   SvoHeader header = tree.header();
   header.branching = desc.branching;
   header.levels = static_cast<std::uint32_t>(levels);
-  header.root = root;
+  finish_root(header, words, root);
   if (stats) *stats = {};
   Svo svo = make_tree(header, std::move(words), stats);
   if (stats) {

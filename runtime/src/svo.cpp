@@ -30,32 +30,143 @@ int levels_for(int depth, Branching b) {
   return (depth + bits - 1) / bits;
 }
 
-std::uint32_t block_rank(std::span<const std::uint32_t> words, std::uint32_t offset, int bits,
-                         std::uint32_t slot) {
-  std::uint32_t w = slot >> 5;
-  std::uint32_t below = bit_count(words[offset + w] & ((1u << (slot & 31u)) - 1u));
-  if (bits == 3) return below + ((words[offset + 16 + (w >> 1)] >> ((w & 1u) * 16u)) & 0xFFFFu);
-  if (bits == 2 && w == 1) return below + bit_count(words[offset]);
-  return below;
+namespace {
+
+std::uint32_t count_bits(const std::uint32_t* m, std::uint32_t words) {
+  std::uint32_t n = 0;
+  for (std::uint32_t w = 0; w < words; ++w) n += bit_count(m[w]);
+  return n;
 }
 
-bool block_has(std::span<const std::uint32_t> words, std::uint32_t offset, int bits, std::uint32_t slot) {
-  (void)bits;
-  return (words[offset + (slot >> 5)] >> (slot & 31u) & 1u) != 0;
+std::uint32_t mask_words(int bits) { return bits == 1 ? 1u : OCTARAY_MASK_WORDS(bits); }
+
+// Every distinct block reachable from the root once, depth first: f(block,
+// level of its children). Blocks precede their parents, so the walk ends.
+template <class F>
+void for_each_block(const Svo& svo, F&& f) {
+  if (svo.root().is_leaf()) return;
+  std::span<const std::uint32_t> words = svo.words();
+  const int bits = svo.bits();
+  const std::uint32_t width = 1u << (3 * bits);
+  std::vector<bool> seen(words.size());
+  std::vector<std::pair<std::uint32_t, int>> todo{{svo.root().child, 1}};
+  while (!todo.empty()) {
+    auto [child, level] = todo.back();
+    todo.pop_back();
+    ChildBlock block = child_block(words, child, bits);
+    if (seen[block.offset]) continue;
+    seen[block.offset] = true;
+    f(block, level);
+    for (std::uint32_t s = 0; s < width; ++s) {
+      if (!block.inner(s)) continue;
+      std::uint32_t cw = block.child_word(s);
+      todo.push_back({bits == 1 ? cw : words[cw], level + 1});
+    }
+  }
 }
 
-std::uint32_t block_word_count(std::span<const std::uint32_t> words, std::uint32_t offset, int bits) {
-  std::uint32_t children = 0;
-  for (std::uint32_t i = 0; i < OCTARAY_MASK_WORDS(bits); ++i) children += bit_count(words[offset + i]);
-  return OCTARAY_BLOCK_HEADER_WORDS(bits) + children * OCTARAY_NODE_WORDS;
+}  // namespace
+
+std::uint32_t ChildBlock::payload_count() const { return count_bits(b, mask_words(bits)); }
+
+std::uint32_t ChildBlock::inner_count() const {
+  std::uint32_t n = 0;
+  for (std::uint32_t w = 0; w < mask_words(bits); ++w) n += bit_count(a[w] & b[w]);
+  return n;
 }
 
-std::uint64_t stored_node_count(std::span<const std::uint32_t> words, int bits) {
+std::uint32_t ChildBlock::payload_word(std::uint32_t s) const {
+  std::uint32_t w = s >> 5, below = (1u << (s & 31u)) - 1u;
+  return offset + header_words() + count_bits(b, w) + bit_count(b[w] & below);
+}
+
+std::uint32_t ChildBlock::child_word(std::uint32_t s) const {
+  std::uint32_t w = s >> 5, below = (1u << (s & 31u)) - 1u, rank = bit_count(a[w] & b[w] & below);
+  for (std::uint32_t i = 0; i < w; ++i) rank += bit_count(a[i] & b[i]);
+  return offset + header_words() + payload_count() + rank;
+}
+
+ChildBlock child_block(std::span<const std::uint32_t> words, std::uint32_t child, int bits) {
+  ChildBlock block;
+  block.bits = bits;
+  if (bits == 1) {
+    const std::uint32_t word = words[child], link = word >> 16;
+    block.a[0] = word & 0xFFu;
+    block.b[0] = (word >> 8) & 0xFFu;
+    block.offset = link <= OCTARAY_FAR_LINK ? child - link : words[child + (link - OCTARAY_FAR_LINK)];
+    return block;
+  }
+  block.offset = child;
+  const std::uint32_t n = OCTARAY_MASK_WORDS(bits);
+  for (std::uint32_t w = 0; w < n; ++w) block.a[w] = words[child + w], block.b[w] = words[child + n + w];
+  return block;
+}
+
+std::uint32_t far_word_count(std::span<const std::uint32_t> words, const ChildBlock& block) {
+  if (block.bits != 1) return 0;
+  const std::uint32_t first = block.offset + block.payload_count(), n = block.inner_count();
+  std::uint32_t far = 0;
+  for (std::uint32_t i = 0; i < n; ++i) far += (words[first + i] >> 16) > OCTARAY_FAR_LINK;
+  return far;
+}
+
+std::uint32_t block_word_count(std::span<const std::uint32_t> words, const ChildBlock& block) {
+  return block.header_words() + block.payload_count() + block.inner_count() + far_word_count(words, block);
+}
+
+Node block_child(std::span<const std::uint32_t> words, const ChildBlock& block, std::uint32_t s, Payload interior) {
+  if (!block.solid(s)) return {};
+  if (!block.stored(s)) return {interior, OCTARAY_LEAF};
+  Payload payload = words[block.payload_word(s)];
+  if (!block.inner(s)) return {payload, OCTARAY_LEAF};
+  std::uint32_t cw = block.child_word(s);
+  return {payload, block.bits == 1 ? cw : words[cw]};
+}
+
+std::uint64_t stored_node_count(const SvoHeader& header, std::span<const std::uint32_t> words) {
+  if (header.root.is_leaf()) return 0;
+  const int bits = bits_per_axis(header.branching);
+  const std::uint32_t mw = mask_words(bits);
   std::uint64_t nodes = 0;
-  for (std::uint32_t at = 0; at < words.size(); at += block_word_count(words, at, bits)) {
-    nodes += (block_word_count(words, at, bits) - OCTARAY_BLOCK_HEADER_WORDS(bits)) / OCTARAY_NODE_WORDS;
+  std::vector<bool> seen(words.size());
+  std::vector<std::uint32_t> todo{header.root.child};
+  while (!todo.empty()) {
+    ChildBlock block = child_block(words, todo.back(), bits);
+    todo.pop_back();
+    if (seen[block.offset]) continue;
+    seen[block.offset] = true;
+    for (std::uint32_t w = 0; w < mw; ++w) nodes += bit_count(block.a[w] | block.b[w]);
+    const std::uint32_t first = block.offset + block.header_words() + block.payload_count(), n = block.inner_count();
+    for (std::uint32_t i = 0; i < n; ++i) todo.push_back(bits == 1 ? first + i : words[first + i]);
   }
   return nodes;
+}
+
+void resolved_block(std::span<const std::uint32_t> words, const ChildBlock& block, std::vector<std::uint32_t>& into) {
+  into.clear();
+  const std::uint32_t first = block.offset + block.header_words(), payloads = block.payload_count();
+  const std::uint32_t end = first + payloads + block.inner_count();
+  if (block.bits > 1) {
+    into.assign(words.begin() + block.offset, words.begin() + end);
+    return;
+  }
+  into.push_back(block.a[0] | block.b[0] << 8);
+  into.insert(into.end(), words.begin() + first, words.begin() + first + payloads);
+  for (std::uint32_t at = first + payloads; at < end; ++at) {
+    into.push_back(words[at] & 0xFFFFu);
+    into.push_back(child_block(words, at, 1).offset);
+  }
+}
+
+std::vector<StoredBlock> stored_blocks(const Svo& svo) {
+  std::vector<StoredBlock> out;
+  std::span<const std::uint32_t> words = svo.words();
+  for_each_block(svo, [&](const ChildBlock& block, int level) {
+    StoredBlock b{block, level, {}};
+    resolved_block(words, block, b.words);
+    out.push_back(std::move(b));
+  });
+  return out;
 }
 
 std::uint64_t expanded_node_count(const Svo& svo) {
@@ -63,23 +174,27 @@ std::uint64_t expanded_node_count(const Svo& svo) {
   if (!svo.shares_blocks()) return svo.node_count();
   std::span<const std::uint32_t> words = svo.words();
   const int bits = svo.bits();
+  const std::uint32_t width = 1u << (3 * bits);
   auto add = [](std::uint64_t a, std::uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; };
-  // Child blocks precede their parents (validate_svo() holds every tree to
-  // it), so one pass in word order sees each block's children first.
-  std::unordered_map<std::uint32_t, std::uint64_t> below;  // block offset -> its nodes and all beneath them
-  for (std::uint32_t at = 0; at < words.size(); at += block_word_count(words, at, bits)) {
+  // Nodes of each block's subtree, by block offset, memoised: a DAG's
+  // blocks are far fewer than its tree form's.
+  std::unordered_map<std::uint32_t, std::uint64_t> below;
+  auto count = [&](auto&& self, std::uint32_t child) -> std::uint64_t {
+    ChildBlock block = child_block(words, child, bits);
+    if (auto it = below.find(block.offset); it != below.end()) return it->second;
     std::uint64_t nodes = 0;
-    std::uint32_t end = at + block_word_count(words, at, bits);
-    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits); n < end; n += OCTARAY_NODE_WORDS) {
+    for (std::uint32_t s = 0; s < width; ++s) {
+      if (!block.solid(s)) continue;
       nodes = add(nodes, 1);
-      if (words[n + 1] == OCTARAY_LEAF) continue;
-      auto it = below.find(words[n + 1]);
-      if (it != below.end()) nodes = add(nodes, it->second);
+      if (block.inner(s)) {
+        std::uint32_t cw = block.child_word(s);
+        nodes = add(nodes, self(self, bits == 1 ? cw : words[cw]));
+      }
     }
-    below[at] = nodes;
-  }
-  auto it = below.find(svo.root().child);
-  return add(1, it == below.end() ? 0 : it->second);
+    below.emplace(block.offset, nodes);
+    return nodes;
+  };
+  return add(1, count(count, svo.root().child));
 }
 
 Svo::Svo(SvoHeader header, std::vector<std::uint32_t> words)
@@ -87,10 +202,17 @@ Svo::Svo(SvoHeader header, std::vector<std::uint32_t> words)
 
 Node Svo::child(const Node& node, std::uint32_t slot) const {
   assert(!node.is_leaf());
-  if (!block_has(words_, node.child, bits(), slot)) return {};
-  std::uint32_t at = node.child + OCTARAY_BLOCK_HEADER_WORDS(bits()) +
-                     block_rank(words_, node.child, bits(), slot) * OCTARAY_NODE_WORDS;
-  return {words_[at], words_[at + 1]};
+  if (bits() == 1) {  // the hot case (rebranch, payload_at): one mask word
+    const std::uint32_t word = words_[node.child], link = word >> 16, bit = 1u << slot;
+    const std::uint32_t a = word & 0xFFu, b = (word >> 8) & 0xFFu;
+    if (((a | b) & bit) == 0) return {};
+    if ((b & bit) == 0) return {header_.interior, OCTARAY_LEAF};
+    const std::uint32_t block = link <= OCTARAY_FAR_LINK ? node.child - link : words_[node.child + (link - OCTARAY_FAR_LINK)];
+    const Payload payload = words_[block + bit_count(b & (bit - 1u))];
+    if ((a & bit) == 0) return {payload, OCTARAY_LEAF};
+    return {payload, block + bit_count(b) + bit_count(a & b & (bit - 1u))};
+  }
+  return block_child(words_, child_block(words_, node.child, bits()), slot, header_.interior);
 }
 
 Payload Svo::payload_at(glm::ivec3 v, int max_level) const {
@@ -110,16 +232,21 @@ Payload Svo::payload_at(glm::ivec3 v, int max_level) const {
 }
 
 bool Svo::shares_blocks() const {
+  if (root().is_leaf()) return false;
+  // Each block reached once in a tree: a second arrival is sharing.
   std::vector<bool> seen(words_.size());
-  for (std::uint32_t at = 0; at < words_.size();) {
-    std::uint32_t end = at + block_word_count(words_, at, bits());
-    for (std::uint32_t n = at + OCTARAY_BLOCK_HEADER_WORDS(bits()); n < end; n += OCTARAY_NODE_WORDS) {
-      std::uint32_t child = words_[n + 1];
-      if (child == OCTARAY_LEAF) continue;
-      if (seen[child]) return true;
-      seen[child] = true;
+  const std::uint32_t width = 1u << (3 * bits());
+  std::vector<std::uint32_t> todo{root().child};
+  while (!todo.empty()) {
+    ChildBlock block = child_block(words_, todo.back(), bits());
+    todo.pop_back();
+    if (seen[block.offset]) return true;
+    seen[block.offset] = true;
+    for (std::uint32_t s = 0; s < width; ++s) {
+      if (!block.inner(s)) continue;
+      std::uint32_t cw = block.child_word(s);
+      todo.push_back(bits() == 1 ? cw : words_[cw]);
     }
-    at = end;
   }
   return false;
 }
@@ -129,6 +256,7 @@ LevelCounts Svo::level_counts() const {
   counts.nodes.assign(levels() + 1, 0);
   counts.leaves.assign(levels() + 1, 0);
   counts.blocks.assign(levels() + 1, 0);
+  counts.words.assign(levels() + 1, 0);
   counts.nodes[0] = 1;
   if (root().is_leaf()) {
     counts.leaves[0] = root().payload != k_empty;
@@ -136,26 +264,17 @@ LevelCounts Svo::level_counts() const {
   }
   // Stored nodes, each counted once: a block shared in DAG mode counts at
   // the first level it is reached from.
-  std::vector<bool> seen(words_.size());
-  std::vector<std::pair<std::uint32_t, int>> todo{{root().child, 1}};
-  int b = bits();
-  while (!todo.empty()) {
-    auto [block, level] = todo.back();
-    todo.pop_back();
-    if (seen[block]) continue;
-    seen[block] = true;
-    ++counts.blocks[level];
-    std::uint32_t first = block + OCTARAY_BLOCK_HEADER_WORDS(b);
-    std::uint32_t end = block + block_word_count(words_, block, b);
-    for (std::uint32_t at = first; at < end; at += OCTARAY_NODE_WORDS) {
-      ++counts.nodes[level];
-      if (words_[at + 1] == OCTARAY_LEAF) {
-        ++counts.leaves[level];
-      } else {
-        todo.push_back({words_[at + 1], level + 1});
-      }
+  const std::uint32_t mw = mask_words(bits());
+  if (bits() == 1) counts.words[0] = words_.size() - root().child;
+  for_each_block(*this, [&](const ChildBlock& block, int level) {
+    auto l = static_cast<std::size_t>(level);
+    ++counts.blocks[l];
+    counts.words[l] += block_word_count(words_, block);
+    for (std::uint32_t w = 0; w < mw; ++w) {
+      counts.nodes[l] += bit_count(block.a[w] | block.b[w]);
+      counts.leaves[l] += bit_count((block.a[w] | block.b[w]) & ~(block.a[w] & block.b[w]));
     }
-  }
+  });
   return counts;
 }
 
@@ -177,14 +296,21 @@ std::uint64_t Svo::solid_voxels() const {
     return sum;
   }
   // A DAG: each block's volume once per level it is reached at.
+  const std::uint32_t width = 1u << (3 * b);
   std::unordered_map<std::uint64_t, std::uint64_t> memo;
-  auto volume = [&](auto&& self, std::uint32_t block, int level) -> std::uint64_t {
-    const std::uint64_t key = std::uint64_t{block} << 5 | static_cast<std::uint64_t>(level);
+  auto volume = [&](auto&& self, std::uint32_t child, int level) -> std::uint64_t {
+    ChildBlock block = child_block(words_, child, b);
+    const std::uint64_t key = std::uint64_t{block.offset} << 5 | static_cast<std::uint64_t>(level);
     if (auto it = memo.find(key); it != memo.end()) return it->second;
     std::uint64_t sum = 0;
-    std::uint32_t end = block + block_word_count(words_, block, b);
-    for (std::uint32_t n = block + OCTARAY_BLOCK_HEADER_WORDS(b); n < end; n += OCTARAY_NODE_WORDS) {
-      sum += words_[n + 1] == OCTARAY_LEAF ? cube(level) : self(self, words_[n + 1], level + 1);
+    for (std::uint32_t s = 0; s < width; ++s) {
+      if (!block.solid(s)) continue;
+      if (!block.inner(s)) {
+        sum += cube(level);
+        continue;
+      }
+      std::uint32_t cw = block.child_word(s);
+      sum += self(self, b == 1 ? cw : words_[cw], level + 1);
     }
     memo.emplace(key, sum);
     return sum;

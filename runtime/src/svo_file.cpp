@@ -8,7 +8,9 @@
 //   32 u32      node count (root included)
 //   36 u32      word count of the node buffer
 //   40 f32[6]   world bounds min xyz, max xyz
-//   64 u32[]    node buffer
+//   64 u32      interior payload (of hidden children; 0: none)
+//   68 u32      0 (reserved)
+//   72 u32[]    node buffer
 //   .. u64      FNV-1a 64 of every byte before it
 #include "octaray/svo_file.hpp"
 
@@ -32,7 +34,7 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "octaray files are little-endian");
 
 constexpr char k_magic[8] = {'O', 'C', 'T', 'A', 'S', 'V', 'O', '\0'};
-constexpr std::size_t k_header_bytes = 64;
+constexpr std::size_t k_header_bytes = 72;
 constexpr std::size_t k_checksum_bytes = 8;
 
 // `h` carries the sum of the bytes before `data` (a file read in pieces).
@@ -57,62 +59,119 @@ Error fault(const std::string& what, const std::string& message) { return Error{
 
 std::string str(std::uint64_t v) { return std::to_string(v); }
 
-// The blocks seen so far: where each starts (one bit a word) and the height
-// of its deepest chain, found in O(1) by word offset (two block starts lie
-// at least one header and one node apart, so offset / that is one slot each).
-class BlockStarts {
+// The tree walk of validate_svo(): each child value (a branching-8 child
+// word, or a wider block's offset) is checked once, with the height of the
+// tree below it; blocks must end before what links to them, so every path
+// runs backwards through the buffer and ends.
+class Checker {
  public:
-  BlockStarts(std::size_t words, int bits)
-      : stride_(OCTARAY_BLOCK_HEADER_WORDS(bits) + OCTARAY_NODE_WORDS), start_((words + 63) / 64), height_(words / stride_ + 1) {}
-  void add(std::uint32_t at, std::uint8_t height) {
-    start_[at >> 6] |= std::uint64_t{1} << (at & 63u);
-    height_[at / stride_] = height;
+  Checker(const SvoHeader& h, std::span<const std::uint32_t> words)
+      : h_(h), words_(words), bits_(bits_per_axis(h.branching)), height_(words.size(), 0), claimed_(words.size()) {}
+
+  // The height of the tree below child value `c` (1: its children are all
+  // leaves); `limit`: the block must end at or before this word.
+  Result<int> check(std::uint32_t c, std::uint32_t limit, int level) {
+    if (level > static_cast<int>(h_.levels)) {
+      return Error{"tree is deeper than the " + str(h_.levels) + " levels the header says"};
+    }
+    if (c >= words_.size()) return Error{"child value " + str(c) + " lies past the node buffer"};
+    if (height_[c] != 0) {
+      if (level + height_[c] - 1 > static_cast<int>(h_.levels)) {
+        return Error{"tree is deeper than the " + str(h_.levels) + " levels the header says"};
+      }
+      return static_cast<int>(height_[c]);
+    }
+    ChildBlock block;
+    block.bits = bits_;
+    const std::string where = bits_ == 1 ? "child word " + str(c) : "block at word " + str(c);
+    if (bits_ == 1) {
+      const std::uint32_t word = words_[c], link = word >> 16;
+      block.a[0] = word & 0xFFu, block.b[0] = (word >> 8) & 0xFFu;
+      if (link == 0) return Error{where + ": link 0"};
+      if (link <= OCTARAY_FAR_LINK) {
+        block.offset = c - link;
+        if (link > c) return Error{where + ": links before the buffer"};
+      } else {
+        const std::uint64_t far = std::uint64_t{c} + (link - OCTARAY_FAR_LINK);
+        if (far >= words_.size()) return Error{where + ": far word past the end"};
+        block.offset = words_[far];
+      }
+      limit = std::min(limit, c);
+    } else {
+      block.offset = c;
+      const std::uint32_t n = OCTARAY_MASK_WORDS(bits_);
+      if (std::uint64_t{c} + block.header_words() > limit) return Error{where + " is cut off (header)"};
+      for (std::uint32_t w = 0; w < n; ++w) block.a[w] = words_[c + w], block.b[w] = words_[c + n + w];
+      if (bits_ == 3) {
+        std::uint32_t running_b = 0, running_inner = block.payload_count();
+        for (std::uint32_t w = 0; w < 16; ++w) {
+          const std::uint32_t shift = (w & 1u) * 16u;
+          if (((words_[c + 32 + (w >> 1)] >> shift) & 0xFFFFu) != running_b ||
+              ((words_[c + 40 + (w >> 1)] >> shift) & 0xFFFFu) != running_inner) {
+            return Error{where + ": prefix count " + str(w) + " does not match its masks"};
+          }
+          running_b += bit_count(block.b[w]);
+          running_inner += bit_count(block.a[w] & block.b[w]);
+        }
+      }
+    }
+    const std::uint32_t payloads = block.payload_count(), inners = block.inner_count();
+    std::uint32_t solid = 0, hidden = 0;
+    for (std::uint32_t w = 0; w < (bits_ == 1 ? 1u : OCTARAY_MASK_WORDS(bits_)); ++w) {
+      solid += bit_count(block.a[w] | block.b[w]);
+      hidden += bit_count(block.a[w] & ~block.b[w]);
+    }
+    if (solid == 0) return Error{where + ": no children"};
+    if (hidden > 0 && h_.interior == k_empty) return Error{where + ": hidden children but no interior payload"};
+    const std::uint64_t body = std::uint64_t{block.offset} + block.header_words() + payloads + inners;
+    if (body > limit) return Error{where + ": its block runs past what links to it"};
+    std::uint32_t far = 0;
+    if (bits_ == 1) {
+      for (std::uint32_t i = 0; i < inners; ++i) {
+        const std::uint32_t link = words_[block.offset + payloads + i] >> 16;
+        if (link <= OCTARAY_FAR_LINK) continue;
+        if (link - OCTARAY_FAR_LINK != inners - i + far) return Error{where + ": far links out of order"};
+        ++far;
+      }
+    }
+    const std::uint64_t end = body + far;
+    if (end > limit) return Error{where + ": its block runs past what links to it"};
+    for (std::uint64_t at = std::uint64_t{block.offset} + block.header_words(); at < block.offset + block.header_words() + payloads; ++at) {
+      if (words_[at] == k_empty) return Error{where + ": stored child with empty payload at word " + str(at)};
+    }
+    if (!claimed_[block.offset]) {
+      for (std::uint64_t at = block.offset; at < end; ++at) {
+        if (claimed_[at]) return Error{where + ": its block overlaps another at word " + str(at)};
+        claimed_[at] = true;
+      }
+      claimed_words_ += end - block.offset;
+    }
+    int height = 1;
+    const std::uint32_t first = block.offset + block.header_words() + payloads;
+    for (std::uint32_t i = 0; i < inners; ++i) {
+      const std::uint32_t child = bits_ == 1 ? first + i : words_[first + i];
+      if (bits_ > 1 && child >= block.offset) return Error{where + ": child offset " + str(child) + " is not before its parent"};
+      auto below = check(child, bits_ == 1 ? child : block.offset, level + 1);
+      if (!below) return below.error();
+      height = std::max(height, *below + 1);
+    }
+    if (level + height - 1 > static_cast<int>(h_.levels)) {
+      return Error{"tree is deeper than the " + str(h_.levels) + " levels the header says"};
+    }
+    height_[c] = static_cast<std::uint8_t>(height);
+    return height;
   }
-  bool is_block(std::uint32_t at) const {
-    return (at >> 6) < start_.size() && ((start_[at >> 6] >> (at & 63u)) & 1u) != 0;
-  }
-  std::uint8_t height(std::uint32_t at) const { return height_[at / stride_]; }
+
+  std::uint64_t claimed_words() const { return claimed_words_; }
 
  private:
-  std::uint32_t stride_;
-  std::vector<std::uint64_t> start_;
+  const SvoHeader& h_;
+  std::span<const std::uint32_t> words_;
+  int bits_;
   std::vector<std::uint8_t> height_;
+  std::vector<bool> claimed_;
+  std::uint64_t claimed_words_ = 0;
 };
-
-// Walks the blocks front to back; checks each and records its height (the
-// deepest block chain below it), so the caller can bound it by the levels.
-Status check_blocks(std::span<const std::uint32_t> words, int bits, BlockStarts& starts) {
-  std::uint32_t header = OCTARAY_BLOCK_HEADER_WORDS(bits);
-  std::size_t at = 0;
-  while (at < words.size()) {
-    std::string where = "block at word " + str(at);
-    if (words.size() - at < header) return Error{where + " is cut off (header)"};
-    std::uint32_t children = 0;
-    for (std::uint32_t w = 0; w < OCTARAY_MASK_WORDS(bits); ++w) {
-      if (bits == 3 && ((words[at + 16 + (w >> 1)] >> ((w & 1u) * 16u)) & 0xFFFFu) != children) {
-        return Error{where + ": prefix count " + str(w) + " does not match its mask"};
-      }
-      children += bit_count(words[at + w]);
-    }
-    if (bits == 1 && (words[at] & ~0xFFu) != 0) return Error{where + ": mask has bits beyond 8 children"};
-    if (children == 0) return Error{where + ": empty mask"};
-    std::size_t end = at + header + std::size_t{children} * OCTARAY_NODE_WORDS;
-    if (end > words.size()) return Error{where + ": " + str(children) + " children run past the end"};
-    std::uint8_t height = 1;
-    for (std::size_t n = at + header; n < end; n += OCTARAY_NODE_WORDS) {
-      if (words[n] == k_empty) return Error{where + ": stored child with empty payload at word " + str(n)};
-      std::uint32_t child = words[n + 1];
-      if (child == OCTARAY_LEAF) continue;
-      if (child >= at) return Error{where + ": child offset " + str(child) + " is not before its parent"};
-      if (!starts.is_block(child)) return Error{where + ": child offset " + str(child) + " is not a block"};
-      height = std::max<std::uint8_t>(height, starts.height(child) + 1);
-      if (height > OCTARAY_MAX_LEVELS) return Error{where + ": deeper than " + str(OCTARAY_MAX_LEVELS) + " levels"};
-    }
-    starts.add(static_cast<std::uint32_t>(at), height);
-    at = end;
-  }
-  return {};
-}
 
 }  // namespace
 
@@ -140,28 +199,39 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
     }
   }
   if (words.size() >= 0xFFFFFFF0u) return Error{"node buffer too large"};
-  BlockStarts starts(words.size(), bits);
-  if (Status s = check_blocks(words, bits, starts); !s) return s;
-  std::uint64_t stored = stored_node_count(words, bits);
-  if (h.node_count != stored + 1) {
-    return Error{"node count " + str(h.node_count) + " does not match the " + str(stored + 1) + " nodes stored"};
-  }
   if (h.root.is_leaf()) {
     if (!words.empty()) return Error{"root is a leaf but the node buffer is not empty"};
+    if (h.node_count != 1) return Error{"node count " + str(h.node_count) + " does not match the 1 node stored"};
     return {};
   }
   if (h.root.payload == k_empty) return Error{"root has children but an empty payload"};
-  if (!starts.is_block(h.root.child)) return Error{"root child offset " + str(h.root.child) + " is not a block"};
-  if (starts.height(h.root.child) > h.levels) {
-    return Error{"tree is " + str(starts.height(h.root.child)) + " levels deep but the header says " + str(h.levels)};
+  // At branching 8 the root's child word (and its far word) ends the buffer.
+  std::uint64_t root_words = 0;
+  if (bits == 1) {
+    root_words = h.root.child < words.size() ? words.size() - h.root.child : 0;
+    if (root_words == 0 || root_words > 2 || (root_words == 2) != ((words[h.root.child] >> 16) > OCTARAY_FAR_LINK)) {
+      return Error{"root child word " + str(h.root.child) + " is not the last word (with its far word)"};
+    }
+  }
+  Checker checker(h, words);
+  auto height = checker.check(h.root.child, static_cast<std::uint32_t>(words.size()), 1);
+  if (!height) return height.error();
+  // Every word is a block's, or the root's child word and its far word.
+  if (checker.claimed_words() + root_words != words.size()) {
+    return Error{str(words.size() - checker.claimed_words() - root_words) + " node words belong to no block"};
+  }
+  std::uint64_t stored = stored_node_count(h, words);
+  if (h.node_count != stored + 1) {
+    return Error{"node count " + str(h.node_count) + " does not match the " + str(stored + 1) + " nodes stored"};
   }
   // A 64- or 512-wide root may be larger than the grid (a partial top
   // level); the builder leaves its children outside the grid empty. Below
   // the root every node is either inside the grid or outside it whole.
   const int child_log2 = (static_cast<int>(h.levels) - 1) * bits;
   const std::uint32_t side = 1u << bits, grid = 1u << h.depth;
+  const ChildBlock root = child_block(words, h.root.child, bits);
   for (std::uint32_t slot = 0; slot < side * side * side; ++slot) {
-    if (((words[h.root.child + (slot >> 5)] >> (slot & 31u)) & 1u) == 0) continue;
+    if (!root.solid(slot)) continue;
     std::uint32_t x = slot % side, y = (slot / side) % side, z = slot / (side * side);
     if ((std::max({x, y, z}) << child_log2) >= grid) {
       return Error{"root child " + str(slot) + " lies outside the " + str(grid) + "^3 grid"};
@@ -172,7 +242,7 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
 
 namespace {
 
-// The 64 header bytes of a tree's file.
+// The header bytes of a tree's file.
 std::vector<std::uint8_t> header_bytes(const Svo& svo) {
   const SvoHeader& h = svo.header();
   std::vector<std::uint8_t> out(k_header_bytes, 0);
@@ -186,6 +256,7 @@ std::vector<std::uint8_t> header_bytes(const Svo& svo) {
   put(out, 32, h.node_count);
   put(out, 36, static_cast<std::uint32_t>(svo.words().size()));
   for (int a = 0; a < 3; ++a) put(out, 40 + 4 * a, h.bounds_min[a]), put(out, 52 + 4 * a, h.bounds_max[a]);
+  put(out, 64, h.interior);
   return out;
 }
 
@@ -215,10 +286,15 @@ Result<Head> read_head(std::span<const std::uint8_t> in, std::uint64_t file_size
   }
   if (std::memcmp(in.data(), k_magic, sizeof(k_magic)) != 0) return fault(what, "not an .svo file (bad magic)");
   auto version = get<std::uint32_t>(in, 8);
+  if (version == 1) {
+    return fault(what, "format version 1 is no longer read (this build reads version " + str(OCTARAY_FORMAT_VERSION) +
+                           "); an octaray of version 1 converts it: octaray build old.svo -o new.svo");
+  }
   if (version != OCTARAY_FORMAT_VERSION) {
     return fault(what, "format version " + str(version) + " is not supported (expected " +
                            str(OCTARAY_FORMAT_VERSION) + ")");
   }
+  if (get<std::uint32_t>(in, 68) != 0) return fault(what, "reserved header word is not 0");
   Head head;
   head.word_count = get<std::uint32_t>(in, 36);
   std::uint64_t expected = k_header_bytes + std::uint64_t{head.word_count} * 4 + k_checksum_bytes;
@@ -233,6 +309,7 @@ Result<Head> read_head(std::span<const std::uint8_t> in, std::uint64_t file_size
   h.root = {get<std::uint32_t>(in, 24), get<std::uint32_t>(in, 28)};
   h.node_count = get<std::uint32_t>(in, 32);
   for (int a = 0; a < 3; ++a) h.bounds_min[a] = get<float>(in, 40 + 4 * a), h.bounds_max[a] = get<float>(in, 52 + 4 * a);
+  h.interior = get<std::uint32_t>(in, 64);
   return head;
 }
 

@@ -3,7 +3,7 @@
 //
 //   cli_test_tool sphere-count D        solid voxels of the default sphere scene
 //   cli_test_tool corrupt IN.svo DIR    writes damaged copies of IN.svo into DIR
-//   cli_test_tool fractal-dag OUT.svo   a valid 2 KB depth-20 DAG of 2^60 solid voxels
+//   cli_test_tool fractal-dag OUT.svo   a valid 1 KB depth-20 DAG of 2^60 solid voxels
 //   cli_test_tool external-gltf DIR URI DIR/model.gltf: one triangle in an external
 //                                       buffer named URI; its bytes in DIR/inside.bin
 //                                       and DIR/../outside.bin
@@ -70,21 +70,27 @@ int corrupt(const std::string& in, const std::string& dir) {
 // 2^20-voxel cube whose tree form has sum(8^k, k = 0..20) nodes.
 int fractal_dag(const std::string& out) {
   const std::uint32_t solid = 0x12340101u, leaf = 0xFFFFFFFFu;
+  // Format version 2 (layout.h): a block is 8 payload words, then (above
+  // the finest level) 8 child words, each the masks of the block below and
+  // a link back to it; the root's child word ends the buffer.
   std::vector<std::uint32_t> words;
-  std::uint32_t below = leaf;
+  std::uint32_t below = leaf, masks = 0;
   for (int level = 0; level < 20; ++level) {
     auto at = static_cast<std::uint32_t>(words.size());
-    words.push_back(0xFFu);  // mask: all 8 children
-    for (int c = 0; c < 8; ++c) words.insert(words.end(), {solid, below});
+    for (int c = 0; c < 8; ++c) words.push_back(solid);
+    for (int c = 0; c < 8 && below != leaf; ++c) words.push_back(masks | static_cast<std::uint32_t>(words.size() - below) << 16);
+    masks = below == leaf ? 0xFF00u : 0xFFFFu;
     below = at;
   }
-  std::vector<char> bytes(64 + words.size() * 4 + 8, 0);
+  const auto root_word = static_cast<std::uint32_t>(words.size());
+  words.push_back(masks | (root_word - below) << 16);
+  std::vector<char> bytes(72 + words.size() * 4 + 8, 0);
   auto put32 = [&](std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); };
   std::memcpy(bytes.data(), "OCTASVO", 8);
   const std::uint32_t one = 0x3F800000u;  // 1.0f
-  std::uint32_t fields[] = {1, 8, 20, 20, solid, below, 20 * 8 + 1, static_cast<std::uint32_t>(words.size()), 0, 0, 0, one, one, one};
+  std::uint32_t fields[] = {2, 8, 20, 20, solid, root_word, 20 * 8 + 1, static_cast<std::uint32_t>(words.size()), 0, 0, 0, one, one, one};
   for (std::size_t i = 0; i < std::size(fields); ++i) put32(8 + 4 * i, fields[i]);
-  std::memcpy(bytes.data() + 64, words.data(), words.size() * 4);
+  std::memcpy(bytes.data() + 72, words.data(), words.size() * 4);
   std::uint64_t h = 0xcbf29ce484222325ull;
   for (std::size_t i = 0; i + 8 < bytes.size(); ++i) h = (h ^ static_cast<std::uint8_t>(bytes[i])) * 0x100000001b3ull;
   std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);

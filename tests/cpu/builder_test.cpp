@@ -158,23 +158,29 @@ TEST(Builder, DagLookupsEqualTreeLookups) {
   }
 }
 
-// The distinct subtrees of a tree, by brute force: blocks in storage order
-// (children first), each named by its words with every child offset
-// replaced by the child's name.
+// The distinct subtrees of a tree, by brute force through Svo::child only:
+// each inner node named by its children's payloads and names in slot order.
 std::size_t distinct_subtrees(const Svo& tree) {
-  std::span<const std::uint32_t> words = tree.words();
   std::map<std::vector<std::uint32_t>, std::uint32_t> names;
-  std::map<std::uint32_t, std::uint32_t> name_at;  // block offset -> name
-  for (std::uint32_t at = 0; at < words.size();) {
-    std::uint32_t n = block_word_count(words, at, tree.bits());
-    std::vector<std::uint32_t> key(words.begin() + at, words.begin() + at + n);
-    for (std::uint32_t w = OCTARAY_BLOCK_HEADER_WORDS(tree.bits()); w < n; w += OCTARAY_NODE_WORDS) {
-      if (key[w + 1] != OCTARAY_LEAF) key[w + 1] = name_at.at(key[w + 1]);
+  const std::uint32_t width = 1u << (3 * tree.bits());
+  auto name = [&](auto&& self, const Node& node) -> std::uint32_t {
+    std::vector<std::uint32_t> key;
+    for (std::uint32_t s = 0; s < width; ++s) {
+      Node c = tree.child(node, s);
+      key.push_back(c.payload);
+      key.push_back(c.is_leaf() ? UINT32_MAX : self(self, c));
     }
-    name_at[at] = names.emplace(std::move(key), static_cast<std::uint32_t>(names.size())).first->second;
-    at += n;
-  }
+    return names.emplace(std::move(key), static_cast<std::uint32_t>(names.size())).first->second;
+  };
+  if (!tree.root().is_leaf()) name(name, tree.root());
   return names.size();
+}
+
+// The stored blocks' words (with their masks at branching 8).
+std::vector<std::vector<std::uint32_t>> block_words(const Svo& svo) {
+  std::vector<std::vector<std::uint32_t>> blocks;
+  for (StoredBlock& b : stored_blocks(svo)) blocks.push_back(std::move(b.words));
+  return blocks;
 }
 
 // DAG mode shares every repeated block, whichever thread built it: no two
@@ -187,13 +193,7 @@ TEST(Builder, DagStoresEveryBlockOnce) {
     std::size_t distinct = distinct_subtrees(build_ok(**scene, {.depth = 7, .branching = br, .threads = 1}));
     for (int threads : {1, 2}) {
       Svo dag = build_ok(**scene, {.depth = 7, .branching = br, .dag = true, .threads = threads});
-      std::vector<std::vector<std::uint32_t>> blocks;
-      std::span<const std::uint32_t> words = dag.words();
-      for (std::uint32_t at = 0; at < words.size();) {
-        std::uint32_t n = block_word_count(words, at, dag.bits());
-        blocks.emplace_back(words.begin() + at, words.begin() + at + n);
-        at += n;
-      }
+      std::vector<std::vector<std::uint32_t>> blocks = block_words(dag);
       EXPECT_EQ(blocks.size(), distinct) << "branching " << static_cast<int>(br) << " threads " << threads;
       std::sort(blocks.begin(), blocks.end());
       EXPECT_EQ(std::adjacent_find(blocks.begin(), blocks.end()), blocks.end())
@@ -209,11 +209,13 @@ TEST(Builder, DagStoresEveryBlockOnce) {
 TEST(Builder, DagBuildPeakStaysBelowTheTree) {
   auto scene = procgen::make_scene("menger");
   ASSERT_TRUE(scene.ok());
+  // Depth 9: at 8 the compact tree (14 MB) is only 6x its DAG, whose
+  // peak holds the DAG about three times (a doubled buffer and its copy).
   BuildStats tree_stats;
-  build_ok(**scene, {.depth = 8, .threads = 2}, &tree_stats);
+  build_ok(**scene, {.depth = 9, .threads = 2}, &tree_stats);
   for (int threads : {1, 2}) {
     BuildStats dag_stats;
-    build_ok(**scene, {.depth = 8, .dag = true, .threads = threads}, &dag_stats);
+    build_ok(**scene, {.depth = 9, .dag = true, .threads = threads}, &dag_stats);
     EXPECT_LT(dag_stats.peak_builder_bytes, tree_stats.bytes / 4)
         << "threads " << threads << ": tree " << tree_stats.bytes << " bytes, DAG " << dag_stats.bytes;
   }
@@ -544,13 +546,7 @@ TEST(Rebranch, DagStoresEveryBlockOnce) {
       EXPECT_TRUE(validate_svo(dag->header(), dag->words()).ok());
       EXPECT_EQ(dag->node_count(), built_dag.node_count());
       EXPECT_EQ(dag->byte_size(), built_dag.byte_size());
-      std::vector<std::vector<std::uint32_t>> blocks;
-      std::span<const std::uint32_t> words = dag->words();
-      for (std::uint32_t at = 0; at < words.size();) {
-        std::uint32_t w = block_word_count(words, at, dag->bits());
-        blocks.emplace_back(words.begin() + at, words.begin() + at + w);
-        at += w;
-      }
+      std::vector<std::vector<std::uint32_t>> blocks = block_words(*dag);
       EXPECT_EQ(blocks.size(), distinct_subtrees(tree));
       std::sort(blocks.begin(), blocks.end());
       EXPECT_EQ(std::adjacent_find(blocks.begin(), blocks.end()), blocks.end());
@@ -634,16 +630,21 @@ TEST(Rebranch, ExpandedNodeCountIsTheExpandedTreesNodeCount) {
 TEST(Rebranch, ADagTooLargeToExpandIsRefusedBeforeTheWalk) {
   const Payload solid = 0x12340101u;
   std::vector<std::uint32_t> w;
-  std::uint32_t below = OCTARAY_LEAF;
+  std::uint32_t below = OCTARAY_LEAF, masks = 0;
   for (int level = 0; level < 20; ++level) {  // each full block's children all point at the block below
     auto at = static_cast<std::uint32_t>(w.size());
-    w.push_back(0xFFu);
-    for (int c = 0; c < 8; ++c) w.insert(w.end(), {solid, below});
+    for (int c = 0; c < 8; ++c) w.push_back(solid);
+    for (int c = 0; c < 8 && below != OCTARAY_LEAF; ++c) {
+      w.push_back(masks | static_cast<std::uint32_t>(w.size() - below) << 16);  // a near link back
+    }
+    masks = below == OCTARAY_LEAF ? 0xFF00u : 0xFFFFu;  // finest children: leaves; above: inner
     below = at;
   }
+  const auto root_word = static_cast<std::uint32_t>(w.size());
+  w.push_back(masks | (root_word - below) << 16);
   SvoHeader h;
   h.branching = Branching::b8, h.depth = 20, h.levels = 20;
-  h.root = {solid, below};
+  h.root = {solid, root_word};
   h.node_count = 20 * 8 + 1;
   auto loaded = deserialize_svo(serialize_svo(Svo(h, w)), "fractal.svo");
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;

@@ -22,7 +22,7 @@ using shader::TraceRay;
 constexpr Branching k_branchings[] = {Branching::b8, Branching::b64, Branching::b512};
 
 shader::SvoInfo info_of(const Svo& svo) {
-  return {svo.root().payload, svo.root().child, svo.levels(), svo.bits(), svo.depth()};
+  return {svo.root().payload, svo.root().child, svo.header().interior, svo.levels(), svo.bits(), svo.depth()};
 }
 
 TraceHit trace(const Svo& svo, const TraceRay& ray) {
@@ -361,7 +361,7 @@ TEST(Raycaster, IterationBoundEndsEveryRay) {
   // A garbage node buffer: reads stay in range and the bound ends the ray.
   std::vector<std::uint32_t> junk(64, 0x00000001u);
   shader::NodeBuf buf{junk.data(), 64};
-  shader::SvoInfo info{0x12345u, 0u, 16, 1, 16};
+  shader::SvoInfo info{0x12345u, 0u, 0u, 16, 1, 16};
   ray = make_ray({-5.0f, 100.0f, 200.0f}, {1.0f, 0.01f, 0.02f});
   ray.max_iterations = 1000;
   h = shader::svo_trace(buf, info, ray);

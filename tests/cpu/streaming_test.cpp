@@ -261,7 +261,7 @@ TEST(Streaming, StopsAtTheEdgeOfTheWorld) {
 TEST(Streaming, ResidentMemoryStaysWithinTheBudget) {
   World world;
   StreamingDesc d = small_desc();
-  d.memory_budget_bytes = 600 * 1024;
+  d.memory_budget_bytes = 240 * 1024;  // some 20 of the rings' chunks
   auto s = ChunkStreamer::create(world, d);
   ASSERT_TRUE(s);
   std::uint64_t worst = 0;

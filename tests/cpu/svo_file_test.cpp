@@ -130,43 +130,44 @@ TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
   ASSERT_FALSE(h.root.is_leaf());
   ASSERT_TRUE(deserialize_svo(with_valid_checksum(h, w)).ok());
 
-  // Find the first block whose nodes have children, to point them around.
-  std::uint32_t parent = 0;
-  for (std::uint32_t at = 0; at < w.size(); at += block_word_count(w, at, 1)) {
-    if (w[at + 2] != OCTARAY_LEAF) parent = at;
+  // The first child word of a block with inner children, to point it around.
+  std::uint32_t cw = OCTARAY_LEAF;
+  for (const StoredBlock& b : stored_blocks(good)) {
+    if (b.block.inner_count() > 0 && cw == OCTARAY_LEAF) cw = b.block.offset + b.block.payload_count();
   }
-  ASSERT_GT(parent, 0u);
-  {  // a child pointing at its own block: a cycle
+  ASSERT_NE(cw, OCTARAY_LEAF);
+  auto with_link = [&](std::uint32_t link) {
     auto bad = w;
-    bad[parent + 2] = parent;
-    rejected(with_valid_checksum(h, bad), "not before its parent");
+    bad[cw] = (bad[cw] & 0xFFFFu) | link << 16;
+    return bad;
+  };
+  rejected(with_valid_checksum(h, with_link(1)), "child word");  // a block overlapping its link
+  rejected(with_valid_checksum(h, with_link(0)), "link 0");
+  rejected(with_valid_checksum(h, with_link(cw + 1)), "before the buffer");
+  {  // a far link past the end
+    auto bad = with_link(OCTARAY_FAR_LINK + 15);
+    bad.resize(cw + 3);
+    rejected(with_valid_checksum(h, bad), "");
   }
-  {  // a child pointing past the end
+  {  // masks claiming more children than are stored
     auto bad = w;
-    bad[parent + 2] = 0xFFFFFF00u;
-    rejected(with_valid_checksum(h, bad), "not before its parent");
-  }
-  {  // a child pointing into the middle of a block
-    auto bad = w;
-    bad[parent + 2] = 1;
-    rejected(with_valid_checksum(h, bad), "is not a block");
-  }
-  {  // a mask claiming more children than are stored
-    auto bad = w;
-    bad.back() = bad.back();
-    bad.resize(bad.size() - 2);
-    SvoHeader hh = h;
-    rejected(with_valid_checksum(hh, bad), "past the end");
-  }
-  {  // mask bits beyond 8 children
-    auto bad = w;
-    bad[0] |= 0x100u;
-    rejected(with_valid_checksum(h, bad), "beyond 8");
+    bad[cw] |= 0xFF00u;
+    rejected(with_valid_checksum(h, bad), "child word");
   }
   {  // stored empty payload
     auto bad = w;
-    bad[1] = 0;
+    bad[0] = 0;
     rejected(with_valid_checksum(h, bad), "empty payload");
+  }
+  {  // hidden children in a tree without an interior payload
+    auto bad = w;
+    const std::uint32_t masks = bad[cw] & 0xFFFFu, a = masks & 0xFFu, b = masks >> 8;
+    bad[cw] = (bad[cw] & 0xFFFF0000u) | (a | 0x80u) | (b & ~0x80u) << 8;  // slot 7 hidden
+    if (((a | b) & 0x80u) == 0) {
+      SvoHeader hh = h;
+      hh.interior = k_empty;
+      rejected(with_valid_checksum(hh, bad), "");
+    }
   }
   {  // wrong node count
     SvoHeader hh = h;
@@ -176,7 +177,7 @@ TEST(SvoFile, HostileStructureWithValidChecksumIsRejected) {
   {  // deeper than the header's levels
     SvoHeader hh = h;
     hh.depth = 2, hh.levels = 2;
-    rejected(with_valid_checksum(hh, w), "levels deep");
+    rejected(with_valid_checksum(hh, w), "deeper than");
   }
   {  // absurd depth, bad branching, levels mismatch, bad bounds
     SvoHeader hh = h;
@@ -205,15 +206,20 @@ TEST(SvoFile, RootChildOutsideThePartialTopLevelIsRejected) {
   std::uint32_t below = OCTARAY_LEAF;
   for (int k = 0; k < 4; ++k) {  // full blocks, each child pointing at the block below
     auto at = static_cast<std::uint32_t>(w.size());
-    w.insert(w.end(), {0xFFFFFFFFu, 0xFFFFFFFFu});
+    const std::uint32_t a = below == OCTARAY_LEAF ? 0u : 0xFFFFFFFFu;
+    w.insert(w.end(), {a, a, 0xFFFFFFFFu, 0xFFFFFFFFu});
     ASSERT_EQ(w.size() - at, header);
-    for (int c = 0; c < 64; ++c) w.insert(w.end(), {0x12340101u, below});
+    for (int c = 0; c < 64; ++c) w.push_back(0x12340101u);
+    if (below != OCTARAY_LEAF) {
+      for (int c = 0; c < 64; ++c) w.push_back(below);
+    }
     below = at;
   }
   auto root_block = static_cast<std::uint32_t>(w.size());
   auto with_root_slot = [&](std::uint32_t slot) {
     std::vector<std::uint32_t> v = w;
-    v.insert(v.end(), {slot < 32 ? 1u << slot : 0u, slot < 32 ? 0u : 1u << (slot - 32), 0x12340101u, below});
+    std::uint32_t m0 = slot < 32 ? 1u << slot : 0u, m1 = slot < 32 ? 0u : 1u << (slot - 32);
+    v.insert(v.end(), {m0, m1, m0, m1, 0x12340101u, below});
     return v;
   };
   SvoHeader h;

@@ -25,7 +25,7 @@ const Member k_frame_members[] = {
     OCTARAY_MEMBER(shader::FrameParams, sun_dir),    OCTARAY_MEMBER(shader::FrameParams, sun_color),
     OCTARAY_MEMBER(shader::FrameParams, ambient),    OCTARAY_MEMBER(shader::FrameParams, pixel),
     OCTARAY_MEMBER(shader::FrameParams, image),      OCTARAY_MEMBER(shader::FrameParams, svo_root),
-    OCTARAY_MEMBER(shader::FrameParams, svo_grid),
+    OCTARAY_MEMBER(shader::FrameParams, svo_grid),   OCTARAY_MEMBER(shader::FrameParams, svo_extra),
 };
 const Member k_hit_members[] = {
     OCTARAY_MEMBER(gl::HitRecord, cell),       OCTARAY_MEMBER(gl::HitRecord, level),

@@ -314,16 +314,14 @@ TEST_F(GlTest, MovingEditingOrReshadingAVolumeRecastsItsPixels) {
   // its nodes turns red.
   Svo edited = svo;
   std::vector<std::uint32_t> words(edited.words().begin(), edited.words().end());
-  std::uint32_t block = edited.header().root.child;
-  std::uint32_t first = block + OCTARAY_BLOCK_HEADER_WORDS(2);
-  std::uint32_t children = 0;
-  for (std::uint32_t w = 0; w < OCTARAY_MASK_WORDS(2); ++w) children += static_cast<std::uint32_t>(std::popcount(words[block + w]));
+  const ChildBlock block = child_block(words, edited.header().root.child, edited.bits());
+  const std::uint32_t first = block.offset + block.header_words(), children = block.payload_count();
   for (std::uint32_t c = 0; c < children; ++c) {
-    std::uint32_t& payload = words[first + c * OCTARAY_NODE_WORDS];
-    if (payload != 0) payload = (payload & OCTARAY_NORMAL_MASK) | (0xF800u << OCTARAY_COLOR_SHIFT);
+    std::uint32_t& payload = words[first + c];
+    payload = (payload & OCTARAY_NORMAL_MASK) | (0xF800u << OCTARAY_COLOR_SHIFT);
   }
   const Svo rebuilt(edited.header(), std::move(words));
-  ASSERT_TRUE(renderer->update_range(rebuilt, first, children * OCTARAY_NODE_WORDS).ok());
+  ASSERT_TRUE(renderer->update_range(rebuilt, first, children).ok());
   expect_full_frame(rebuilt, settings, placed, "edited");
 
   RenderSettings turned = settings;

@@ -17,15 +17,30 @@ namespace {
 Svo with_words(const Svo& svo, std::vector<std::uint32_t> words) { return Svo(svo.header(), std::move(words)); }
 
 // Random words; a fraction of them 0 (empty masks and payloads, so rays
-// wander through empty space), most of the rest small enough to be offsets
-// inside the buffer (so traversal follows them instead of stopping at the
-// bounds check).
+// wander through empty space), most of the rest shaped like the words of a
+// tree (layout.h) so that traversal follows them instead of stopping at the
+// bounds check: offsets inside the buffer, branching-8 child words whose
+// solid children have children and a short link back, mask words from a
+// small pool (so a and b masks often agree: children with children, no
+// leaves to stop at), pairs of small 16-bit counts.
 std::vector<std::uint32_t> random_words(std::size_t count, std::uint32_t seed, double zeros = 0.0) {
   std::mt19937 rng(seed);
   std::bernoulli_distribution zero(zeros);
+  const std::uint32_t pool[4] = {rng(), rng(), rng(), rng()};
   std::vector<std::uint32_t> words(count);
   for (std::uint32_t& w : words) {
-    w = zero(rng) ? 0u : rng() % 4 == 0 ? rng() : rng() % static_cast<std::uint32_t>(count + 8);
+    if (zero(rng)) {
+      w = 0u;
+      continue;
+    }
+    const std::uint32_t m = rng() & 0xFFu;
+    switch (rng() % 5) {
+      case 0: w = rng(); break;
+      case 1: w = rng() % static_cast<std::uint32_t>(count + 8); break;
+      case 2: w = (1u + rng() % 64u) << 16 | m << 8 | m; break;
+      case 3: w = pool[rng() % 4]; break;
+      default: w = (rng() % 512u) << 16 | (rng() % 512u); break;
+    }
   }
   return words;
 }
@@ -45,7 +60,15 @@ TEST_P(RobustnessTest, CorruptNodeBufferEndsEveryRayWithinTheBound) {
   std::size_t at_bound = 0;
   int most = 0;
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    Svo corrupt = with_words(*valid, random_words(valid->words().size(), seed, 0.45 * (seed - 1)));
+    // All words random, then a third of the tree's words and a twentieth:
+    // rays follow the intact links into the damage.
+    std::vector<std::uint32_t> words(valid->words().begin(), valid->words().end());
+    std::vector<std::uint32_t> noise = random_words(words.size(), seed, 0.45 * (seed - 1));
+    const double replaced[] = {1.0, 0.33, 0.05};
+    std::mt19937 pick(seed);
+    std::bernoulli_distribution replace(replaced[seed - 1]);
+    for (std::size_t i = 0; i < words.size(); ++i) words[i] = replace(pick) ? noise[i] : words[i];
+    Svo corrupt = with_words(*valid, std::move(words));
     ASSERT_TRUE(renderer->upload(corrupt).ok());
     // The default bound, and one so tight that it stops some of these rays.
     for (int bound : {4096, 20}) {
@@ -107,14 +130,15 @@ class PagedNodesTest : public GlTest, public ::testing::WithParamInterface<int> 
     settings.reprojection = false;
     HitDiff diff;
     std::size_t hits_seen = 0;
+    // 30x30: the hit records (28,800 bytes) fit the smallest pages here.
     auto compare = [&](const Svo& svo, std::uint32_t seed, int count) {
       for (const Camera& camera : random_cameras(seed, count)) {
-        EXPECT_TRUE(renderer->render(camera, settings, 40, 40).ok());
+        EXPECT_TRUE(renderer->render(camera, settings, 30, 30).ok());
         auto hits = renderer->read_hits();
-        EXPECT_TRUE(hits.ok());
+        EXPECT_TRUE(hits.ok()) << (hits.ok() ? "" : hits.error().message);
         if (!hits.ok()) return;
         for (const PixelHit& h : *hits) hits_seen += h.hit ? 1 : 0;
-        compare_hits(*render_cpu(svo, camera, settings, {.width = 40, .height = 40}), *hits, diff);
+        compare_hits(*render_cpu(svo, camera, settings, {.width = 30, .height = 30}), *hits, diff);
       }
     };
     for (bool beam : {false, true}) {
@@ -362,11 +386,12 @@ TEST_F(UpdateTest, UpdateRangeReplacesTheChangedWords) {
   compare_hits(*render_cpu(*valid, camera, {}, {.width = 40, .height = 40}), *renderer->read_hits(), diff);
   EXPECT_EQ(diff.differing, 0u) << diff.first;
 
-  // Recolour the nodes of the first child block: one small range.
+  // Recolour the payloads of one child block: one small range.
   std::vector<std::uint32_t> words(valid->words().begin(), valid->words().end());
-  std::uint32_t first = OCTARAY_BLOCK_HEADER_WORDS(1);
-  std::uint32_t count = block_word_count(valid->words(), 0, 1) - first;
-  for (std::uint32_t i = first; i < first + count; i += OCTARAY_NODE_WORDS) words[i] ^= 0xF8000000u;  // red bits
+  const ChildBlock block = stored_blocks(*valid).back().block;  // the deepest-first walk's last: a finest block
+  std::uint32_t first = block.offset + block.header_words();
+  std::uint32_t count = block.payload_count();
+  for (std::uint32_t i = first; i < first + count; ++i) words[i] ^= 0xF8000000u;  // red bits
   Svo edited = with_words(*valid, words);
   ASSERT_TRUE(renderer->update_range(edited, first, count).ok());
   ASSERT_TRUE(renderer->render(camera, {}, 40, 40).ok());

@@ -47,6 +47,10 @@ class Generator {
     (void)depth;
     return {};
   }
+
+  // The interior payload most hidden voxels carry: the tree stores it once
+  // (its header) instead of a word for each. k_empty (the default): none.
+  virtual Payload interior_payload() const { return k_empty; }
 };
 
 // Edge length of one voxel of a 2^depth grid in volume space (exactly 2^-depth).

@@ -106,7 +106,7 @@ class MeshGenerator final : public Generator {
   std::span<const MeshTriangle> triangles() const;
   // The payload of hidden voxels: interior (no normal), the area-weighted
   // mean surface colour of the scene.
-  Payload interior_payload() const;
+  Payload interior_payload() const override;
 
  private:
   std::unique_ptr<const Impl> impl_;

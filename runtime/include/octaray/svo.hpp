@@ -25,7 +25,9 @@ Result<Branching> branching_from_int(long value);
 // corner of the root is inside the grid).
 int levels_for(int depth, Branching b);
 
-// One node: a payload and OCTARAY_LEAF or the word offset of its child block.
+// One node: a payload and its child value (layout.h): OCTARAY_LEAF, or
+// where its children are (the child block's offset; at branching 8 the
+// offset of the child word that holds their masks and the block's link).
 struct Node {
   Payload payload = k_empty;
   std::uint32_t child = OCTARAY_LEAF;
@@ -38,6 +40,7 @@ struct SvoHeader {
   std::uint32_t depth = 0;       // the grid has 2^depth voxels per axis
   std::uint32_t levels = 0;      // tree levels below the root
   Node root{};                     // the root node (not in the word array)
+  Payload interior = k_empty;      // payload of every hidden child (layout.h); 0: none
   std::uint32_t node_count = 0;  // nodes in the tree, root included
   glm::vec3 bounds_min{0.0f};    // world box of the volume (unit cube default)
   glm::vec3 bounds_max{1.0f};
@@ -48,6 +51,7 @@ struct LevelCounts {
   std::vector<std::uint64_t> nodes;   // nodes at each level
   std::vector<std::uint64_t> leaves;  // solid childless nodes at each level
   std::vector<std::uint64_t> blocks;  // child blocks holding that level's nodes
+  std::vector<std::uint64_t> words;   // node words of those blocks (level 0: the root's child word)
 };
 
 // An immutable sparse voxel octree. Thread-safety: const methods are safe
@@ -105,14 +109,47 @@ CellBox occupied_cells(const Svo& svo, std::uint32_t node_budget = 4096);
 // (node_count() for a tree), saturating at UINT64_MAX. What expanding a DAG
 // costs, known before the walk (a 1 KB DAG can stand for 2^60 voxels).
 std::uint64_t expanded_node_count(const Svo& svo);
-// Words of the child block starting at `offset` (header + nodes).
-std::uint32_t block_word_count(std::span<const std::uint32_t> words, std::uint32_t offset, int bits);
-// Rank of `slot` among the set bits of the block's mask (its packed index).
-std::uint32_t block_rank(std::span<const std::uint32_t> words, std::uint32_t offset, int bits,
-                         std::uint32_t slot);
-// Nodes stored in a well-formed word array (every block's children).
-std::uint64_t stored_node_count(std::span<const std::uint32_t> words, int bits);
-// True when child `slot` of the block is present.
-bool block_has(std::span<const std::uint32_t> words, std::uint32_t offset, int bits, std::uint32_t slot);
+// The child block a node's child value names (layout.h): where its words
+// start and the two masks of its children, W bits each (at branching 8 the
+// low byte of a[0] and b[0]). Reads only in-range words of a validated
+// buffer; the validator checks each before it asks.
+struct ChildBlock {
+  int bits = 1;
+  std::uint32_t offset = 0;  // first word of the block
+  std::uint32_t a[16]{}, b[16]{};
+
+  bool solid(std::uint32_t s) const { return (((a[s >> 5] | b[s >> 5]) >> (s & 31u)) & 1u) != 0; }
+  bool stored(std::uint32_t s) const { return ((b[s >> 5] >> (s & 31u)) & 1u) != 0; }
+  bool inner(std::uint32_t s) const { return (((a[s >> 5] & b[s >> 5]) >> (s & 31u)) & 1u) != 0; }
+  std::uint32_t header_words() const { return OCTARAY_BLOCK_HEADER_WORDS(bits); }
+  std::uint32_t payload_count() const;
+  std::uint32_t inner_count() const;
+  // Word of child s's payload (stored(s)) and of its child word (inner(s)).
+  std::uint32_t payload_word(std::uint32_t s) const;
+  std::uint32_t child_word(std::uint32_t s) const;
+};
+ChildBlock child_block(std::span<const std::uint32_t> words, std::uint32_t child, int bits);
+// Far words of a branching-8 block: those its child words link to (0 at 64, 512).
+std::uint32_t far_word_count(std::span<const std::uint32_t> words, const ChildBlock& block);
+// Words of the block: header, payloads, child words, far words.
+std::uint32_t block_word_count(std::span<const std::uint32_t> words, const ChildBlock& block);
+// Child s of the block as a Node (empty when s is empty).
+Node block_child(std::span<const std::uint32_t> words, const ChildBlock& block, std::uint32_t s, Payload interior);
+// A block's content wherever it lies: at branching 8 its masks (a | b << 8,
+// kept in the child word that links to it), its payload words, and for each
+// child word the child's masks and the offset of the block it links to;
+// wider blocks are their words (their child words are offsets already).
+// Equal content below equal children means equal subtrees.
+void resolved_block(std::span<const std::uint32_t> words, const ChildBlock& block, std::vector<std::uint32_t>& into);
+// Every distinct block reachable from the root, once: the block, the tree
+// level of its children, and its resolved_block() content.
+struct StoredBlock {
+  ChildBlock block;
+  int level = 0;
+  std::vector<std::uint32_t> words;
+};
+std::vector<StoredBlock> stored_blocks(const Svo& svo);
+// Nodes stored below the root (every distinct block's children once).
+std::uint64_t stored_node_count(const SvoHeader& header, std::span<const std::uint32_t> words);
 
 }  // namespace octaray
