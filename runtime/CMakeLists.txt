@@ -6,6 +6,7 @@ add_library(octaray_core
   src/log.cpp
   src/svo.cpp
   src/svo_file.cpp
+  src/svo_file_v1.cpp
   src/builder.cpp
   src/child_blocks.cpp
   src/rebranch.cpp

@@ -49,7 +49,7 @@ double solid_percent(const Svo& svo, std::uint64_t solid) {
   return 100.0 * static_cast<double>(solid) / (grid * grid * grid);
 }
 
-Json info_json(const InfoOptions& opt, const Svo& svo, std::uint64_t file_bytes, std::uint64_t solid,
+Json info_json(const InfoOptions& opt, const Svo& svo, std::uint32_t version, std::uint64_t file_bytes, std::uint64_t solid,
                const std::vector<LevelRow>& rows) {
   const SvoHeader& h = svo.header();
   Json levels = Json::array();
@@ -60,7 +60,7 @@ Json info_json(const InfoOptions& opt, const Svo& svo, std::uint64_t file_bytes,
   return Json{
       {"file", opt.file},
       {"file_bytes", file_bytes},
-      {"version", OCTARAY_FORMAT_VERSION},
+      {"version", version},
       {"branching", static_cast<std::uint32_t>(svo.branching())},
       {"depth", svo.depth()},
       {"levels", svo.levels()},
@@ -73,13 +73,16 @@ Json info_json(const InfoOptions& opt, const Svo& svo, std::uint64_t file_bytes,
   };
 }
 
-void print_info(const InfoOptions& opt, const Svo& svo, std::uint64_t file_bytes, std::uint64_t solid,
+void print_info(const InfoOptions& opt, const Svo& svo, std::uint32_t version, std::uint64_t file_bytes, std::uint64_t solid,
                 const std::vector<LevelRow>& rows) {
   const SvoHeader& h = svo.header();
   std::uint64_t grid = 1ull << svo.depth();
   print_fields(stdout, {
       {"file", opt.file + "  " + bytes_with_human(file_bytes) + ", valid"},
-      {"version", std::to_string(OCTARAY_FORMAT_VERSION)},
+      {"version", version == OCTARAY_FORMAT_VERSION
+                      ? std::to_string(version)
+                      : std::to_string(version) + " (converted on load: `octaray build " + opt.file + " -o NEW.svo` writes version " +
+                            std::to_string(OCTARAY_FORMAT_VERSION) + ")"},
       {"branching", branching_text(svo.branching())},
       {"depth", std::to_string(svo.depth()) + " (" + std::to_string(grid) + "^3 voxels)"},
       {"levels", std::to_string(svo.levels()) + " below the root"},
@@ -103,12 +106,14 @@ int run_info(const InfoOptions& opt) {
   std::error_code ec;
   std::uint64_t file_bytes = std::filesystem::file_size(opt.file, ec);
   if (ec) file_bytes = 0;
+  Result<std::uint32_t> version = svo_file_version(opt.file);
+  if (!version) return fail("info", version.error().message, k_exit_error);
   std::uint64_t solid = svo->solid_voxels();
   std::vector<LevelRow> rows = level_rows(*svo);
   if (opt.json) {
-    std::fputs(json_text(info_json(opt, *svo, file_bytes, solid, rows)).c_str(), stdout);
+    std::fputs(json_text(info_json(opt, *svo, *version, file_bytes, solid, rows)).c_str(), stdout);
   } else {
-    print_info(opt, *svo, file_bytes, solid, rows);
+    print_info(opt, *svo, *version, file_bytes, solid, rows);
   }
   return k_exit_ok;
 }

@@ -17,6 +17,7 @@
 #include "bit_count.hpp"
 #include "huge_pages.hpp"
 #include "octaray/atomic_file.hpp"
+#include "svo_file_v1.hpp"
 
 #include <algorithm>
 #include <array>
@@ -36,12 +37,6 @@ static_assert(std::endian::native == std::endian::little, "octaray files are lit
 constexpr char k_magic[8] = {'O', 'C', 'T', 'A', 'S', 'V', 'O', '\0'};
 constexpr std::size_t k_header_bytes = 72;
 constexpr std::size_t k_checksum_bytes = 8;
-
-// `h` carries the sum of the bytes before `data` (a file read in pieces).
-std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
-  return h;
-}
 
 template <class T>
 void put(std::vector<std::uint8_t>& out, std::size_t at, T value) {
@@ -274,22 +269,25 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
 
 namespace {
 
-// What the 64 header bytes say, checked against the file's size.
+// What the header bytes say, checked against the file's size; a version 1
+// file is only recognised (read_version1() reads it whole).
 struct Head {
   SvoHeader header;
   std::uint32_t word_count = 0;
+  bool version1 = false;
 };
 
 Result<Head> read_head(std::span<const std::uint8_t> in, std::uint64_t file_size, const std::string& what) {
-  if (file_size < k_header_bytes + k_checksum_bytes) {
-    return fault(what, "too short for an .svo file (" + str(file_size) + " bytes)");
-  }
+  auto too_short = [&] { return fault(what, "too short for an .svo file (" + str(file_size) + " bytes)"); };
+  if (in.size() < 12) return too_short();
   if (std::memcmp(in.data(), k_magic, sizeof(k_magic)) != 0) return fault(what, "not an .svo file (bad magic)");
   auto version = get<std::uint32_t>(in, 8);
   if (version == 1) {
-    return fault(what, "format version 1 is no longer read (this build reads version " + str(OCTARAY_FORMAT_VERSION) +
-                           "); an octaray of version 1 converts it: octaray build old.svo -o new.svo");
+    Head head;
+    head.version1 = true;
+    return head;
   }
+  if (file_size < k_header_bytes + k_checksum_bytes) return too_short();
   if (version != OCTARAY_FORMAT_VERSION) {
     return fault(what, "format version " + str(version) + " is not supported (expected " +
                            str(OCTARAY_FORMAT_VERSION) + ")");
@@ -318,11 +316,20 @@ Result<Svo> finish(const SvoHeader& h, std::vector<std::uint32_t> words, const s
   return Svo(h, std::move(words));
 }
 
+// A version 1 file's tree, converted and validated as any other.
+Result<Svo> converted(std::span<const std::uint8_t> in, const std::string& what) {
+  auto svo = read_version1(in, what);
+  if (!svo) return svo.error();
+  if (Status s = validate_svo(svo->header(), svo->words()); !s) return fault(what, "converted from version 1: " + s.error().message);
+  return svo;
+}
+
 }  // namespace
 
 Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string& what) {
   auto head = read_head(in, in.size(), what);
   if (!head) return head.error();
+  if (head->version1) return converted(in, what);
   std::size_t body = in.size() - k_checksum_bytes;
   if (fnv1a(in.data(), body) != get<std::uint64_t>(in, body)) return fault(what, "checksum mismatch (file is corrupt)");
   std::vector<std::uint32_t> words(head->word_count);
@@ -351,6 +358,18 @@ Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::at
   }
   if (Status s = file->write(text(reinterpret_cast<const std::uint8_t*>(&sum), sizeof sum)); !s) return s;
   return file->commit();
+}
+
+Result<std::uint32_t> svo_file_version(const std::filesystem::path& path) {
+  std::vector<std::uint8_t> head(12);
+  int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return Error{path.string() + ": cannot open (missing or unreadable)"};
+  ssize_t got = ::read(fd, head.data(), head.size());
+  ::close(fd);
+  if (got != static_cast<ssize_t>(head.size()) || std::memcmp(head.data(), k_magic, sizeof(k_magic)) != 0) {
+    return Error{path.string() + ": not an .svo file"};
+  }
+  return get<std::uint32_t>(head, 8);
 }
 
 // Reads the node words straight into the tree's buffer (no copy of the file
@@ -383,6 +402,12 @@ Result<Svo> load_svo(const std::filesystem::path& path) {
   if (!read(header.data(), head_bytes)) return Error{what + ": read failed"};
   auto head = read_head(std::span(header.data(), head_bytes), size, what);
   if (!head) return head.error();
+  if (head->version1) {  // read whole and converted
+    std::vector<std::uint8_t> bytes(header.begin(), header.begin() + static_cast<std::ptrdiff_t>(head_bytes));
+    bytes.resize(static_cast<std::size_t>(size));
+    if (!read(bytes.data() + head_bytes, bytes.size() - head_bytes)) return Error{what + ": read failed"};
+    return converted(bytes, what);
+  }
   // In chunks that stay in cache while they are summed and appended (the
   // buffer is never zero-filled first).
   std::vector<std::uint32_t> words;

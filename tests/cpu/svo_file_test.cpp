@@ -1,8 +1,11 @@
 // .svo files: round trip, and every corruption is an error, never a crash.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +14,7 @@
 #include "octaray/builder.hpp"
 #include "octaray/camera.hpp"
 #include "octaray/render.hpp"
+#include "octaray/procgen/scenes.hpp"
 #include "octaray/svo_file.hpp"
 #include "test_generators.hpp"
 
@@ -41,6 +45,100 @@ std::filesystem::path temp_dir() {
   auto dir = std::filesystem::temp_directory_path() / ("octaray_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+// A tree as format version 1 wrote it (the layout before version 2: nodes
+// of two words, payload and child offset; blocks of mask words, 16-bit
+// prefix counts at 512, then the non-empty children), read through
+// Svo::child only, shared blocks written once.
+std::vector<std::uint8_t> version1_bytes(const Svo& svo) {
+  const int bits = svo.bits();
+  const std::uint32_t width = 1u << (3 * bits), mask_words = bits == 3 ? 16u : bits == 2 ? 2u : 1u;
+  std::vector<std::uint32_t> words;
+  std::map<std::uint32_t, std::uint32_t> written;  // block offset -> its version 1 offset
+  auto write = [&](auto&& self, const Node& node) -> std::uint32_t {
+    const std::uint32_t block = child_block(svo.words(), node.child, bits).offset;
+    if (auto it = written.find(block); it != written.end()) return it->second;
+    std::vector<std::uint32_t> out(mask_words + (bits == 3 ? 8u : 0u), 0u);
+    for (std::uint32_t s = 0; s < width; ++s) {
+      Node c = svo.child(node, s);
+      if (c.payload == k_empty) continue;
+      out[s >> 5] |= 1u << (s & 31u);
+      out.push_back(c.payload);
+      out.push_back(c.is_leaf() ? OCTARAY_LEAF : self(self, c));
+    }
+    for (std::uint32_t w = 0, running = 0; bits == 3 && w < 16; ++w) {
+      out[16 + (w >> 1)] |= running << ((w & 1u) * 16u);
+      running += static_cast<std::uint32_t>(std::popcount(out[w]));
+    }
+    const auto at = static_cast<std::uint32_t>(words.size());
+    words.insert(words.end(), out.begin(), out.end());
+    written.emplace(block, at);
+    return at;
+  };
+  const std::uint32_t root = svo.root().is_leaf() ? OCTARAY_LEAF : write(write, svo.root());
+  std::uint64_t nodes = 1;
+  for (std::size_t at = 0; at < words.size();) {
+    std::uint32_t n = 0;
+    for (std::uint32_t w = 0; w < mask_words; ++w) n += static_cast<std::uint32_t>(std::popcount(words[at + w]));
+    nodes += n;
+    at += mask_words + (bits == 3 ? 8u : 0u) + 2u * n;
+  }
+  std::vector<std::uint8_t> bytes(64 + words.size() * 4 + 8, 0);
+  auto put = [&](std::size_t at, auto v) { std::memcpy(bytes.data() + at, &v, sizeof v); };
+  std::memcpy(bytes.data(), "OCTASVO", 8);
+  const SvoHeader& h = svo.header();
+  put(8, 1u), put(12, static_cast<std::uint32_t>(h.branching)), put(16, h.depth), put(20, h.levels);
+  put(24, h.root.payload), put(28, root), put(32, static_cast<std::uint32_t>(nodes));
+  put(36, static_cast<std::uint32_t>(words.size()));
+  for (int a = 0; a < 3; ++a) put(40 + 4 * a, h.bounds_min[a]), put(52 + 4 * a, h.bounds_max[a]);
+  if (!words.empty()) std::memcpy(bytes.data() + 64, words.data(), words.size() * 4);
+  std::uint64_t sum = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i + 8 < bytes.size(); ++i) sum = (sum ^ bytes[i]) * 0x100000001b3ull;
+  put(bytes.size() - 8, sum);
+  return bytes;
+}
+
+// Version 1 files load, converted: the same voxels and payloads at every
+// level, the same node count, a DAG kept a DAG; with the interior payload
+// the builder gives (the scene's), the very bytes of a version 2 build.
+// A damaged version 1 file is refused, naming the version.
+TEST(SvoFile, Version1FilesAreConvertedOnLoad) {
+  auto scene = procgen::make_scene("csg");
+  ASSERT_TRUE(scene.ok());
+  test::BlobGenerator blob(11, 5);
+  for (const Generator* gen : {static_cast<const Generator*>(scene->get()), static_cast<const Generator*>(&blob)}) {
+    for (Branching br : {Branching::b8, Branching::b64, Branching::b512}) {
+      for (bool dag : {false, true}) {
+        SCOPED_TRACE(std::to_string(static_cast<int>(br)) + (dag ? " dag" : ""));
+        auto built = build(*gen, {.depth = 5, .branching = br, .dag = dag, .threads = 1});
+        ASSERT_TRUE(built.ok());
+        auto loaded = deserialize_svo(version1_bytes(*built), "old.svo");
+        ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+        EXPECT_EQ(loaded->node_count(), built->node_count());
+        EXPECT_EQ(loaded->shares_blocks(), built->shares_blocks());
+        if (gen == scene->get() && !dag) EXPECT_EQ(serialize_svo(*loaded), serialize_svo(*built));
+        for (int z = 0; z < 32; ++z)
+          for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 32; ++x)
+              for (int level : {-1, 1, 2, 3}) ASSERT_EQ(loaded->payload_at({x, y, z}, level), built->payload_at({x, y, z}, level));
+      }
+    }
+  }
+  std::vector<std::uint8_t> bytes = version1_bytes(small_tree(Branching::b8, 4));
+  auto path = temp_dir() / "old.svo";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  auto from_disk = load_svo(path);
+  ASSERT_TRUE(from_disk.ok()) << from_disk.error().message;
+  EXPECT_EQ(serialize_svo(*from_disk), serialize_svo(*deserialize_svo(bytes)));
+  std::filesystem::remove_all(path.parent_path());
+  bytes[64 + 4] ^= 1u;  // a payload bit: the checksum fails
+  auto bad = deserialize_svo(bytes, "old.svo");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, "old.svo: format version 1: checksum mismatch (file is corrupt)");
 }
 
 TEST(SvoFile, RoundTripThroughDisk) {

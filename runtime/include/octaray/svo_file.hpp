@@ -25,8 +25,12 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> bytes, const std::stri
 // would), a path the policy refuses or cannot write, `cancel` set before the
 // rename (nothing is written).
 Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::atomic<bool>* cancel = nullptr);
-// Reads and validates a tree; the Error names the file and the fault.
+// Reads and validates a tree; the Error names the file and the fault. A
+// file of format version 1 is converted on load (the same voxels and
+// payloads; saving it writes the current version).
 Result<Svo> load_svo(const std::filesystem::path& path);
+// The format version an .svo file's header names (its magic checked only).
+Result<std::uint32_t> svo_file_version(const std::filesystem::path& path);
 
 // Checks a header and node words as the loader does (for buffers from
 // anywhere: a network, an edit). Success means any traversal stays in range.
