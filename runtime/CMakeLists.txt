@@ -7,6 +7,7 @@ add_library(octaray_core
   src/svo.cpp
   src/svo_file.cpp
   src/svo_file_v1.cpp
+  src/surface_voxels.cpp
   src/builder.cpp
   src/child_blocks.cpp
   src/rebranch.cpp

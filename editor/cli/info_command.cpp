@@ -25,8 +25,7 @@ struct LevelRow {
   std::uint64_t blocks = 0, nodes = 0, leaves = 0, bytes = 0;
 };
 
-std::vector<LevelRow> level_rows(const Svo& svo) {
-  LevelCounts counts = svo.level_counts();
+std::vector<LevelRow> level_rows(const Svo& svo, const LevelCounts& counts) {
   int bits = svo.bits();
   std::vector<LevelRow> rows;
   for (std::size_t level = 0; level < counts.nodes.size(); ++level) {
@@ -49,8 +48,17 @@ double solid_percent(const Svo& svo, std::uint64_t solid) {
   return 100.0 * static_cast<double>(solid) / (grid * grid * grid);
 }
 
-Json info_json(const InfoOptions& opt, const Svo& svo, std::uint32_t version, std::uint64_t file_bytes, std::uint64_t solid,
-               const std::vector<LevelRow>& rows) {
+// What info prints besides the per-level rows.
+struct Figures {
+  std::uint32_t version = 0;
+  std::uint64_t file_bytes = 0, solid = 0, surface = 0;
+};
+
+std::string per(std::uint64_t bytes, std::uint64_t count) {
+  return count == 0 ? "-" : fixed(static_cast<double>(bytes) / static_cast<double>(count), 2);
+}
+
+Json info_json(const InfoOptions& opt, const Svo& svo, const Figures& f, const std::vector<LevelRow>& rows) {
   const SvoHeader& h = svo.header();
   Json levels = Json::array();
   for (const LevelRow& r : rows) {
@@ -59,8 +67,8 @@ Json info_json(const InfoOptions& opt, const Svo& svo, std::uint32_t version, st
   }
   return Json{
       {"file", opt.file},
-      {"file_bytes", file_bytes},
-      {"version", version},
+      {"file_bytes", f.file_bytes},
+      {"version", f.version},
       {"branching", static_cast<std::uint32_t>(svo.branching())},
       {"depth", svo.depth()},
       {"levels", svo.levels()},
@@ -68,17 +76,19 @@ Json info_json(const InfoOptions& opt, const Svo& svo, std::uint32_t version, st
                   {"max", {h.bounds_max.x, h.bounds_max.y, h.bounds_max.z}}}},
       {"node_count", svo.node_count()},
       {"bytes", svo.byte_size()},
-      {"solid_voxels", solid},
+      {"solid_voxels", f.solid},
+      {"surface_voxels", f.surface},
+      {"bytes_per_surface_voxel", f.surface == 0 ? 0.0 : static_cast<double>(svo.byte_size()) / static_cast<double>(f.surface)},
       {"per_level", levels},
   };
 }
 
-void print_info(const InfoOptions& opt, const Svo& svo, std::uint32_t version, std::uint64_t file_bytes, std::uint64_t solid,
-                const std::vector<LevelRow>& rows) {
+void print_info(const InfoOptions& opt, const Svo& svo, const Figures& f, const std::vector<LevelRow>& rows) {
+  const std::uint32_t version = f.version;  // named in the version line below
   const SvoHeader& h = svo.header();
   std::uint64_t grid = 1ull << svo.depth();
   print_fields(stdout, {
-      {"file", opt.file + "  " + bytes_with_human(file_bytes) + ", valid"},
+      {"file", opt.file + "  " + bytes_with_human(f.file_bytes) + ", valid"},
       {"version", version == OCTARAY_FORMAT_VERSION
                       ? std::to_string(version)
                       : std::to_string(version) + " (converted on load: `octaray build " + opt.file + " -o NEW.svo` writes version " +
@@ -89,7 +99,9 @@ void print_info(const InfoOptions& opt, const Svo& svo, std::uint32_t version, s
       {"bounds", vec_text(h.bounds_min) + " - " + vec_text(h.bounds_max)},
       {"nodes", std::to_string(svo.node_count()) + " (root included)"},
       {"node bytes", bytes_with_human(svo.byte_size())},
-      {"solid voxels", std::to_string(solid) + " (" + fixed(solid_percent(svo, solid), 2) + "% of the grid)"},
+      {"solid voxels", std::to_string(f.solid) + " (" + fixed(solid_percent(svo, f.solid), 2) + "% of the grid)"},
+      {"surface voxels", std::to_string(f.surface) + " (solid, a face open), " + per(svo.byte_size(), f.surface) +
+                             " node bytes each"},
   });
   std::printf("\n");
   Table table{{"level", "voxel edge", "blocks", "nodes", "solid leaves", "bytes"}, {}};
@@ -108,12 +120,13 @@ int run_info(const InfoOptions& opt) {
   if (ec) file_bytes = 0;
   Result<std::uint32_t> version = svo_file_version(opt.file);
   if (!version) return fail("info", version.error().message, k_exit_error);
-  std::uint64_t solid = svo->solid_voxels();
-  std::vector<LevelRow> rows = level_rows(*svo);
+  const LevelCounts counts = svo->level_counts();
+  Figures f{*version, file_bytes, svo->solid_voxels(counts), surface_voxels(*svo)};
+  std::vector<LevelRow> rows = level_rows(*svo, counts);
   if (opt.json) {
-    std::fputs(json_text(info_json(opt, *svo, *version, file_bytes, solid, rows)).c_str(), stdout);
+    std::fputs(json_text(info_json(opt, *svo, f, rows)).c_str(), stdout);
   } else {
-    print_info(opt, *svo, *version, file_bytes, solid, rows);
+    print_info(opt, *svo, f, rows);
   }
   return k_exit_ok;
 }

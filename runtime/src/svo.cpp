@@ -43,7 +43,7 @@ std::uint32_t mask_words(int bits) { return bits == 1 ? 1u : OCTARAY_MASK_WORDS(
 // Every distinct block reachable from the root once, depth first: f(block,
 // level of its children). Blocks precede their parents, so the walk ends.
 template <class F>
-void for_each_block(const Svo& svo, F&& f) {
+void for_each_block(const Svo& svo, F&& f, bool* shared = nullptr) {
   if (svo.root().is_leaf()) return;
   std::span<const std::uint32_t> words = svo.words();
   const int bits = svo.bits();
@@ -54,7 +54,10 @@ void for_each_block(const Svo& svo, F&& f) {
     auto [child, level] = todo.back();
     todo.pop_back();
     ChildBlock block = child_block(words, child, bits);
-    if (seen[block.offset]) continue;
+    if (seen[block.offset]) {
+      if (shared) *shared = true;
+      continue;
+    }
     seen[block.offset] = true;
     f(block, level);
     for (std::uint32_t s = 0; s < width; ++s) {
@@ -266,7 +269,9 @@ LevelCounts Svo::level_counts() const {
   // the first level it is reached from.
   const std::uint32_t mw = mask_words(bits());
   if (bits() == 1) counts.words[0] = words_.size() - root().child;
-  for_each_block(*this, [&](const ChildBlock& block, int level) {
+  for_each_block(
+      *this,
+      [&](const ChildBlock& block, int level) {
     auto l = static_cast<std::size_t>(level);
     ++counts.blocks[l];
     counts.words[l] += block_word_count(words_, block);
@@ -274,11 +279,14 @@ LevelCounts Svo::level_counts() const {
       counts.nodes[l] += bit_count(block.a[w] | block.b[w]);
       counts.leaves[l] += bit_count((block.a[w] | block.b[w]) & ~(block.a[w] & block.b[w]));
     }
-  });
+      },
+      &counts.shared);
   return counts;
 }
 
-std::uint64_t Svo::solid_voxels() const {
+std::uint64_t Svo::solid_voxels() const { return solid_voxels(level_counts()); }
+
+std::uint64_t Svo::solid_voxels(const LevelCounts& counts) const {
   const int b = bits();
   const std::uint64_t grid = std::uint64_t{1} << depth();
   if (root().is_leaf()) return root().payload == k_empty ? 0 : grid * grid * grid;
@@ -289,8 +297,7 @@ std::uint64_t Svo::solid_voxels() const {
     std::uint64_t edge = std::uint64_t{1} << ((levels() - level) * b);
     return edge * edge * edge;
   };
-  if (!shares_blocks()) {  // every stored leaf once: the per-level counts say it all
-    LevelCounts counts = level_counts();
+  if (!counts.shared) {  // every stored leaf once: the per-level counts say it all
     std::uint64_t sum = 0;
     for (int level = 1; level <= levels(); ++level) sum += counts.leaves[static_cast<std::size_t>(level)] * cube(level);
     return sum;

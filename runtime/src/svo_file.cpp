@@ -11,7 +11,7 @@
 //   64 u32      interior payload (of hidden children; 0: none)
 //   68 u32      0 (reserved)
 //   72 u32[]    node buffer
-//   .. u64      FNV-1a 64 of every byte before it
+//   .. u64      XXH3 64 of every byte before it
 #include "octaray/svo_file.hpp"
 
 #include "bit_count.hpp"
@@ -29,6 +29,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 namespace octaray {
 namespace {
 
@@ -37,6 +40,18 @@ static_assert(std::endian::native == std::endian::little, "octaray files are lit
 constexpr char k_magic[8] = {'O', 'C', 'T', 'A', 'S', 'V', 'O', '\0'};
 constexpr std::size_t k_header_bytes = 72;
 constexpr std::size_t k_checksum_bytes = 8;
+
+// XXH3 (64-bit) of the bytes given so far, fed in pieces: the checksum
+// of a version 2 file (xxhash.h inlined: no library to link).
+class Checksum {
+ public:
+  Checksum() { XXH3_64bits_reset(&state_); }
+  void add(const std::uint8_t* data, std::size_t n) { XXH3_64bits_update(&state_, data, n); }
+  std::uint64_t value() const { return XXH3_64bits_digest(&state_); }
+
+ private:
+  XXH3_state_t state_;
+};
 
 template <class T>
 void put(std::vector<std::uint8_t>& out, std::size_t at, T value) {
@@ -78,7 +93,13 @@ class Checker {
     }
     ChildBlock block;
     block.bits = bits_;
-    const std::string where = bits_ == 1 ? "child word " + str(c) : "block at word " + str(c);
+    // Named only when a check fails (most blocks pass every one).
+    struct Where {
+      int bits;
+      std::uint32_t c;
+      operator std::string() const { return bits == 1 ? "child word " + str(c) : "block at word " + str(c); }
+      std::string operator+(const std::string& rest) const { return std::string(*this) + rest; }
+    } const where{bits_, c};
     if (bits_ == 1) {
       const std::uint32_t word = words_[c], link = word >> 16;
       block.a[0] = word & 0xFFu, block.b[0] = (word >> 8) & 0xFFu;
@@ -135,6 +156,7 @@ class Checker {
       if (words_[at] == k_empty) return Error{where + ": stored child with empty payload at word " + str(at)};
     }
     if (!claimed_[block.offset]) {
+      nodes_ += solid;
       for (std::uint64_t at = block.offset; at < end; ++at) {
         if (claimed_[at]) return Error{where + ": its block overlaps another at word " + str(at)};
         claimed_[at] = true;
@@ -158,6 +180,8 @@ class Checker {
   }
 
   std::uint64_t claimed_words() const { return claimed_words_; }
+  // Nodes of the distinct blocks checked (stored_node_count()).
+  std::uint64_t nodes() const { return nodes_; }
 
  private:
   const SvoHeader& h_;
@@ -165,7 +189,7 @@ class Checker {
   int bits_;
   std::vector<std::uint8_t> height_;
   std::vector<bool> claimed_;
-  std::uint64_t claimed_words_ = 0;
+  std::uint64_t claimed_words_ = 0, nodes_ = 0;
 };
 
 }  // namespace
@@ -215,7 +239,7 @@ Status validate_svo(const SvoHeader& h, std::span<const std::uint32_t> words) {
   if (checker.claimed_words() + root_words != words.size()) {
     return Error{str(words.size() - checker.claimed_words() - root_words) + " node words belong to no block"};
   }
-  std::uint64_t stored = stored_node_count(h, words);
+  const std::uint64_t stored = checker.nodes();
   if (h.node_count != stored + 1) {
     return Error{"node count " + str(h.node_count) + " does not match the " + str(stored + 1) + " nodes stored"};
   }
@@ -263,7 +287,9 @@ std::vector<std::uint8_t> serialize_svo(const Svo& svo) {
   out.resize(k_header_bytes + words.size() * 4 + k_checksum_bytes);
   if (!words.empty()) std::memcpy(out.data() + k_header_bytes, words.data(), words.size() * 4);
   std::size_t body = out.size() - k_checksum_bytes;
-  put(out, body, fnv1a(out.data(), body));
+  Checksum sum;
+  sum.add(out.data(), body);
+  put(out, body, sum.value());
   return out;
 }
 
@@ -331,7 +357,9 @@ Result<Svo> deserialize_svo(std::span<const std::uint8_t> in, const std::string&
   if (!head) return head.error();
   if (head->version1) return converted(in, what);
   std::size_t body = in.size() - k_checksum_bytes;
-  if (fnv1a(in.data(), body) != get<std::uint64_t>(in, body)) return fault(what, "checksum mismatch (file is corrupt)");
+  Checksum sum;
+  sum.add(in.data(), body);
+  if (sum.value() != get<std::uint64_t>(in, body)) return fault(what, "checksum mismatch (file is corrupt)");
   std::vector<std::uint32_t> words(head->word_count);
   if (!words.empty()) std::memcpy(words.data(), in.data() + k_header_bytes, words.size() * 4);
   return finish(head->header, std::move(words), what);
@@ -346,17 +374,19 @@ Status save_svo(const Svo& svo, const std::filesystem::path& path, const std::at
   if (!file) return file.error();
   auto text = [](const std::uint8_t* p, std::size_t n) { return std::string_view(reinterpret_cast<const char*>(p), n); };
   std::vector<std::uint8_t> head = header_bytes(svo);
-  std::uint64_t sum = fnv1a(head.data(), head.size());
+  Checksum sum;
+  sum.add(head.data(), head.size());
   if (Status s = file->write(text(head.data(), head.size())); !s) return s;
   const auto* words = reinterpret_cast<const std::uint8_t*>(svo.words().data());
   const std::size_t bytes = svo.words().size() * 4;
   constexpr std::size_t k_piece = std::size_t{1} << 20;
   for (std::size_t at = 0; at < bytes; at += k_piece) {
     std::size_t n = std::min(k_piece, bytes - at);
-    sum = fnv1a(words + at, n, sum);
+    sum.add(words + at, n);
     if (Status s = file->write(text(words + at, n)); !s) return s;
   }
-  if (Status s = file->write(text(reinterpret_cast<const std::uint8_t*>(&sum), sizeof sum)); !s) return s;
+  const std::uint64_t total = sum.value();
+  if (Status s = file->write(text(reinterpret_cast<const std::uint8_t*>(&total), sizeof total)); !s) return s;
   return file->commit();
 }
 
@@ -413,18 +443,19 @@ Result<Svo> load_svo(const std::filesystem::path& path) {
   std::vector<std::uint32_t> words;
   words.reserve(head->word_count);
   advise_huge_pages(words.data(), words.capacity() * 4);
-  std::uint64_t sum = fnv1a(header.data(), header.size());
+  Checksum sum;
+  sum.add(header.data(), header.size());
   std::vector<std::uint32_t> chunk(std::min<std::size_t>(head->word_count, std::size_t{1} << 16));
   for (std::size_t left = head->word_count; left > 0;) {
     std::size_t n = std::min(left, chunk.size());
     if (!read(chunk.data(), n * 4)) return Error{what + ": read failed"};
-    sum = fnv1a(reinterpret_cast<const std::uint8_t*>(chunk.data()), n * 4, sum);
+    sum.add(reinterpret_cast<const std::uint8_t*>(chunk.data()), n * 4);
     words.insert(words.end(), chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(n));
     left -= n;
   }
   std::uint64_t stored = 0;
   if (!read(&stored, sizeof stored)) return Error{what + ": read failed"};
-  if (sum != stored) return fault(what, "checksum mismatch (file is corrupt)");
+  if (sum.value() != stored) return fault(what, "checksum mismatch (file is corrupt)");
   return finish(head->header, std::move(words), what);
 }
 

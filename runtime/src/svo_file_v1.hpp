@@ -12,7 +12,7 @@
 namespace octaray {
 
 // FNV-1a 64 of `n` bytes; `h` carries the sum of the bytes before `data`
-// (a file read in pieces). The checksum of both file versions.
+// (a file read in pieces). The checksum of version 1 files.
 inline std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
   for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
   return h;

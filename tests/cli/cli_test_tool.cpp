@@ -16,6 +16,9 @@
 #include <string>
 #include <vector>
 
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 namespace {
 
 // Voxel (i,j,k) of a 2^D grid is solid iff its centre c = ((i,j,k)+0.5)/2^D
@@ -91,8 +94,7 @@ int fractal_dag(const std::string& out) {
   std::uint32_t fields[] = {2, 8, 20, 20, solid, root_word, 20 * 8 + 1, static_cast<std::uint32_t>(words.size()), 0, 0, 0, one, one, one};
   for (std::size_t i = 0; i < std::size(fields); ++i) put32(8 + 4 * i, fields[i]);
   std::memcpy(bytes.data() + 72, words.data(), words.size() * 4);
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::size_t i = 0; i + 8 < bytes.size(); ++i) h = (h ^ static_cast<std::uint8_t>(bytes[i])) * 0x100000001b3ull;
+  const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size() - 8);  // the checksum of format 2
   std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
   return write(out, bytes) ? 0 : 1;
 }

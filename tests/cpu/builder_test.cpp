@@ -91,6 +91,40 @@ TEST(Builder, MatchesBruteForceAndIsCanonical) {
   }
 }
 
+// surface_voxels() (tiles of 32^3 filled from the tree) against a
+// voxel-by-voxel count of solid voxels with an empty or outside face
+// neighbour: depths below, at and above one tile, every branching, DAGs.
+TEST(Builder, SurfaceVoxelsIsTheVoxelByVoxelCount) {
+  for (int depth : {1, 4, 5, 6}) {
+    for (auto& gen : random_generators(3 + depth, depth)) {
+      for (Branching br : k_branchings) {
+        for (bool dag : {false, true}) {
+          Svo svo = build_ok(*gen, {.depth = depth, .branching = br, .dag = dag});
+          const int n = 1 << depth;
+          std::vector<bool> solid(static_cast<std::size_t>(n) * n * n);
+          auto at = [&](int x, int y, int z) {
+            return x >= 0 && y >= 0 && z >= 0 && x < n && y < n && z < n && solid[(static_cast<std::size_t>(z) * n + y) * n + x];
+          };
+          for (int z = 0; z < n; ++z)
+            for (int y = 0; y < n; ++y)
+              for (int x = 0; x < n; ++x) solid[(static_cast<std::size_t>(z) * n + y) * n + x] = svo.payload_at({x, y, z}) != k_empty;
+          std::uint64_t count = 0;
+          for (int z = 0; z < n; ++z)
+            for (int y = 0; y < n; ++y)
+              for (int x = 0; x < n; ++x) {
+                count += at(x, y, z) && !(at(x - 1, y, z) && at(x + 1, y, z) && at(x, y - 1, z) && at(x, y + 1, z) &&
+                                          at(x, y, z - 1) && at(x, y, z + 1));
+              }
+          EXPECT_EQ(surface_voxels(svo), count) << "depth " << depth << " branching " << static_cast<int>(br) << " dag " << dag;
+        }
+      }
+    }
+  }
+  auto sphere = procgen::make_scene("sphere");
+  ASSERT_TRUE(sphere.ok());
+  EXPECT_GT(surface_voxels(build_ok(**sphere, {.depth = 7})), 0u);
+}
+
 // solid_voxels() (a sum over leaves for a tree, over shared blocks for a
 // DAG) against a voxel-by-voxel count, at odd depths too (partial top levels).
 TEST(Builder, SolidVoxelsIsTheVoxelByVoxelCount) {

@@ -117,7 +117,9 @@ TEST(SvoFile, Version1FilesAreConvertedOnLoad) {
         ASSERT_TRUE(loaded.ok()) << loaded.error().message;
         EXPECT_EQ(loaded->node_count(), built->node_count());
         EXPECT_EQ(loaded->shares_blocks(), built->shares_blocks());
-        if (gen == scene->get() && !dag) EXPECT_EQ(serialize_svo(*loaded), serialize_svo(*built));
+        if (gen == scene->get() && !dag) {
+          EXPECT_EQ(serialize_svo(*loaded), serialize_svo(*built));
+        }
         for (int z = 0; z < 32; ++z)
           for (int y = 0; y < 32; ++y)
             for (int x = 0; x < 32; ++x)

@@ -26,7 +26,8 @@ Svo with_words(const Svo& svo, std::vector<std::uint32_t> words) { return Svo(sv
 std::vector<std::uint32_t> random_words(std::size_t count, std::uint32_t seed, double zeros = 0.0) {
   std::mt19937 rng(seed);
   std::bernoulli_distribution zero(zeros);
-  const std::uint32_t pool[4] = {rng(), rng(), rng(), rng()};
+  std::uint32_t pool[4];
+  for (std::uint32_t& p : pool) p = static_cast<std::uint32_t>(rng());
   std::vector<std::uint32_t> words(count);
   for (std::uint32_t& w : words) {
     if (zero(rng)) {

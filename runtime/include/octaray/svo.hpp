@@ -52,6 +52,7 @@ struct LevelCounts {
   std::vector<std::uint64_t> leaves;  // solid childless nodes at each level
   std::vector<std::uint64_t> blocks;  // child blocks holding that level's nodes
   std::vector<std::uint64_t> words;   // node words of those blocks (level 0: the root's child word)
+  bool shared = false;                // some block is reached from several parents (a DAG)
 };
 
 // An immutable sparse voxel octree. Thread-safety: const methods are safe
@@ -89,11 +90,19 @@ class Svo {
   // Per-level node/leaf counts and the solid volume in finest voxels.
   LevelCounts level_counts() const;
   std::uint64_t solid_voxels() const;
+  // The same from counts level_counts() gave (no walk of a tree again).
+  std::uint64_t solid_voxels(const LevelCounts& counts) const;
 
  private:
   SvoHeader header_;
   std::vector<std::uint32_t> words_;
 };
+
+// Solid voxels with a face neighbour that is empty or outside the grid:
+// what rays from outside can meet (the figure bytes per surface voxel
+// divide by). Counted in 32^3 tiles where the tree is neither empty nor
+// solid through, on all cores (0.8 s for the depth-12 sphere on 2).
+std::uint64_t surface_voxels(const Svo& svo);
 
 // A box of finest voxels [lo, hi) (empty when lo >= hi on any axis).
 struct CellBox {
@@ -116,7 +125,7 @@ std::uint64_t expanded_node_count(const Svo& svo);
 struct ChildBlock {
   int bits = 1;
   std::uint32_t offset = 0;  // first word of the block
-  std::uint32_t a[16]{}, b[16]{};
+  std::uint32_t a[16], b[16];  // only the mask words of `bits` are set and read
 
   bool solid(std::uint32_t s) const { return (((a[s >> 5] | b[s >> 5]) >> (s & 31u)) & 1u) != 0; }
   bool stored(std::uint32_t s) const { return ((b[s >> 5] >> (s & 31u)) & 1u) != 0; }
