@@ -367,6 +367,17 @@ Status report_reprojection(const BenchOptions& opt, Gpu& gpu, const Svo& b8, boo
   return {};
 }
 
+// What the same tree took in format version 1 (two words a node; a block's
+// header its mask words, at 512 also 8 prefix words), from its counts: the
+// figure version 2 is measured against, side by side in one run.
+std::uint64_t version1_bytes(const Svo& svo) {
+  const LevelCounts counts = svo.level_counts();
+  const std::uint64_t header = svo.bits() == 3 ? 24 : svo.bits() == 2 ? 2 : 1;
+  std::uint64_t words = 0;
+  for (std::size_t l = 1; l < counts.nodes.size(); ++l) words += counts.blocks[l] * header + 2 * counts.nodes[l];
+  return 4 * words;
+}
+
 // One scene of the protocol, printed as it goes; its JSON record.
 Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu, bool cpu) {
   bool mesh = editor::is_mesh_path(bs.name);
@@ -378,7 +389,10 @@ Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu
               mesh ? (", loaded in " + fixed(load_ms, 0) + " ms").c_str() : "");
   Json scene_json{{"scene", source->name}, {"depth", bs.depth}, {"dag", bs.dag}, {"load_ms", load_ms}, {"builds", Json::array()},
                   {"renders", Json::array()}};
-  Table builds{{"branching", "made by", "ms", "peak heap", "peak RSS", "nodes", "bytes", "shared blocks"}, {}};
+  Table builds{{"branching", "made by", "ms", "peak heap", "peak RSS", "nodes", "bytes", "bytes/leaf", "bytes/surface", "v1 bytes",
+                 "v1/v2", "shared blocks"},
+               {}};
+  std::uint64_t surface = 0;  // the same voxels at every branching: counted once
   Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
   std::optional<Svo> b8;
   for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
@@ -390,12 +404,21 @@ Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu
                      : rebranch(*b8, {.branching = b, .dag = bs.dag}, &stats);
     if (!svo) return svo.error();
     const char* made_by = built ? "build" : "rebranch b8";
+    if (built) surface = surface_voxels(*svo);
+    std::uint64_t leaves = 0;
+    for (std::uint64_t n : stats.leaves_per_level) leaves += n;
+    const std::uint64_t v1 = version1_bytes(*svo);
+    auto per = [&](std::uint64_t count) { return count == 0 ? 0.0 : static_cast<double>(stats.bytes) / static_cast<double>(count); };
     builds.rows.push_back({std::to_string(static_cast<int>(b)), made_by, fixed(stats.wall_ms, 0),
                            human_bytes(stats.peak_builder_bytes), human_bytes(stats.peak_rss_bytes),
-                           std::to_string(stats.nodes), human_bytes(stats.bytes), std::to_string(stats.shared_blocks)});
+                           std::to_string(stats.nodes), human_bytes(stats.bytes), fixed(per(leaves), 2), fixed(per(surface), 2),
+                           human_bytes(v1), fixed(stats.bytes == 0 ? 0.0 : static_cast<double>(v1) / static_cast<double>(stats.bytes), 2),
+                           std::to_string(stats.shared_blocks)});
     scene_json["builds"].push_back({{"branching", static_cast<int>(b)}, {"made_by", made_by}, {"wall_ms", stats.wall_ms},
                                     {"peak_builder_bytes", stats.peak_builder_bytes}, {"peak_rss_bytes", stats.peak_rss_bytes},
-                                    {"nodes", stats.nodes}, {"bytes", stats.bytes}, {"shared_blocks", stats.shared_blocks}});
+                                    {"nodes", stats.nodes}, {"bytes", stats.bytes}, {"leaves", leaves}, {"surface_voxels", surface},
+                                    {"bytes_per_leaf", per(leaves)}, {"bytes_per_surface_voxel", per(surface)},
+                                    {"version1_bytes", v1}, {"shared_blocks", stats.shared_blocks}});
     bool gpu_rows = gpu.renderer && upload_for_rows(gpu, *svo, scene_json["builds"].back());
     if (Status st = measure_renders(opt, *svo, gpu_rows ? &gpu : nullptr, cpu, mesh, renders, scene_json); !st) {
       return st.error();

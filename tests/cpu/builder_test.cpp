@@ -125,6 +125,53 @@ TEST(Builder, SurfaceVoxelsIsTheVoxelByVoxelCount) {
   EXPECT_GT(surface_voxels(build_ok(**sphere, {.depth = 7})), 0u);
 }
 
+// The compact format's size is its arithmetic (layout.h): counted through
+// Svo::child only, a sphere at depth 7 takes at branching 8 one payload
+// word per inner node and per leaf whose payload is not the interior one,
+// one child word per inner node below the root and the root's own (no far
+// words in a tree this small); at 64 and 512 also each block's header. Its
+// bytes per surface voxel follow, and are what version 1 needed at most.
+TEST(Builder, CompactBytesAreTheFormatsArithmetic) {
+  auto sphere = procgen::make_scene("sphere");
+  ASSERT_TRUE(sphere.ok());
+  for (Branching br : k_branchings) {
+    Svo svo = build_ok(**sphere, {.depth = 7, .branching = br});
+    const std::uint32_t width = 1u << (3 * svo.bits());
+    std::uint64_t inner = 0, stored_leaves = 0, hidden = 0, blocks = 0, nodes = 1;
+    auto walk = [&](auto&& self, const Node& node) -> void {
+      ++blocks;
+      for (std::uint32_t s = 0; s < width; ++s) {
+        const Node c = svo.child(node, s);
+        if (c.payload == k_empty) continue;
+        ++nodes;
+        if (!c.is_leaf()) {
+          ++inner;
+          self(self, c);
+        } else if (c.payload == svo.header().interior) {
+          ++hidden;
+        } else {
+          ++stored_leaves;
+        }
+      }
+    };
+    ASSERT_FALSE(svo.root().is_leaf());
+    walk(walk, svo.root());
+    ASSERT_NE(svo.header().interior, k_empty);  // the scene names its interior payload
+    EXPECT_GT(hidden, 0u);
+    const std::uint64_t header = OCTARAY_BLOCK_HEADER_WORDS(svo.bits());
+    const std::uint64_t words = inner + stored_leaves + inner + blocks * header + (br == Branching::b8 ? 1 : 0);
+    EXPECT_EQ(svo.byte_size(), 4 * words) << static_cast<int>(br);
+    EXPECT_EQ(svo.node_count(), nodes);
+    const std::uint64_t v1_header = br == Branching::b512 ? 24 : br == Branching::b64 ? 2 : 1;
+    const std::uint64_t v1_bytes = 4 * (blocks * v1_header + 2 * (nodes - 1));
+    const double per_surface = static_cast<double>(svo.byte_size()) / static_cast<double>(surface_voxels(svo));
+    std::printf("[ COMPACT  ] sphere d7 b%d: %llu bytes (version 1 %llu, %.2fx), %.2f bytes per surface voxel\n",
+                static_cast<int>(br), static_cast<unsigned long long>(svo.byte_size()), static_cast<unsigned long long>(v1_bytes),
+                static_cast<double>(v1_bytes) / static_cast<double>(svo.byte_size()), per_surface);
+    EXPECT_LT(svo.byte_size() * 2, v1_bytes);
+  }
+}
+
 // solid_voxels() (a sum over leaves for a tree, over shared blocks for a
 // DAG) against a voxel-by-voxel count, at odd depths too (partial top levels).
 TEST(Builder, SolidVoxelsIsTheVoxelByVoxelCount) {
