@@ -392,7 +392,7 @@ Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu
   Table builds{{"branching", "made by", "ms", "peak heap", "peak RSS", "nodes", "bytes", "bytes/leaf", "bytes/surface", "v1 bytes",
                  "v1/v2", "shared blocks"},
                {}};
-  std::uint64_t surface = 0;  // the same voxels at every branching: counted once
+  std::uint64_t surface = 0;  // the same voxels at every branching: counted once (0: too many to count)
   Table renders{{"backend", "branching", "LOD", "beam", "ms", "Mrays/s", "rays", "iterations/pixel", "beam steps/pixel"}, {}};
   std::optional<Svo> b8;
   for (Branching b : {Branching::b8, Branching::b64, Branching::b512}) {
@@ -404,7 +404,7 @@ Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu
                      : rebranch(*b8, {.branching = b, .dag = bs.dag}, &stats);
     if (!svo) return svo.error();
     const char* made_by = built ? "build" : "rebranch b8";
-    if (built) surface = surface_voxels(*svo);
+    if (built) surface = surface_voxels(*svo).value_or(0);
     std::uint64_t leaves = 0;
     for (std::uint64_t n : stats.leaves_per_level) leaves += n;
     const std::uint64_t v1 = version1_bytes(*svo);

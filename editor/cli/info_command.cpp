@@ -51,7 +51,8 @@ double solid_percent(const Svo& svo, std::uint64_t solid) {
 // What info prints besides the per-level rows.
 struct Figures {
   std::uint32_t version = 0;
-  std::uint64_t file_bytes = 0, solid = 0, surface = 0;
+  std::uint64_t file_bytes = 0, solid = 0;
+  std::optional<std::uint64_t> surface;  // empty: too many tiles to count
 };
 
 std::string per(std::uint64_t bytes, std::uint64_t count) {
@@ -77,8 +78,9 @@ Json info_json(const InfoOptions& opt, const Svo& svo, const Figures& f, const s
       {"node_count", svo.node_count()},
       {"bytes", svo.byte_size()},
       {"solid_voxels", f.solid},
-      {"surface_voxels", f.surface},
-      {"bytes_per_surface_voxel", f.surface == 0 ? 0.0 : static_cast<double>(svo.byte_size()) / static_cast<double>(f.surface)},
+      {"surface_voxels", f.surface ? Json(*f.surface) : Json(nullptr)},
+      {"bytes_per_surface_voxel", f.surface && *f.surface > 0 ? Json(static_cast<double>(svo.byte_size()) / static_cast<double>(*f.surface))
+                                                             : Json(nullptr)},
       {"per_level", levels},
   };
 }
@@ -100,8 +102,9 @@ void print_info(const InfoOptions& opt, const Svo& svo, const Figures& f, const 
       {"nodes", std::to_string(svo.node_count()) + " (root included)"},
       {"node bytes", bytes_with_human(svo.byte_size())},
       {"solid voxels", std::to_string(f.solid) + " (" + fixed(solid_percent(svo, f.solid), 2) + "% of the grid)"},
-      {"surface voxels", std::to_string(f.surface) + " (solid, a face open), " + per(svo.byte_size(), f.surface) +
-                             " node bytes each"},
+      {"surface voxels", f.surface ? std::to_string(*f.surface) + " (solid, a face open), " + per(svo.byte_size(), *f.surface) +
+                                         " node bytes each"
+                                   : "not counted (more than " + std::to_string(k_max_surface_tiles) + " tiles of 32^3 voxels)"},
   });
   std::printf("\n");
   Table table{{"level", "voxel edge", "blocks", "nodes", "solid leaves", "bytes"}, {}};

@@ -24,13 +24,14 @@ constexpr int k_tile_log2 = 5;
 
 class SurfaceCounter {
  public:
-  explicit SurfaceCounter(const Svo& svo)
+  SurfaceCounter(const Svo& svo, std::uint64_t max_tiles)
       : svo_(svo), bits_(svo.bits()), grid_(1 << svo.depth()), tile_log2_(std::min(k_tile_log2, svo.depth())),
-        tile_(1 << tile_log2_) {}
+        tile_(1 << tile_log2_), max_tiles_(max_tiles) {}
 
   // The tiles first (one walk), then each counted on its own, in parallel.
-  std::uint64_t count() {
+  std::optional<std::uint64_t> count() {
     walk(svo_.root(), glm::ivec3(0), svo_.levels() * bits_);
+    if (over_) return std::nullopt;
     return tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, tiles_.size(), 16), std::uint64_t{0},
         [&](const tbb::blocked_range<std::size_t>& range, std::uint64_t sum) {
@@ -45,7 +46,12 @@ class SurfaceCounter {
   // The node at `origin` of edge 2^log2: tiles where its voxels may be on
   // the surface.
   void walk(const Node& node, glm::ivec3 origin, int log2) {
-    if (node.payload == k_empty) return;
+    if (node.payload == k_empty || over_) return;
+    // Past the budget (of tiles, and of nodes walked to find them) the walk stops.
+    if (tiles_.size() > max_tiles_ || ++walked_ > 64 * max_tiles_) {
+      over_ = true;
+      return;
+    }
     if (origin.x >= grid_ || origin.y >= grid_ || origin.z >= grid_) return;
     if (log2 <= tile_log2_) return tiles_.push_back(origin & ~(tile_ - 1));
     if (node.is_leaf()) {  // only tiles along its faces with something not solid beyond
@@ -59,14 +65,29 @@ class SurfaceCounter {
         lo[a] = hi[a], up[a] = hi[a] + 1;
         open[a][1] = !solid_box(lo, up);
       }
-      for (int z = 0; z < n.z; ++z)
-        for (int y = 0; y < n.y; ++y)
-          for (int x = 0; x < n.x; ++x) {
-            const glm::ivec3 t{x, y, z};
-            bool wanted = false;
-            for (int a = 0; a < 3; ++a) wanted = wanted || (t[a] == 0 && open[a][0]) || (t[a] == n[a] - 1 && open[a][1]);
-            if (wanted) tiles_.push_back(origin + t * tile_);
+      // The tiles of each open face, each tile once: not again where it lies
+      // on an open face met before (a lower axis, or the same layer).
+      auto on_open = [&](glm::ivec3 t, int axis) {
+        return (t[axis] == 0 && open[axis][0]) || (t[axis] == n[axis] - 1 && open[axis][1]);
+      };
+      for (int a = 0; a < 3; ++a) {
+        for (int side = 0; side < 2; ++side) {
+          if (!open[a][side] || (side == 1 && n[a] == 1 && open[a][0])) continue;
+          const int u = (a + 1) % 3, v = (a + 2) % 3;
+          glm::ivec3 t(0);
+          t[a] = side == 0 ? 0 : n[a] - 1;
+          for (t[v] = 0; t[v] < n[v]; ++t[v]) {
+            for (t[u] = 0; t[u] < n[u]; ++t[u]) {
+              if ((u < a && on_open(t, u)) || (v < a && on_open(t, v))) continue;
+              if (tiles_.size() > max_tiles_) {
+                over_ = true;
+                return;
+              }
+              tiles_.push_back(origin + t * tile_);
+            }
           }
+        }
+      }
       return;
     }
     const ChildBlock block = child_block(svo_.words(), node.child, bits_);
@@ -182,14 +203,16 @@ class SurfaceCounter {
 
   const Svo& svo_;
   int bits_, grid_, tile_log2_, tile_;
+  std::uint64_t max_tiles_, walked_ = 0;
+  bool over_ = false;
   std::vector<glm::ivec3> tiles_;
 };
 
 }  // namespace
 
-std::uint64_t surface_voxels(const Svo& svo) {
+std::optional<std::uint64_t> surface_voxels(const Svo& svo, std::uint64_t max_tiles) {
   if (svo.depth() < 1) return 0;
-  return SurfaceCounter(svo).count();
+  return SurfaceCounter(svo, max_tiles).count();
 }
 
 }  // namespace octaray

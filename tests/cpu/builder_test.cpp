@@ -115,14 +115,16 @@ TEST(Builder, SurfaceVoxelsIsTheVoxelByVoxelCount) {
                 count += at(x, y, z) && !(at(x - 1, y, z) && at(x + 1, y, z) && at(x, y - 1, z) && at(x, y + 1, z) &&
                                           at(x, y, z - 1) && at(x, y, z + 1));
               }
-          EXPECT_EQ(surface_voxels(svo), count) << "depth " << depth << " branching " << static_cast<int>(br) << " dag " << dag;
+          EXPECT_EQ(surface_voxels(svo), std::optional<std::uint64_t>(count)) << "depth " << depth << " branching " << static_cast<int>(br) << " dag " << dag;
         }
       }
     }
   }
   auto sphere = procgen::make_scene("sphere");
   ASSERT_TRUE(sphere.ok());
-  EXPECT_GT(surface_voxels(build_ok(**sphere, {.depth = 7})), 0u);
+  EXPECT_GT(surface_voxels(build_ok(**sphere, {.depth = 7})).value_or(0), 0u);
+  // A budget of tiles too small gives no count, not a wrong one.
+  EXPECT_EQ(surface_voxels(build_ok(**sphere, {.depth = 7}), 2), std::nullopt);
 }
 
 // The compact format's size is its arithmetic (layout.h): counted through
@@ -164,7 +166,7 @@ TEST(Builder, CompactBytesAreTheFormatsArithmetic) {
     EXPECT_EQ(svo.node_count(), nodes);
     const std::uint64_t v1_header = br == Branching::b512 ? 24 : br == Branching::b64 ? 2 : 1;
     const std::uint64_t v1_bytes = 4 * (blocks * v1_header + 2 * (nodes - 1));
-    const double per_surface = static_cast<double>(svo.byte_size()) / static_cast<double>(surface_voxels(svo));
+    const double per_surface = static_cast<double>(svo.byte_size()) / static_cast<double>(surface_voxels(svo).value_or(0));
     std::printf("[ COMPACT  ] sphere d7 b%d: %llu bytes (version 1 %llu, %.2fx), %.2f bytes per surface voxel\n",
                 static_cast<int>(br), static_cast<unsigned long long>(svo.byte_size()), static_cast<unsigned long long>(v1_bytes),
                 static_cast<double>(v1_bytes) / static_cast<double>(svo.byte_size()), per_surface);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 #include <glm/vec3.hpp>
@@ -12,6 +13,10 @@
 #include "octaray/result.hpp"
 
 namespace octaray {
+
+// surface_voxels() counts up to this many 32^3 tiles (the depth-12 sphere
+// takes some 300,000).
+inline constexpr std::uint64_t k_max_surface_tiles = std::uint64_t{1} << 22;
 
 // Tree broadening: children per node.
 enum class Branching : std::uint32_t { b8 = 8, b64 = 64, b512 = 512 };
@@ -101,8 +106,10 @@ class Svo {
 // Solid voxels with a face neighbour that is empty or outside the grid:
 // what rays from outside can meet (the figure bytes per surface voxel
 // divide by). Counted in 32^3 tiles where the tree is neither empty nor
-// solid through, on all cores (0.8 s for the depth-12 sphere on 2).
-std::uint64_t surface_voxels(const Svo& svo);
+// solid through, on all cores (0.8 s for the depth-12 sphere on 2). Empty
+// (not counted) past `max_tiles` tiles: a small DAG can stand for 2^60
+// voxels and 2^40 on its surface.
+std::optional<std::uint64_t> surface_voxels(const Svo& svo, std::uint64_t max_tiles = k_max_surface_tiles);
 
 // A box of finest voxels [lo, hi) (empty when lo >= hi on any axis).
 struct CellBox {
