@@ -9,8 +9,11 @@
 //   build    branching 8 built from the scene, 64 and 512 rebranched from
 //            it (the bytes a build would write, without sampling again):
 //            wall time, peak heap, process peak RSS so far, nodes, bytes,
-//            shared blocks; with --dag every tree is a DAG (the same images
-//            and counts, less memory).
+//            bytes per leaf and surface voxel, version 1's bytes, shared
+//            blocks; with --dag every tree is a DAG (the same images and
+//            counts, less memory). The generator's cost: ns per sample()
+//            and classify() call and their share of the builder's time, from
+//            a build two levels coarser with every call timed.
 //   render   per backend (cpu; gpu where a GL 4.5 context exists), per
 //            branching, LOD off (bias 0) / on (bias 1), beam off/on: the
 //            fixed view of the golden images, --width x --height (default
@@ -28,6 +31,7 @@
 //   header   CPU threads and the GPU (GL_RENDERER, version, EGL platform);
 //            the protocol's total time at the end.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +40,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <tbb/task_arena.h>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -367,6 +373,58 @@ Status report_reprojection(const BenchOptions& opt, Gpu& gpu, const Svo& b8, boo
   return {};
 }
 
+// A generator whose sample() and classify() calls are timed (a steady
+// clock read on each side, some 40 ns, counted in each call's cost).
+class TimedGenerator final : public Generator {
+ public:
+  explicit TimedGenerator(const Generator& inner) : inner_(inner) {}
+  Payload sample(glm::ivec3 v, int depth) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Payload p = inner_.sample(v, depth);
+    sample_ns_.fetch_add(elapsed_ns(t0), std::memory_order_relaxed);
+    return p;
+  }
+  Classification classify(VoxelBox box, int depth) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Classification c = inner_.classify(box, depth);
+    classify_ns_.fetch_add(elapsed_ns(t0), std::memory_order_relaxed);
+    return c;
+  }
+  Payload interior_payload() const override { return inner_.interior_payload(); }
+  std::uint64_t sample_ns() const { return sample_ns_.load(); }
+  std::uint64_t classify_ns() const { return classify_ns_.load(); }
+
+ private:
+  static std::uint64_t elapsed_ns(std::chrono::steady_clock::time_point t0) {
+    return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const Generator& inner_;
+  mutable std::atomic<std::uint64_t> sample_ns_{0}, classify_ns_{0};
+};
+
+// What a scene's generator costs: a build two levels coarser than the
+// protocol's (its calls timed) gives ns per sample() and classify() call
+// and the share of the builder's thread time spent in them (the rest is
+// tree assembly).
+Json generator_cost(const Generator& generator, int depth) {
+  TimedGenerator timed(generator);
+  const int coarser = std::max(1, depth - 2);
+  BuildStats stats;
+  auto svo = build(timed, {.depth = coarser}, &stats);
+  if (!svo) return Json(nullptr);
+  const double threads = tbb::this_task_arena::max_concurrency();
+  const double per_sample = stats.sample_calls == 0 ? 0.0 : static_cast<double>(timed.sample_ns()) / static_cast<double>(stats.sample_calls);
+  const double per_classify =
+      stats.classify_calls == 0 ? 0.0 : static_cast<double>(timed.classify_ns()) / static_cast<double>(stats.classify_calls);
+  const double share = static_cast<double>(timed.sample_ns() + timed.classify_ns()) / (stats.wall_ms * 1e6 * threads);
+  std::printf("generator at depth %d: sample() %.0f ns a call (%llu calls), classify() %.0f ns (%llu calls); the calls take %.0f%% "
+              "of the builder's thread time, tree assembly the rest\n",
+              coarser, per_sample, static_cast<unsigned long long>(stats.sample_calls), per_classify,
+              static_cast<unsigned long long>(stats.classify_calls), 100.0 * std::min(share, 1.0));
+  return {{"depth", coarser}, {"sample_ns", per_sample}, {"classify_ns", per_classify}, {"sample_calls", stats.sample_calls},
+          {"classify_calls", stats.classify_calls}, {"generator_share", share}, {"wall_ms", stats.wall_ms}};
+}
+
 // What the same tree took in format version 1 (two words a node; a block's
 // header its mask words, at 512 also 8 prefix words), from its counts: the
 // figure version 2 is measured against, side by side in one run.
@@ -426,6 +484,7 @@ Result<Json> bench_scene(const BenchOptions& opt, const BenchScene& bs, Gpu& gpu
     if (built) b8 = std::move(*svo);
   }
   builds.print(stdout);
+  scene_json["generator"] = generator_cost(*source->generator, bs.depth);
   std::printf("\n");
   renders.print(stdout);
   report_goal(scene_json, cpu ? "cpu" : "gpu");
