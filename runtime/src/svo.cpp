@@ -4,6 +4,7 @@
 
 #include <cassert>
 #include <unordered_map>
+#include <utility>
 
 #include "bit_count.hpp"
 
@@ -40,32 +41,32 @@ std::uint32_t count_bits(const std::uint32_t* m, std::uint32_t words) {
 
 std::uint32_t mask_words(int bits) { return bits == 1 ? 1u : OCTARAY_MASK_WORDS(bits); }
 
-// Every distinct block reachable from the root once, depth first: f(block,
-// level of its children). Blocks precede their parents, so the walk ends.
+// Every distinct block reachable from child value `root` once, depth first:
+// f(block, level of its children); `shared` set when a block is reached
+// again (a DAG). Blocks precede their parents, so the walk ends.
 template <class F>
-void for_each_block(const Svo& svo, F&& f, bool* shared = nullptr) {
-  if (svo.root().is_leaf()) return;
-  std::span<const std::uint32_t> words = svo.words();
-  const int bits = svo.bits();
-  const std::uint32_t width = 1u << (3 * bits);
+void for_each_block(std::span<const std::uint32_t> words, int bits, std::uint32_t root, F&& f, bool* shared = nullptr) {
+  if (root == OCTARAY_LEAF) return;
   std::vector<bool> seen(words.size());
-  std::vector<std::pair<std::uint32_t, int>> todo{{svo.root().child, 1}};
+  std::vector<std::pair<std::uint32_t, int>> todo{{root, 1}};
   while (!todo.empty()) {
     auto [child, level] = todo.back();
     todo.pop_back();
-    ChildBlock block = child_block(words, child, bits);
+    const ChildBlock block = child_block(words, child, bits);
     if (seen[block.offset]) {
       if (shared) *shared = true;
       continue;
     }
     seen[block.offset] = true;
     f(block, level);
-    for (std::uint32_t s = 0; s < width; ++s) {
-      if (!block.inner(s)) continue;
-      std::uint32_t cw = block.child_word(s);
-      todo.push_back({bits == 1 ? cw : words[cw], level + 1});
-    }
+    const std::uint32_t first = block.offset + block.header_words() + block.payload_count(), n = block.inner_count();
+    for (std::uint32_t i = 0; i < n; ++i) todo.push_back({bits == 1 ? first + i : words[first + i], level + 1});
   }
+}
+
+template <class F>
+void for_each_block(const Svo& svo, F&& f, bool* shared = nullptr) {
+  for_each_block(svo.words(), svo.bits(), svo.root().child, std::forward<F>(f), shared);
 }
 
 }  // namespace
@@ -127,21 +128,12 @@ Node block_child(std::span<const std::uint32_t> words, const ChildBlock& block, 
 }
 
 std::uint64_t stored_node_count(const SvoHeader& header, std::span<const std::uint32_t> words) {
-  if (header.root.is_leaf()) return 0;
   const int bits = bits_per_axis(header.branching);
   const std::uint32_t mw = mask_words(bits);
   std::uint64_t nodes = 0;
-  std::vector<bool> seen(words.size());
-  std::vector<std::uint32_t> todo{header.root.child};
-  while (!todo.empty()) {
-    ChildBlock block = child_block(words, todo.back(), bits);
-    todo.pop_back();
-    if (seen[block.offset]) continue;
-    seen[block.offset] = true;
+  for_each_block(words, bits, header.root.child, [&](const ChildBlock& block, int) {
     for (std::uint32_t w = 0; w < mw; ++w) nodes += bit_count(block.a[w] | block.b[w]);
-    const std::uint32_t first = block.offset + block.header_words() + block.payload_count(), n = block.inner_count();
-    for (std::uint32_t i = 0; i < n; ++i) todo.push_back(bits == 1 ? first + i : words[first + i]);
-  }
+  });
   return nodes;
 }
 
@@ -235,23 +227,9 @@ Payload Svo::payload_at(glm::ivec3 v, int max_level) const {
 }
 
 bool Svo::shares_blocks() const {
-  if (root().is_leaf()) return false;
-  // Each block reached once in a tree: a second arrival is sharing.
-  std::vector<bool> seen(words_.size());
-  const std::uint32_t width = 1u << (3 * bits());
-  std::vector<std::uint32_t> todo{root().child};
-  while (!todo.empty()) {
-    ChildBlock block = child_block(words_, todo.back(), bits());
-    todo.pop_back();
-    if (seen[block.offset]) return true;
-    seen[block.offset] = true;
-    for (std::uint32_t s = 0; s < width; ++s) {
-      if (!block.inner(s)) continue;
-      std::uint32_t cw = block.child_word(s);
-      todo.push_back(bits() == 1 ? cw : words_[cw]);
-    }
-  }
-  return false;
+  bool shared = false;
+  for_each_block(*this, [](const ChildBlock&, int) {}, &shared);
+  return shared;
 }
 
 LevelCounts Svo::level_counts() const {
