@@ -35,10 +35,21 @@ target_link_libraries(octaray_core PUBLIC glm::glm TBB::tbb Threads::Threads
 target_compile_definitions(octaray_core PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_features(octaray_core PUBLIC cxx_std_20)
 
-# octaray::import: images (OpenImageIO) and glTF meshes (tinygltf, stb_image: header-only).
+# octaray::import: images and glTF meshes (tinygltf, stb_image: header-only).
+# Image files go through OpenImageIO in a module, liboctaray_oiio.so, that
+# octaray::import loads on the first image read or write: OpenImageIO's ~260
+# shared libraries cost every process ~0.3 s and ~120 MB at start
+# (src/import/image_codec.hpp). Whatever links octaray::import gets the
+# module's folder as its RUNPATH (here: the build tree's lib/octaray; after
+# install: the package's, see cmake/octaray_config.cmake.in).
 # Debian's OpenImageIO CMake config wants optional tools and OpenCV; pkg-config does not.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+set(OCTARAY_CODEC_DIR ${PROJECT_BINARY_DIR}/lib/octaray)
+add_library(octaray_oiio MODULE src/import/oiio_codec.cpp)
+set_target_properties(octaray_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OCTARAY_CODEC_DIR}
+                                              CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(octaray_oiio PRIVATE PkgConfig::OpenImageIO octaray_options)
 add_library(octaray_import
   src/import/image_io.cpp
   src/import/accessor_view.cpp
@@ -56,7 +67,9 @@ add_library(octaray_import
 add_library(octaray::import ALIAS octaray_import)
 target_include_directories(octaray_import PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
-target_link_libraries(octaray_import PUBLIC octaray::core PRIVATE PkgConfig::OpenImageIO $<BUILD_INTERFACE:octaray_options>)
+target_link_libraries(octaray_import PUBLIC octaray::core ${CMAKE_DL_LIBS} PRIVATE $<BUILD_INTERFACE:octaray_options>)
+target_link_options(octaray_import INTERFACE $<BUILD_INTERFACE:-Wl,-rpath,${OCTARAY_CODEC_DIR}>)
+add_dependencies(octaray_import octaray_oiio)
 
 # ---- octaray::gl: GPU raycaster, GPU stats, headless EGL context -----------
 # GL calls live only in this target. It is part of the runtime, so it shares

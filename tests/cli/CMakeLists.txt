@@ -28,6 +28,19 @@ function(cli_expect name rc args)
   endif()
 endfunction()
 
+# Image files load OpenImageIO on first use only (runtime/src/import/image_codec.hpp);
+# without its codec module, render says what is missing and writes nothing.
+add_executable(image_codec_on_demand image_codec_on_demand.cpp)
+target_link_libraries(image_codec_on_demand PRIVATE octaray::import octaray_options)
+add_test(NAME cli.image_codec_on_demand COMMAND image_codec_on_demand ${work}/codec_on_demand.png)
+set_tests_properties(cli.image_codec_on_demand PROPERTIES LABELS cli TIMEOUT 60)
+find_program(OCTARAY_ENV env)
+if(OCTARAY_ENV)
+  cli_expect(render_without_codec nonzero
+             "${OCTARAY_ENV}|OCTARAY_IMAGE_CODEC=${work}/no_such_codec.so|${cli}|render|sphere|--depth|4|--backend|cpu|--width|16|--height|16|-o|${work}/no_codec.png"
+             EXPECT "no_codec.png: image files need octaray's OpenImageIO codec .*could not be loaded" ABSENT ${work}/no_codec.png)
+endif()
+
 # Build the sphere and check `info` against an independent count, at every
 # branching and with DAG sharing.
 foreach(variant "8;OFF" "64;OFF" "512;OFF" "8;ON")
@@ -109,8 +122,7 @@ cli_expect(info_bad_version nonzero "${cli}|info|${work}/bad_version.svo" EXPECT
 # Ctrl-C: SIGINT during a long build exits 130 with "cancelled" and writes nothing.
 # The builder checks for cancellation at every node above the finest two
 # levels; a depth-10 mandelbulb still takes far longer than the 4 s before
-# the signal (startup alone loads OpenImageIO's ~260
-# shared libraries, which takes a while on a loaded machine).
+# the signal.
 find_program(OCTARAY_TIMEOUT timeout)
 if(OCTARAY_TIMEOUT)
   cli_expect(cancel_sigint 130

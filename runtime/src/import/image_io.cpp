@@ -2,25 +2,58 @@
 
 #include "octaray/atomic_file.hpp"
 
+#include <dlfcn.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
-#include <OpenImageIO/imageio.h>
+#include "image_codec.hpp"
 
 namespace octaray {
 namespace {
 
-Status write_then_rename(const std::filesystem::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
-                         const void* pixels) {
+// The codec module, loaded once on first use (image_codec.hpp says why):
+// $OCTARAY_IMAGE_CODEC if set, else liboctaray_oiio.so by the loader's
+// search (the RUNPATH octaray::import adds to what links it, then
+// LD_LIBRARY_PATH and the system's folders).
+Result<const import::ImageCodec*> load_codec() {
+  const char* override_path = std::getenv("OCTARAY_IMAGE_CODEC");
+  std::string file = override_path && *override_path ? override_path : import::k_image_codec_file;
+  void* module = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  const char* why = module ? nullptr : dlerror();
+  auto* entry = module ? reinterpret_cast<import::ImageCodecEntry*>(dlsym(module, import::k_image_codec_entry)) : nullptr;
+  if (!module || !entry) {
+    return Error{"image files need octaray's OpenImageIO codec " + file + ", which could not be loaded (" +
+                 (why ? why : "no entry point " + std::string(import::k_image_codec_entry)) +
+                 "); set OCTARAY_IMAGE_CODEC to its path"};
+  }
+  const import::ImageCodec* codec = entry();
+  if (!codec || codec->abi != import::k_image_codec_abi) {
+    return Error{file + " is an image codec of another octaray build (ABI " +
+                 std::to_string(codec ? codec->abi : 0) + ", this build needs " +
+                 std::to_string(import::k_image_codec_abi) + ")"};
+  }
+  return codec;
+}
+
+const Result<const import::ImageCodec*>& codec() {
+  static const Result<const import::ImageCodec*> loaded = load_codec();
+  return loaded;
+}
+
+Status write_then_rename(const std::filesystem::path& path, int width, int height, int channels, bool is_float,
+                         const void* pixels, const std::vector<std::string>& names = {}) {
   if (Status s = check_output_path(path); !s) return s;
+  const auto& c = codec();
+  if (!c) return Error{path.string() + ": " + c.error().message};
   std::filesystem::path tmp = temporary_path_for(path);
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) return Error{path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")"};
-  if (!out->open(tmp.string(), spec) || !out->write_image(type, pixels) || !out->close()) {
-    std::string why = out->geterror();
+  std::string why;
+  if (!(*c)->write(tmp.string(), width, height, channels, is_float, pixels, names, !is_float, why)) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
-    return Error{path.string() + ": cannot write image (" + why + ")"};
+    return Error{path.string() + ": " + why};
   }
   return replace_with(tmp, path);
 }
@@ -45,8 +78,7 @@ Status save_image(const std::filesystem::path& path, int width, int height, std:
     return Error{path.string() + ": image size does not match its pixels"};
   }
   if (is_float_format(path)) {
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::FLOAT);
-    return write_then_rename(path, spec, OIIO::TypeDesc::FLOAT, rgb.data());
+    return write_then_rename(path, width, height, 3, true, rgb.data());
   }
   std::vector<std::uint8_t> bytes(rgb.size() * 3);
   for (std::size_t i = 0; i < rgb.size(); ++i) {
@@ -54,9 +86,7 @@ Status save_image(const std::filesystem::path& path, int width, int height, std:
       bytes[i * 3 + c] = static_cast<std::uint8_t>(std::lround(linear_to_srgb(rgb[i][c]) * 255.0f));
     }
   }
-  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  return write_then_rename(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+  return write_then_rename(path, width, height, 3, false, bytes.data());
 }
 
 Status save_aov_exr(const std::filesystem::path& path, int width, int height, std::span<const PixelHit> hits) {
@@ -75,31 +105,20 @@ Status save_aov_exr(const std::filesystem::path& path, int width, int height, st
     p[4] = h.hit ? static_cast<float>(h.level) : -1.0f;
     p[5] = static_cast<float>(h.iterations);
   }
-  OIIO::ImageSpec spec(width, height, k_channels, OIIO::TypeDesc::FLOAT);
-  spec.channelnames = {"t", "x", "y", "z", "level", "iterations"};
-  return write_then_rename(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+  return write_then_rename(path, width, height, k_channels, true, data.data(), {"t", "x", "y", "z", "level", "iterations"});
 }
 
 Result<Image> load_image(const std::filesystem::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return Error{path.string() + ": cannot open image (" + OIIO::geterror() + ")"};
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) return Error{path.string() + ": empty image"};
-  if (spec.nchannels > 64) return Error{path.string() + ": " + std::to_string(spec.nchannels) + " channels (at most 64)"};
-  if (static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) > k_max_image_pixels) {
-    return Error{path.string() + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                 " pixels is more than load_image reads (" + std::to_string(k_max_image_pixels) + ")"};
-  }
-  bool encoded = spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
-  std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data())) {
-    return Error{path.string() + ": cannot read image (" + in->geterror() + ")"};
-  }
-  Image img{spec.width, spec.height, std::vector<glm::vec3>(static_cast<std::size_t>(spec.width) * spec.height)};
+  const auto& c = codec();
+  if (!c) return Error{path.string() + ": " + c.error().message};
+  import::CodecImage in;
+  std::string why;
+  if (!(*c)->read(path.string(), k_max_image_pixels, in, why)) return Error{path.string() + ": " + why};
+  Image img{in.width, in.height, std::vector<glm::vec3>(static_cast<std::size_t>(in.width) * in.height)};
   for (std::size_t i = 0; i < img.rgb.size(); ++i) {
-    for (int c = 0; c < 3; ++c) {
-      float v = data[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
-      img.rgb[i][c] = encoded ? srgb_to_linear(v) : v;
+    for (int ch = 0; ch < 3; ++ch) {
+      float v = in.pixels[i * in.channels + std::min(ch, in.channels - 1)];
+      img.rgb[i][ch] = in.encoded ? srgb_to_linear(v) : v;
     }
   }
   return img;
