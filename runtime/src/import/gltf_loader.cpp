@@ -170,7 +170,10 @@ glm::vec3 mean_surface_color(const import::MeshModel& m) {
     const import::TriangleAttributes& a = m.attributes[t];
     const import::MeshMaterial& mat = m.materials[a.material];
     double w = 0.5 * glm::length(glm::cross(tri.corner[1] - tri.corner[0], tri.corner[2] - tri.corner[0]));
-    glm::vec3 c = mat.base_color * (a.color[0] + a.color[1] + a.color[2]) / 3.0f;
+    glm::vec3 c = mat.base_color;
+    if (a.flags & import::TriangleAttributes::has_colors) {
+      c *= (m.colors[a.vertex[0]] + m.colors[a.vertex[1]] + m.colors[a.vertex[2]]) / 3.0f;
+    }
     if (mat.texture >= 0) c *= texture_mean[static_cast<std::size_t>(mat.texture)];
     sum += w * glm::dvec3(c);
     area += w;
@@ -184,7 +187,8 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   auto impl = std::make_unique<MeshGenerator::Impl>();
   impl->model = std::move(model);
   MeshStats& stats = impl->model.stats;
-  stats.closed = import::is_closed(impl->model.triangles);
+  stats.closed = import::is_closed(impl->model);
+  impl->model.vertices = {};  // only the weld needs them
   impl->fill = desc.solid_fill && stats.closed;
   if (desc.solid_fill && !stats.closed) {
     log(LogLevel::warning, source +

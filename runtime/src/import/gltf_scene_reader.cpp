@@ -6,7 +6,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <atomic>
 #include <optional>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "accessor_view.hpp"
 #include "gltf_material_reader.hpp"
@@ -117,6 +120,13 @@ Result<MeshModel> SceneReader::read() {
   if (Status s = place(); !s) return s.error();
   out_.triangles.reserve(triangles_);
   out_.attributes.reserve(triangles_);
+  out_.vertices.reserve(vertices_);
+  auto any = [&](auto member) {
+    return std::any_of(primitives_.begin(), primitives_.end(), [&](const PrimitiveSource& p) { return bool(p.*member); });
+  };
+  if (any(&PrimitiveSource::normals)) out_.normals.resize(vertices_);
+  if (any(&PrimitiveSource::uvs)) out_.uvs.resize(vertices_);
+  if (any(&PrimitiveSource::colors)) out_.colors.resize(vertices_);
   for (const PrimitiveSource& p : primitives_) {
     if (Status s = emit(p); !s) return s.error();
   }
@@ -340,6 +350,9 @@ Status SceneReader::place() {
   return {};
 }
 
+// Each vertex is transformed once (its normal too), then the triangles
+// gather their corners; both loops run on worker threads, writing disjoint
+// slots, so the result does not depend on the thread count.
 Status SceneReader::emit(const PrimitiveSource& p) {
   glm::dmat4 to_volume = out_.stats.world_to_volume * p.world;
   glm::dmat3 linear(to_volume);
@@ -349,30 +362,52 @@ Status SceneReader::emit(const PrimitiveSource& p) {
   bool normals = p.normals && det != 0.0 && std::isfinite(det);
   glm::dmat3 normal_matrix = normals ? glm::transpose(glm::inverse(linear)) : glm::dmat3(1.0);
   std::uint8_t flags = (normals ? TriangleAttributes::has_normals : 0) | (p.uvs ? TriangleAttributes::has_uv : 0) |
-                       (det < 0.0 ? TriangleAttributes::mirrored : 0);
-  for (std::size_t t = 0; t < p.triangles; ++t) {
-    MeshTriangle tri;
-    TriangleAttributes attr;
-    attr.material = p.material;
-    attr.flags = flags;
-    for (int c = 0; c < 3; ++c) {
-      std::size_t v = p.indices ? p.indices->index(t * 3 + c) : t * 3 + c;
-      tri.corner[c] = glm::dvec3(to_volume * glm::dvec4(glm::dvec3(p.positions.element(v)), 1.0));
-      if (!all_finite(tri.corner[c])) {
-        return fail("triangle " + std::to_string(out_.triangles.size()) +
-                    " is not finite in volume space (the world -> volume transform overflows)");
-      }
+                       (p.colors ? TriangleAttributes::has_colors : 0) | (det < 0.0 ? TriangleAttributes::mirrored : 0);
+  const std::size_t vertex_count = p.positions.count();
+  const std::size_t base = out_.vertices.size();
+  out_.vertices.resize(base + vertex_count);
+  std::atomic<bool> finite{true};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex_count, 4096), [&](const auto& range) {
+    for (std::size_t v = range.begin(); v < range.end(); ++v) {
+      glm::dvec3 at(to_volume * glm::dvec4(glm::dvec3(p.positions.element(v)), 1.0));
+      if (!all_finite(at)) finite = false;
+      out_.vertices[base + v] = at;
       if (normals) {
         glm::dvec3 n = normal_matrix * glm::dvec3(p.normals->element(v));
         double length = glm::length(n);
-        attr.normal[c] = length > 0.0 && std::isfinite(length) ? glm::vec3(n / length) : glm::vec3(0.0f);
+        out_.normals[base + v] = length > 0.0 && std::isfinite(length) ? glm::vec3(n / length) : glm::vec3(0.0f);
       }
-      if (p.uvs) attr.uv[c] = glm::vec2(p.uvs->element(v));
-      if (p.colors) attr.color[c] = glm::clamp(glm::vec3(p.colors->element(v)), 0.0f, 1.0f);
+      if (p.uvs) out_.uvs[base + v] = glm::vec2(p.uvs->element(v));
+      if (p.colors) out_.colors[base + v] = glm::clamp(glm::vec3(p.colors->element(v)), 0.0f, 1.0f);
     }
-    out_.triangles.push_back(tri);
-    out_.attributes.push_back(attr);
+  });
+  const std::size_t first = out_.triangles.size();
+  auto corner_vertex = [&](std::size_t t, int c) { return p.indices ? p.indices->index(t * 3 + c) : t * 3 + c; };
+  if (!finite) {
+    for (std::size_t t = 0; t < p.triangles; ++t) {
+      for (int c = 0; c < 3; ++c) {
+        if (!all_finite(out_.vertices[base + corner_vertex(t, c)])) {
+          return fail("triangle " + std::to_string(first + t) +
+                      " is not finite in volume space (the world -> volume transform overflows)");
+        }
+      }
+    }
   }
+  out_.triangles.resize(first + p.triangles);
+  out_.attributes.resize(first + p.triangles);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p.triangles, 4096), [&](const auto& range) {
+    for (std::size_t t = range.begin(); t < range.end(); ++t) {
+      MeshTriangle& tri = out_.triangles[first + t];
+      TriangleAttributes& attr = out_.attributes[first + t];
+      attr.material = p.material;
+      attr.flags = flags;
+      for (int c = 0; c < 3; ++c) {
+        auto v = static_cast<std::uint32_t>(base + corner_vertex(t, c));
+        attr.vertex[c] = v;
+        tri.corner[c] = out_.vertices[v];
+      }
+    }
+  });
   return {};
 }
 

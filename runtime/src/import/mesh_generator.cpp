@@ -42,7 +42,9 @@ glm::vec3 surface_normal(const import::MeshModel& model, const Hit& hit) {
   const import::TriangleAttributes& a = model.attributes[hit.triangle];
   glm::dvec3 w = hit.point.weights;
   if (a.flags & import::TriangleAttributes::has_normals) {
-    glm::dvec3 n = w.x * glm::dvec3(a.normal[0]) + w.y * glm::dvec3(a.normal[1]) + w.z * glm::dvec3(a.normal[2]);
+    const auto& normal = model.normals;
+    glm::dvec3 n = w.x * glm::dvec3(normal[a.vertex[0]]) + w.y * glm::dvec3(normal[a.vertex[1]]) +
+                   w.z * glm::dvec3(normal[a.vertex[2]]);
     if (glm::length(n) > 1e-12) return glm::vec3(glm::normalize(n));
   }
   const MeshTriangle& t = model.triangles[hit.triangle];
@@ -56,10 +58,15 @@ glm::vec3 surface_color(const import::MeshModel& model, const Hit& hit) {
   const import::TriangleAttributes& a = model.attributes[hit.triangle];
   const import::MeshMaterial& m = model.materials[a.material];
   glm::dvec3 w = hit.point.weights;
-  glm::dvec3 vertex = w.x * glm::dvec3(a.color[0]) + w.y * glm::dvec3(a.color[1]) + w.z * glm::dvec3(a.color[2]);
-  glm::vec3 color = m.base_color * glm::vec3(vertex);
+  glm::vec3 color = m.base_color;
+  if (a.flags & import::TriangleAttributes::has_colors) {
+    const auto& c = model.colors;
+    glm::dvec3 vertex = w.x * glm::dvec3(c[a.vertex[0]]) + w.y * glm::dvec3(c[a.vertex[1]]) + w.z * glm::dvec3(c[a.vertex[2]]);
+    color *= glm::vec3(vertex);
+  }
   if (m.texture >= 0 && (a.flags & import::TriangleAttributes::has_uv)) {
-    glm::dvec2 uv = w.x * glm::dvec2(a.uv[0]) + w.y * glm::dvec2(a.uv[1]) + w.z * glm::dvec2(a.uv[2]);
+    const auto& uvs = model.uvs;
+    glm::dvec2 uv = w.x * glm::dvec2(uvs[a.vertex[0]]) + w.y * glm::dvec2(uvs[a.vertex[1]]) + w.z * glm::dvec2(uvs[a.vertex[2]]);
     color *= model.textures[static_cast<std::size_t>(m.texture)].texel(glm::vec2(uv));
   }
   return color;
@@ -69,11 +76,12 @@ glm::vec3 surface_color(const import::MeshModel& model, const Hit& hit) {
 bool solid(const MeshGenerator::Impl& m, glm::ivec3 v, int depth) {
   Cube cube = import::cell_cube(depth, v);
   TriangleOctree::Cell cell = m.octree.locate(depth, v);
-  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell);
+  std::vector<std::uint32_t> scratch;
+  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, scratch);
   bool touched = std::any_of(candidates.begin(), candidates.end(), [&](std::uint32_t t) {
     return import::triangle_overlaps_cube(m.model.triangles[t], cube);
   });
-  return touched || (m.fill && m.octree.inside(cell, cube.centre));
+  return touched || (m.fill && m.octree.inside(cell, cube.centre, candidates));
 }
 
 // A surface voxel is hidden when all six face neighbours are solid; the grid
@@ -105,8 +113,10 @@ Payload MeshGenerator::sample(glm::ivec3 v, int depth) const {
   const Impl& m = *impl_;
   Cube cube = import::cell_cube(depth, v);
   TriangleOctree::Cell cell = m.octree.locate(depth, v);
-  std::optional<Hit> hit = nearest_touching(m.model, m.octree.triangles_of(cell), cube);
-  if (!hit) return m.fill && m.octree.inside(cell, cube.centre) ? m.interior : k_empty;
+  std::vector<std::uint32_t> scratch;  // allocates only for a query coarser than the octree's leaves
+  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, scratch);
+  std::optional<Hit> hit = nearest_touching(m.model, candidates, cube);
+  if (!hit) return m.fill && m.octree.inside(cell, cube.centre, candidates) ? m.interior : k_empty;
   if (m.fill && hidden(m, v, depth)) return m.interior;
   return make_payload(surface_color(m.model, *hit), surface_normal(m.model, *hit));
 }
@@ -118,7 +128,9 @@ Classification MeshGenerator::classify(VoxelBox box, int depth) const {
   glm::ivec3 coords = box.origin >> box.log2_size;
   Cube cube = import::cell_cube(level, coords);
   TriangleOctree::Cell cell = m.octree.locate(level, coords);
-  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell);
+  if (m.octree.is_inner(cell)) return {};  // many triangles may touch this cube
+  std::vector<std::uint32_t> unused;     // a leaf's list is returned in place
+  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, unused);
   if (!candidates.empty()) {
     if (cell.level == level) return {};  // the node's list is exactly what may touch this cube
     for (std::uint32_t t : candidates) {
@@ -126,7 +138,7 @@ Classification MeshGenerator::classify(VoxelBox box, int depth) const {
     }
   }
   // No triangle reaches the cube: it is all inside or all outside.
-  if (m.fill && m.octree.inside(cell, cube.centre)) return {Coverage::uniform, m.interior};
+  if (m.fill && m.octree.inside(cell, cube.centre, candidates)) return {Coverage::uniform, m.interior};
   return {Coverage::empty, k_empty};
 }
 

@@ -29,21 +29,30 @@ struct MeshMaterial {
   int texcoord = 0;            // the TEXCOORD_n set the texture reads
 };
 
-// Per-triangle shading data, corners in the order of MeshTriangle.
+// Per-triangle shading data: the corners' vertices (in the order of
+// MeshTriangle) index MeshModel's per-vertex arrays, which a flag says hold
+// data for this triangle.
 struct TriangleAttributes {
-  enum Flags : std::uint8_t { has_normals = 1, has_uv = 2, mirrored = 4 };
-  glm::vec3 normal[3]{};                                                  // unit, volume space (with has_normals)
-  glm::vec2 uv[3]{};                                                      // the material's TEXCOORD set (with has_uv)
-  glm::vec3 color[3]{glm::vec3(1.0f), glm::vec3(1.0f), glm::vec3(1.0f)};  // COLOR_0, linear RGB
-  std::uint32_t material = 0;                                             // index into MeshModel::materials
-  std::uint8_t flags = 0;  // mirrored: the front face is clockwise in volume space
+  enum Flags : std::uint8_t { has_normals = 1, has_uv = 2, mirrored = 4, has_colors = 8 };
+  std::uint32_t vertex[3]{};
+  std::uint32_t material = 0;  // index into MeshModel::materials
+  std::uint8_t flags = 0;      // mirrored: the front face is clockwise in volume space
 };
 
 struct MeshModel {
   std::vector<MeshTriangle> triangles;         // volume space
   std::vector<TriangleAttributes> attributes;  // one per triangle
+  // Per vertex (TriangleAttributes::vertex), each empty unless some
+  // primitive has it: unit normals in volume space, the material's TEXCOORD
+  // set, COLOR_0 as linear RGB clamped to 0..1.
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec2> uvs;
+  std::vector<glm::vec3> colors;
   std::vector<MeshMaterial> materials;         // those in use, plus glTF's default material
   std::vector<MeshTexture> textures;
+  // Every primitive instance's vertex positions in volume space: what
+  // is_closed() welds (the triangles hold their own copies).
+  std::vector<glm::dvec3> vertices;
   MeshStats stats;  // filled as far as the reader knows
 };
 

@@ -1,9 +1,7 @@
-// Whether a triangle soup bounds a volume.
+// Whether a triangle mesh bounds a volume.
 #pragma once
 
-#include <span>
-
-#include "octaray/gltf.hpp"
+#include "mesh_model.hpp"
 
 namespace octaray::import {
 
@@ -11,6 +9,7 @@ namespace octaray::import {
 // matched by exact position (split vertices, e.g. at UV seams, still join).
 // Then the surface has no boundary and the even-odd inside label of a point
 // does not depend on the path used to find it. Zero-length edges are ignored.
-bool is_closed(std::span<const MeshTriangle> triangles);
+// Reads the model's vertices and its triangles' vertex indices.
+bool is_closed(const MeshModel& model);
 
 }  // namespace octaray::import

@@ -17,6 +17,9 @@ using Label = TriangleOctree::Label;
 using Tree = TriangleOctree::Tree;
 using List = std::vector<std::uint32_t>;
 
+// Bounds triangles_of's walk stack: 7 entries per level and 8 more.
+constexpr int k_max_octree_level = 30;
+
 glm::ivec3 child_coords(glm::ivec3 parent, int slot) {
   return parent * 2 + glm::ivec3(slot & 1, slot >> 1 & 1, slot >> 2 & 1);
 }
@@ -27,6 +30,7 @@ class OctreeBuilder {
  public:
   OctreeBuilder(std::span<const MeshTriangle> triangles, const TriangleOctree::Desc& desc)
       : triangles_(triangles), desc_(desc) {
+    desc_.max_level = std::clamp(desc_.max_level, 0, k_max_octree_level);
     bounds_.reserve(triangles.size());
     for (const MeshTriangle& t : triangles) {
       bounds_.push_back({glm::min(glm::min(t.corner[0], t.corner[1]), t.corner[2]),
@@ -43,7 +47,8 @@ class OctreeBuilder {
 
   bool may_overlap(std::uint32_t triangle, const Cube& cube) const;
   std::array<List, 8> bin_children(int level, glm::ivec3 coords, const List& triangles) const;
-  bool store(Tree& tree, std::uint32_t node, int level, const List& triangles) const;
+  bool wants_split(int level, const List& triangles) const;
+  static void store(Tree& tree, std::uint32_t node, int level, const List& triangles);
   void split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const;
   Label root_label() const;
   Label child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
@@ -74,25 +79,40 @@ std::array<List, 8> OctreeBuilder::bin_children(int level, glm::ivec3 coords, co
   std::array<Cube, 8> cubes;
   for (int slot = 0; slot < 8; ++slot)
     cubes[static_cast<std::size_t>(slot)] = cell_cube(level + 1, child_coords(coords, slot));
-  glm::dvec3 centre = cell_cube(level, coords).centre;
+  const Cube parent = cell_cube(level, coords);
+  const glm::dvec3 centre = parent.centre;
+  const double reach = parent.half + k_overlap_slack;
   for (std::uint32_t t : triangles) {
-    glm::bvec3 low = glm::lessThanEqual(bounds_[t].lo, centre + k_overlap_slack);
-    glm::bvec3 high = glm::greaterThanEqual(bounds_[t].hi, centre - k_overlap_slack);
+    const Bounds& b = bounds_[t];
+    glm::bvec3 low = glm::lessThanEqual(b.lo, centre + k_overlap_slack);
+    glm::bvec3 high = glm::greaterThanEqual(b.hi, centre - k_overlap_slack);
+    // The triangle is in the parent's list. On one side of every centre
+    // plane, the only child it reaches holds all of it that is in the
+    // parent. Across one plane only, and inside the parent: being
+    // connected, it meets the plane's slab inside the parent, so it meets
+    // both children. Only the rest needs the separating-axis test.
+    int straddled = (low.x && high.x) + (low.y && high.y) + (low.z && high.z);
+    bool certain = straddled == 0 || (straddled == 1 && glm::all(glm::greaterThanEqual(b.lo, centre - reach)) &&
+                                      glm::all(glm::lessThanEqual(b.hi, centre + reach)));
     for (std::size_t slot = 0; slot < 8; ++slot) {
       bool reaches = (slot & 1 ? high.x : low.x) && (slot & 2 ? high.y : low.y) && (slot & 4 ? high.z : low.z);
-      if (reaches && may_overlap(t, cubes[slot])) lists[slot].push_back(t);
+      if (reaches && (certain || may_overlap(t, cubes[slot]))) lists[slot].push_back(t);
     }
   }
   return lists;
 }
 
-// Records a node's list; true when the node is to be split.
-bool OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List& triangles) const {
+// Whether a node with this list splits (when its children divide the list).
+bool OctreeBuilder::wants_split(int level, const List& triangles) const {
+  return triangles.size() > desc_.split_above && level < desc_.max_level;
+}
+
+// Makes the node a leaf holding `triangles`.
+void OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List& triangles) {
   tree.nodes[node].begin = static_cast<std::uint32_t>(tree.indices.size());
   tree.nodes[node].count = static_cast<std::uint32_t>(triangles.size());
   tree.indices.insert(tree.indices.end(), triangles.begin(), triangles.end());
   tree.levels = std::max(tree.levels, level);
-  return triangles.size() > desc_.split_above && level < desc_.max_level;
 }
 
 // Whether splitting sorts the triangles at all: some child that holds any
@@ -103,13 +123,14 @@ bool divides(const std::array<List, 8>& lists, std::size_t count) {
   return std::any_of(lists.begin(), lists.end(), [&](const List& l) { return !l.empty() && l.size() < count; });
 }
 
-// Stores the node's list, then its eight children, each labelled from this
-// node (while this node's list is at hand) before recursing. Depth is
-// bounded by max_level, so recursion is fine.
+// A leaf holding the node's list, or its eight children, each labelled from
+// this node (while this node's list is at hand) before recursing. Only
+// leaves keep lists (triangles_of gathers an inner node's). Depth is bounded
+// by max_level, so recursion is fine.
 void OctreeBuilder::split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const {
-  if (!store(tree, node, level, triangles)) return;
+  if (!wants_split(level, triangles)) return store(tree, node, level, triangles);
   std::array<List, 8> lists = bin_children(level, coords, triangles);
-  if (!divides(lists, triangles.size())) return;
+  if (!divides(lists, triangles.size())) return store(tree, node, level, triangles);
   auto first = static_cast<std::uint32_t>(tree.nodes.size());
   tree.nodes[node].first_child = first;
   tree.nodes.resize(tree.nodes.size() + 8);
@@ -135,9 +156,15 @@ Tree OctreeBuilder::build() const {
     if (may_overlap(t, Cube{})) in_root.push_back(t);
   }
   if (desc_.label_inside) tree.labels.push_back(root_label());
-  if (!store(tree, 0, 0, in_root)) return tree;
+  if (!wants_split(0, in_root)) {
+    store(tree, 0, 0, in_root);
+    return tree;
+  }
   std::array<List, 8> lists = bin_children(0, glm::ivec3(0), in_root);
-  if (!divides(lists, in_root.size())) return tree;
+  if (!divides(lists, in_root.size())) {
+    store(tree, 0, 0, in_root);
+    return tree;
+  }
   tree.nodes[0].first_child = 1;
   std::array<Tree, 8> parts;
   for (int slot = 0; slot < 8; ++slot) {
@@ -229,15 +256,33 @@ TriangleOctree::Cell TriangleOctree::locate(int level, glm::ivec3 coords) const 
   return {node, at, coords >> (level - at)};
 }
 
-std::span<const std::uint32_t> TriangleOctree::triangles_of(const Cell& cell) const {
+std::span<const std::uint32_t> TriangleOctree::triangles_of(const Cell& cell, std::vector<std::uint32_t>& scratch) const {
   const Node& n = tree_.nodes[cell.node];
-  return {tree_.indices.data() + n.begin, n.count};
+  if (n.first_child == 0) return {tree_.indices.data() + n.begin, n.count};
+  // An inner node: the union of its leaves' lists, ascending. Every triangle
+  // that touches the node's cube touches one of its leaves' (they tile it),
+  // so this holds every triangle the node's own list would have.
+  scratch.clear();
+  std::uint32_t stack[7 * k_max_octree_level + 8];
+  int top = 0;
+  stack[top++] = cell.node;
+  while (top > 0) {
+    const Node& at = tree_.nodes[stack[--top]];
+    if (at.first_child == 0) {
+      scratch.insert(scratch.end(), tree_.indices.begin() + at.begin, tree_.indices.begin() + at.begin + at.count);
+    } else {
+      for (std::uint32_t c = 0; c < 8; ++c) stack[top++] = at.first_child + c;
+    }
+  }
+  std::sort(scratch.begin(), scratch.end());
+  scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
+  return scratch;
 }
 
-bool TriangleOctree::inside(const Cell& cell, glm::dvec3 p) const {
+bool TriangleOctree::inside(const Cell& cell, glm::dvec3 p, std::span<const std::uint32_t> candidates) const {
   Label label = tree_.labels[cell.node];
   Cube cube = cell_cube(cell.level, cell.coords);
-  auto odd = path_parity(probe_point(cube, label.probe), p, triangles_, triangles_of(cell), cube);
+  auto odd = path_parity(probe_point(cube, label.probe), p, triangles_, candidates, cube);
   return label.inside != odd.value_or(false);
 }
 

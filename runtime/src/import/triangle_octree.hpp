@@ -13,10 +13,11 @@
 
 namespace octaray::import {
 
-// Each node keeps the triangles that may overlap its cube (the widened
-// exact test, so the list is never missing one that touches); a node with
-// no triangle is an empty leaf. Nodes split until they hold few triangles
-// or reach the deepest level. Immutable once built: const queries are safe
+// Each leaf keeps the triangles that may overlap its cube (the widened
+// exact test, so the list is never missing one that touches); a leaf with
+// no triangle is empty space. Nodes split until they hold few triangles
+// or reach the deepest level; inner nodes keep no list (it would be every
+// triangle again at every level: 18 references per triangle instead of 4). Immutable once built: const queries are safe
 // from any number of threads.
 class TriangleOctree {
  public:
@@ -43,12 +44,17 @@ class TriangleOctree {
 
   // The deepest node on the way to cell `coords` (each in 0..2^level-1) of the 2^level grid.
   Cell locate(int level, glm::ivec3 coords) const;
-  // Indices of the triangles that may overlap the node's cube (none: empty space).
-  std::span<const std::uint32_t> triangles_of(const Cell& cell) const;
+  // Whether the cell is an inner node (a query coarser than the leaves):
+  // it holds more triangles than a leaf may, so it is never empty.
+  bool is_inner(const Cell& cell) const { return tree_.nodes[cell.node].first_child != 0; }
+  // Indices of the triangles that may overlap the node's cube, ascending
+  // (none: empty space). A leaf's list is returned as it is; an inner node's
+  // is gathered from its leaves into `scratch`.
+  std::span<const std::uint32_t> triangles_of(const Cell& cell, std::vector<std::uint32_t>& scratch) const;
   // Even-odd inside label of point `p` of the node's cube, which must be off
   // every triangle (label_inside only): the node's reference point's label and
-  // the parity of the path from it to `p`.
-  bool inside(const Cell& cell, glm::dvec3 p) const;
+  // the parity of the path from it to `p`; `candidates` is triangles_of(cell).
+  bool inside(const Cell& cell, glm::dvec3 p, std::span<const std::uint32_t> candidates) const;
 
   std::size_t node_count() const { return tree_.nodes.size(); }
   int levels() const { return tree_.levels; }
@@ -58,7 +64,7 @@ class TriangleOctree {
 
   struct Node {
     std::uint32_t first_child = 0;       // index of 8 consecutive children; 0: a leaf (the root is no one's child)
-    std::uint32_t begin = 0, count = 0;  // range of Tree::indices
+    std::uint32_t begin = 0, count = 0;  // range of Tree::indices (leaves only)
   };
   // Inside data of a node: the label of its reference point, probe point
   // `probe` of its cube (see probe_point), chosen off every triangle.
@@ -68,7 +74,7 @@ class TriangleOctree {
   };
   struct Tree {
     std::vector<Node> nodes;             // nodes[0] is the root
-    std::vector<std::uint32_t> indices;  // every node's triangle list
+    std::vector<std::uint32_t> indices;  // every leaf's triangle list
     std::vector<Label> labels;           // one per node with label_inside
     int levels = 0;
     std::size_t unresolved = 0;
