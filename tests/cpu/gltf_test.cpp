@@ -61,7 +61,8 @@ TEST(GltfVoxelise, RandomMeshesMatchBruteForce) {
 // Coincident triangles (each repeated 12 times, as a mesh instanced in
 // place) voxelise as the mesh does, and the binning octree stops where
 // splitting no longer sorts them. It still splits to its deepest level
-// along the lines where copies of two triangles meet (2225 nodes here),
+// along the lines where copies of two triangles meet, and around a
+// cluster of copies that fits in one child (3633 nodes here),
 // but no longer over every surface (1936761 nodes before).
 TEST(GltfVoxelise, CoincidentTrianglesKeepTheOctreeSmall) {
   SoupMesh once = random_soup(3, 40), repeated;

@@ -116,11 +116,20 @@ void OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List&
 }
 
 // Whether splitting sorts the triangles at all: some child that holds any
-// holds fewer than the node. Coincident triangles (a face repeated, a mesh
-// instanced in place) otherwise fill every child along their surface with
-// the whole list, down to max_level: a small file could take gigabytes.
+// holds fewer than the node, or one child holds them all (a cluster in a
+// corner: the next split shrinks the cube around it). Coincident triangles
+// (a face repeated, a mesh instanced in place) otherwise fill every child
+// along their surface with the whole list, down to max_level: a small file
+// could take gigabytes. (Stopping at one full child too left a 1,464-
+// triangle cluster of the dragon in a leaf at level 3: 14.5 candidates per
+// sample where 4 will do.)
 bool divides(const std::array<List, 8>& lists, std::size_t count) {
-  return std::any_of(lists.begin(), lists.end(), [&](const List& l) { return !l.empty() && l.size() < count; });
+  int full = 0;
+  for (const List& l : lists) {
+    if (!l.empty() && l.size() < count) return true;
+    full += l.size() == count;
+  }
+  return full == 1;
 }
 
 // A leaf holding the node's list, or its eight children, each labelled from
