@@ -4,6 +4,9 @@
 #include <climits>
 #include <cstring>
 #include <fstream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <glm/geometric.hpp>
 
 #include "gltf_image_decoder.hpp"
@@ -211,17 +214,31 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
     log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
                                " inside labels could not be decided robustly; the fill may be wrong near them");
   }
+#if defined(__GLIBC__)
+  // The import's transients (the tinygltf model, the weld, the binning
+  // lists) leave freed heap that glibc keeps: 57 MB for 810k triangles,
+  // which the build's peak RSS then carried. Hand it back (~1 ms).
+  malloc_trim(0);
+#endif
   stats.load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return std::make_unique<MeshGenerator>(std::move(impl));
 }
 
-Result<std::unique_ptr<MeshGenerator>> load(std::span<const std::uint8_t> bytes, const std::string& source,
-                                            const std::string& base_dir, const MeshDesc& desc) {
+// The scene's triangles and attributes; the tinygltf model (a copy of
+// every buffer) is gone when this returns, before the octree is built.
+Result<import::MeshModel> read_model(std::span<const std::uint8_t> bytes, const std::string& source,
+                                     const std::string& base_dir, const MeshDesc& desc) {
+  auto gltf = parse(bytes, source, base_dir, desc);
+  if (!gltf) return gltf.error();
+  return import::read_gltf_scene(*gltf, desc, source);
+}
+
+// `read` gives the model (and frees what it read it from); then the octree.
+template <class Read>
+Result<std::unique_ptr<MeshGenerator>> load(const std::string& source, const MeshDesc& desc, Read read) {
   auto start = std::chrono::steady_clock::now();
   try {
-    auto gltf = parse(bytes, source, base_dir, desc);
-    if (!gltf) return gltf.error();
-    auto model = import::read_gltf_scene(*gltf, desc, source);
+    Result<import::MeshModel> model = read();
     if (!model) return model.error();
     return make_generator(std::move(*model), desc, source, start);
   } catch (const std::bad_alloc&) {
@@ -237,15 +254,19 @@ Result<std::unique_ptr<MeshGenerator>> load_gltf_generator(const MeshDesc& desc)
   std::string source = desc.path.string();
   std::error_code ec;
   if (!fs::exists(desc.path, ec)) return Error{source + ": no such file"};
-  auto bytes = read_binary_file(desc.path, std::min<std::uint64_t>(desc.max_file_bytes, UINT_MAX));
-  if (!bytes) return bytes.error();
   std::string base_dir = desc.path.parent_path().string();
-  return load(*bytes, source, base_dir.empty() ? "." : base_dir, desc);
+  if (base_dir.empty()) base_dir = ".";
+  return load(source, desc, [&]() -> Result<import::MeshModel> {
+    auto bytes = read_binary_file(desc.path, std::min<std::uint64_t>(desc.max_file_bytes, UINT_MAX));
+    if (!bytes) return bytes.error();
+    return read_model(*bytes, source, base_dir, desc);  // the file's bytes are freed on return
+  });
 }
 
 Result<std::unique_ptr<MeshGenerator>> load_gltf_generator_from_memory(std::span<const std::uint8_t> bytes,
                                                                        const MeshDesc& desc) {
-  return load(bytes, "glTF in memory", "", desc);
+  const std::string source = "glTF in memory";
+  return load(source, desc, [&] { return read_model(bytes, source, "", desc); });
 }
 
 }  // namespace octaray

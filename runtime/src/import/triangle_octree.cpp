@@ -31,11 +31,6 @@ class OctreeBuilder {
   OctreeBuilder(std::span<const MeshTriangle> triangles, const TriangleOctree::Desc& desc)
       : triangles_(triangles), desc_(desc) {
     desc_.max_level = std::clamp(desc_.max_level, 0, k_max_octree_level);
-    bounds_.reserve(triangles.size());
-    for (const MeshTriangle& t : triangles) {
-      bounds_.push_back({glm::min(glm::min(t.corner[0], t.corner[1]), t.corner[2]),
-                         glm::max(glm::max(t.corner[0], t.corner[1]), t.corner[2])});
-    }
   }
 
   Tree build() const;
@@ -45,7 +40,7 @@ class OctreeBuilder {
     glm::dvec3 lo, hi;
   };
 
-  bool may_overlap(std::uint32_t triangle, const Cube& cube) const;
+  bool may_overlap(std::uint32_t triangle, const Bounds& b, const Cube& cube) const;
   std::array<List, 8> bin_children(int level, glm::ivec3 coords, const List& triangles) const;
   bool wants_split(int level, const List& triangles) const;
   static void store(Tree& tree, std::uint32_t node, int level, const List& triangles);
@@ -57,14 +52,19 @@ class OctreeBuilder {
 
   std::span<const MeshTriangle> triangles_;
   TriangleOctree::Desc desc_;
-  std::vector<Bounds> bounds_;
+  // A triangle's bounding box, worked out where it is needed (storing it
+  // cost 48 bytes a triangle: 39 MB for 810k triangles).
+  Bounds bounds(std::uint32_t triangle) const {
+    const MeshTriangle& t = triangles_[triangle];
+    return {glm::min(glm::min(t.corner[0], t.corner[1]), t.corner[2]),
+            glm::max(glm::max(t.corner[0], t.corner[1]), t.corner[2])};
+  }
 };
 
 // triangle_may_overlap_cube, with the triangle's bounding box first: most
 // triangles lie well inside or well outside a small cube, and only those
 // straddling its faces need the separating-axis test.
-bool OctreeBuilder::may_overlap(std::uint32_t triangle, const Cube& cube) const {
-  const Bounds& b = bounds_[triangle];
+bool OctreeBuilder::may_overlap(std::uint32_t triangle, const Bounds& b, const Cube& cube) const {
   double reach = cube.half + k_overlap_slack;
   glm::dvec3 lo = cube.centre - reach, hi = cube.centre + reach;
   if (glm::any(glm::greaterThan(b.lo, hi)) || glm::any(glm::lessThan(b.hi, lo))) return false;
@@ -83,7 +83,7 @@ std::array<List, 8> OctreeBuilder::bin_children(int level, glm::ivec3 coords, co
   const glm::dvec3 centre = parent.centre;
   const double reach = parent.half + k_overlap_slack;
   for (std::uint32_t t : triangles) {
-    const Bounds& b = bounds_[t];
+    const Bounds b = bounds(t);
     glm::bvec3 low = glm::lessThanEqual(b.lo, centre + k_overlap_slack);
     glm::bvec3 high = glm::greaterThanEqual(b.hi, centre - k_overlap_slack);
     // The triangle is in the parent's list. On one side of every centre
@@ -96,7 +96,7 @@ std::array<List, 8> OctreeBuilder::bin_children(int level, glm::ivec3 coords, co
                                       glm::all(glm::lessThanEqual(b.hi, centre + reach)));
     for (std::size_t slot = 0; slot < 8; ++slot) {
       bool reaches = (slot & 1 ? high.x : low.x) && (slot & 2 ? high.y : low.y) && (slot & 4 ? high.z : low.z);
-      if (reaches && (certain || may_overlap(t, cubes[slot]))) lists[slot].push_back(t);
+      if (reaches && (certain || may_overlap(t, b, cubes[slot]))) lists[slot].push_back(t);
     }
   }
   return lists;
@@ -162,7 +162,7 @@ Tree OctreeBuilder::build() const {
   tree.nodes.emplace_back();
   List in_root;
   for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
-    if (may_overlap(t, Cube{})) in_root.push_back(t);
+    if (may_overlap(t, bounds(t), Cube{})) in_root.push_back(t);
   }
   if (desc_.label_inside) tree.labels.push_back(root_label());
   if (!wants_split(0, in_root)) {
@@ -217,7 +217,7 @@ void OctreeBuilder::splice(Tree& into, std::uint32_t node, Tree&& part) {
 // triangles, those outside the unit cube included.
 Label OctreeBuilder::root_label() const {
   glm::dvec3 hi(1.0);
-  for (const Bounds& b : bounds_) hi = glm::max(hi, b.hi);
+  for (std::uint32_t t = 0; t < triangles_.size(); ++t) hi = glm::max(hi, bounds(t).hi);
   glm::dvec3 outside(hi.x + 1.0, 0.5, 0.5);
   List all(triangles_.size());
   std::iota(all.begin(), all.end(), 0u);
