@@ -8,6 +8,7 @@
 #include <malloc.h>
 #endif
 #include <glm/geometric.hpp>
+#include <tbb/parallel_invoke.h>
 
 #include "gltf_image_decoder.hpp"
 #include "gltf_scene_reader.hpp"
@@ -190,7 +191,14 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   auto impl = std::make_unique<MeshGenerator::Impl>();
   impl->model = std::move(model);
   MeshStats& stats = impl->model.stats;
-  stats.closed = import::is_closed(impl->model);
+  // A surface build bins the triangles while the weld runs (the two share
+  // nothing); a filled one needs to know first whether the mesh is closed.
+  if (desc.solid_fill) {
+    stats.closed = import::is_closed(impl->model);
+  } else {
+    tbb::parallel_invoke([&] { stats.closed = import::is_closed(impl->model); },
+                         [&] { impl->octree = import::TriangleOctree(impl->model.triangles, {}); });
+  }
   impl->model.vertices = {};  // only the weld needs them
   impl->fill = desc.solid_fill && stats.closed;
   if (desc.solid_fill && !stats.closed) {
@@ -200,7 +208,7 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   }
   stats.solid_filled = impl->fill;
   impl->interior = make_interior_payload(mean_surface_color(impl->model));
-  impl->octree = import::TriangleOctree(impl->model.triangles, {.label_inside = impl->fill});
+  if (desc.solid_fill) impl->octree = import::TriangleOctree(impl->model.triangles, {.label_inside = impl->fill});
   stats.octree_nodes = static_cast<std::uint32_t>(impl->octree.node_count());
   stats.octree_levels = impl->octree.levels();
   stats.octree_references = impl->octree.reference_count();

@@ -10,9 +10,11 @@
 #include <optional>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "accessor_view.hpp"
 #include "gltf_material_reader.hpp"
+#include "huge_pages.hpp"
 #include "octaray/log.hpp"
 #include "tinygltf_config.hpp"
 
@@ -120,6 +122,8 @@ Result<MeshModel> SceneReader::read() {
   if (Status s = place(); !s) return s.error();
   out_.triangles.reserve(triangles_);
   out_.attributes.reserve(triangles_);
+  advise_huge_pages(out_.triangles.data(), triangles_ * sizeof(MeshTriangle));
+  advise_huge_pages(out_.attributes.data(), triangles_ * sizeof(TriangleAttributes));
   out_.vertices.reserve(vertices_);
   auto any = [&](auto member) {
     return std::any_of(primitives_.begin(), primitives_.end(), [&](const PrimitiveSource& p) { return bool(p.*member); });
@@ -293,12 +297,20 @@ Status SceneReader::count_triangles(PrimitiveSource& p, const std::string& name)
   }
   p.triangles = corners / 3;
   if (p.indices) {
-    for (std::size_t i = 0; i < p.triangles * 3; ++i) {
-      std::uint32_t v = p.indices->index(i);
-      if (v >= p.positions.count()) {
-        return fail(name + ": index " + std::to_string(i) + " is " + std::to_string(v) + ", but POSITION has " +
-                    std::to_string(p.positions.count()) + " vertices");
-      }
+    const std::size_t count = p.triangles * 3, vertices = p.positions.count();
+    // The first index out of range, if any (on worker threads: the smallest found).
+    std::size_t bad = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, count, 1 << 16), count,
+        [&](const auto& range, std::size_t found) {
+          for (std::size_t i = range.begin(); i < range.end() && i < found; ++i) {
+            if (p.indices->index(i) >= vertices) return i;
+          }
+          return found;
+        },
+        [](std::size_t a, std::size_t b) { return std::min(a, b); });
+    if (bad < count) {
+      return fail(name + ": index " + std::to_string(bad) + " is " + std::to_string(p.indices->index(bad)) +
+                  ", but POSITION has " + std::to_string(vertices) + " vertices");
     }
   }
   triangles_ += p.triangles;
@@ -319,14 +331,34 @@ Status SceneReader::extend_bounds(const PrimitiveSource& p, const std::string& n
     return fail("the scene has more than " + std::to_string(3ull * desc_.max_triangles) +
                 " vertices (3 x MeshDesc::max_triangles)");
   }
-  for (std::size_t i = 0; i < p.positions.count(); ++i) {
-    glm::dvec3 w(p.world * glm::dvec4(glm::dvec3(p.positions.element(i)), 1.0));
-    if (!all_finite(w)) {
-      return fail(name + ": POSITION " + std::to_string(i) + " is not finite (in the file or after node transforms)");
-    }
-    lo_ = glm::min(lo_, w);
-    hi_ = glm::max(hi_, w);
+  // Bounds and the first position that is not finite, on worker threads.
+  struct Extent {
+    glm::dvec3 lo{HUGE_VAL}, hi{-HUGE_VAL};
+    std::size_t bad = SIZE_MAX;
+  };
+  Extent extent = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, p.positions.count(), 1 << 14), Extent{},
+      [&](const auto& range, Extent e) {
+        for (std::size_t i = range.begin(); i < range.end() && i < e.bad; ++i) {
+          glm::dvec3 w(p.world * glm::dvec4(glm::dvec3(p.positions.element(i)), 1.0));
+          if (!all_finite(w)) {
+            e.bad = i;
+            break;
+          }
+          e.lo = glm::min(e.lo, w);
+          e.hi = glm::max(e.hi, w);
+        }
+        return e;
+      },
+      [](Extent a, const Extent& b) {
+        return Extent{glm::min(a.lo, b.lo), glm::max(a.hi, b.hi), std::min(a.bad, b.bad)};
+      });
+  if (extent.bad != SIZE_MAX) {
+    return fail(name + ": POSITION " + std::to_string(extent.bad) +
+                " is not finite (in the file or after node transforms)");
   }
+  lo_ = glm::min(lo_, extent.lo);
+  hi_ = glm::max(hi_, extent.hi);
   return {};
 }
 

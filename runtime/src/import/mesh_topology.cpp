@@ -33,20 +33,30 @@ std::vector<std::uint32_t> weld(std::span<const glm::dvec3> vertices) {
 
 bool is_closed(const MeshModel& model) {
   std::vector<std::uint32_t> id = weld(model.vertices);
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * model.attributes.size());
-  for (const TriangleAttributes& t : model.attributes) {
-    for (int e = 0; e < 3; ++e) {
-      std::uint64_t a = id[t.vertex[e]], b = id[t.vertex[(e + 1) % 3]];
-      if (a != b) edges.push_back(std::min(a, b) << 32 | std::max(a, b));
+  // Each edge (a, b), a < b, filed under a by a counting sort; then every
+  // vertex's few edges are sorted and their runs counted.
+  std::vector<std::uint32_t> first(model.vertices.size() + 1, 0);
+  auto for_each_edge = [&](auto&& visit) {
+    for (const TriangleAttributes& t : model.attributes) {
+      for (int e = 0; e < 3; ++e) {
+        std::uint32_t a = id[t.vertex[e]], b = id[t.vertex[(e + 1) % 3]];
+        if (a != b) visit(std::min(a, b), std::max(a, b));
+      }
     }
-  }
-  tbb::parallel_sort(edges.begin(), edges.end());
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if ((j - i) % 2 != 0) return false;
-    i = j;
+  };
+  for_each_edge([&](std::uint32_t a, std::uint32_t) { ++first[a + 1]; });
+  for (std::size_t v = 1; v < first.size(); ++v) first[v] += first[v - 1];
+  std::vector<std::uint32_t> other(first.back());
+  std::vector<std::uint32_t> cursor(first.begin(), first.end() - 1);
+  for_each_edge([&](std::uint32_t a, std::uint32_t b) { other[cursor[a]++] = b; });
+  for (std::size_t v = 0; v + 1 < first.size(); ++v) {
+    auto begin = other.begin() + first[v], end = other.begin() + first[v + 1];
+    std::sort(begin, end);
+    for (auto i = begin; i != end;) {
+      auto j = std::find_if(i, end, [&](std::uint32_t b) { return b != *i; });
+      if ((j - i) % 2 != 0) return false;
+      i = j;
+    }
   }
   return true;
 }

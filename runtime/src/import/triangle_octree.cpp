@@ -5,9 +5,11 @@
 #include <tbb/parallel_for.h>
 
 #include <array>
+#include <bit>
 #include <glm/vector_relational.hpp>
 #include <numeric>
 
+#include "huge_pages.hpp"
 #include "path_parity.hpp"
 
 namespace octaray::import {
@@ -15,10 +17,27 @@ namespace {
 
 using Label = TriangleOctree::Label;
 using Tree = TriangleOctree::Tree;
-using List = std::vector<std::uint32_t>;
-
 // Bounds triangles_of's walk stack: 7 entries per level and 8 more.
 constexpr int k_max_octree_level = 30;
+
+using List = std::vector<std::uint32_t>;
+using Span = std::span<const std::uint32_t>;
+
+// The eight children's lists of one node, back to back.
+struct Bins {
+  std::vector<std::uint32_t> items;
+  std::array<std::uint32_t, 9> offsets{};
+  Span operator[](int slot) const { return {items.data() + offsets[slot], offsets[slot + 1] - offsets[slot]}; }
+};
+
+// What one walk reuses: a node's bins live while its children are walked,
+// so each level has its own, shared by all the nodes of that level in turn
+// (no allocation per node once they have grown); the masks are per node.
+struct Scratch {
+  std::array<Bins, k_max_octree_level> levels;  // splits happen above max_level
+  std::vector<std::uint8_t> masks;
+};
+
 
 glm::ivec3 child_coords(glm::ivec3 parent, int slot) {
   return parent * 2 + glm::ivec3(slot & 1, slot >> 1 & 1, slot >> 2 & 1);
@@ -41,13 +60,13 @@ class OctreeBuilder {
   };
 
   bool may_overlap(std::uint32_t triangle, const Bounds& b, const Cube& cube) const;
-  std::array<List, 8> bin_children(int level, glm::ivec3 coords, const List& triangles) const;
-  bool wants_split(int level, const List& triangles) const;
-  static void store(Tree& tree, std::uint32_t node, int level, const List& triangles);
-  void split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const;
+  void bin_children(int level, glm::ivec3 coords, Span triangles, Bins& out, std::vector<std::uint8_t>& masks) const;
+  bool wants_split(int level, Span triangles) const;
+  static void store(Tree& tree, std::uint32_t node, int level, Span triangles);
+  void split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, Span triangles, Scratch& scratch) const;
   Label root_label() const;
   Label child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
-                    const List& parent_triangles) const;
+                    Span parent_triangles) const;
   static void splice(Tree& into, std::uint32_t node, Tree&& part);
 
   std::span<const MeshTriangle> triangles_;
@@ -74,15 +93,20 @@ bool OctreeBuilder::may_overlap(std::uint32_t triangle, const Bounds& b, const C
 
 // Each triangle is tested only against the children its bounding box
 // reaches (one or two per axis, decided against the cube's centre planes).
-std::array<List, 8> OctreeBuilder::bin_children(int level, glm::ivec3 coords, const List& triangles) const {
-  std::array<List, 8> lists;
+// Two passes: which children each triangle goes to (a mask) and how many
+// each child gets, then the lists, each in its parent's (ascending) order.
+void OctreeBuilder::bin_children(int level, glm::ivec3 coords, Span triangles, Bins& out,
+                                 std::vector<std::uint8_t>& masks) const {
   std::array<Cube, 8> cubes;
   for (int slot = 0; slot < 8; ++slot)
     cubes[static_cast<std::size_t>(slot)] = cell_cube(level + 1, child_coords(coords, slot));
   const Cube parent = cell_cube(level, coords);
   const glm::dvec3 centre = parent.centre;
   const double reach = parent.half + k_overlap_slack;
-  for (std::uint32_t t : triangles) {
+  std::array<std::uint32_t, 8> counts{};
+  masks.resize(triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const std::uint32_t t = triangles[i];
     const Bounds b = bounds(t);
     glm::bvec3 low = glm::lessThanEqual(b.lo, centre + k_overlap_slack);
     glm::bvec3 high = glm::greaterThanEqual(b.hi, centre - k_overlap_slack);
@@ -94,21 +118,35 @@ std::array<List, 8> OctreeBuilder::bin_children(int level, glm::ivec3 coords, co
     int straddled = (low.x && high.x) + (low.y && high.y) + (low.z && high.z);
     bool certain = straddled == 0 || (straddled == 1 && glm::all(glm::greaterThanEqual(b.lo, centre - reach)) &&
                                       glm::all(glm::lessThanEqual(b.hi, centre + reach)));
+    std::uint8_t mask = 0;
     for (std::size_t slot = 0; slot < 8; ++slot) {
       bool reaches = (slot & 1 ? high.x : low.x) && (slot & 2 ? high.y : low.y) && (slot & 4 ? high.z : low.z);
-      if (reaches && (certain || may_overlap(t, b, cubes[slot]))) lists[slot].push_back(t);
+      if (reaches && (certain || may_overlap(t, b, cubes[slot]))) {
+        mask |= static_cast<std::uint8_t>(1u << slot);
+        ++counts[slot];
+      }
+    }
+    masks[i] = mask;
+  }
+  out.offsets[0] = 0;
+  for (int slot = 0; slot < 8; ++slot) out.offsets[slot + 1] = out.offsets[slot] + counts[slot];
+  out.items.resize(out.offsets[8]);
+  std::array<std::uint32_t, 8> cursor;
+  std::copy_n(out.offsets.begin(), 8, cursor.begin());
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    for (unsigned mask = masks[i]; mask != 0; mask &= mask - 1) {
+      out.items[cursor[static_cast<std::size_t>(std::countr_zero(mask))]++] = triangles[i];
     }
   }
-  return lists;
 }
 
 // Whether a node with this list splits (when its children divide the list).
-bool OctreeBuilder::wants_split(int level, const List& triangles) const {
+bool OctreeBuilder::wants_split(int level, Span triangles) const {
   return triangles.size() > desc_.split_above && level < desc_.max_level;
 }
 
 // Makes the node a leaf holding `triangles`.
-void OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List& triangles) {
+void OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, Span triangles) {
   tree.nodes[node].begin = static_cast<std::uint32_t>(tree.indices.size());
   tree.nodes[node].count = static_cast<std::uint32_t>(triangles.size());
   tree.indices.insert(tree.indices.end(), triangles.begin(), triangles.end());
@@ -123,11 +161,12 @@ void OctreeBuilder::store(Tree& tree, std::uint32_t node, int level, const List&
 // could take gigabytes. (Stopping at one full child too left a 1,464-
 // triangle cluster of the dragon in a leaf at level 3: 14.5 candidates per
 // sample where 4 will do.)
-bool divides(const std::array<List, 8>& lists, std::size_t count) {
+bool divides(const Bins& bins, std::size_t count) {
   int full = 0;
-  for (const List& l : lists) {
-    if (!l.empty() && l.size() < count) return true;
-    full += l.size() == count;
+  for (int slot = 0; slot < 8; ++slot) {
+    std::size_t size = bins[slot].size();
+    if (size > 0 && size < count) return true;
+    full += size == count;
   }
   return full == 1;
 }
@@ -136,10 +175,12 @@ bool divides(const std::array<List, 8>& lists, std::size_t count) {
 // this node (while this node's list is at hand) before recursing. Only
 // leaves keep lists (triangles_of gathers an inner node's). Depth is bounded
 // by max_level, so recursion is fine.
-void OctreeBuilder::split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, const List& triangles) const {
+void OctreeBuilder::split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, Span triangles,
+                          Scratch& scratch) const {
   if (!wants_split(level, triangles)) return store(tree, node, level, triangles);
-  std::array<List, 8> lists = bin_children(level, coords, triangles);
-  if (!divides(lists, triangles.size())) return store(tree, node, level, triangles);
+  Bins& bins = scratch.levels[static_cast<std::size_t>(level)];
+  bin_children(level, coords, triangles, bins, scratch.masks);
+  if (!divides(bins, triangles.size())) return store(tree, node, level, triangles);
   auto first = static_cast<std::uint32_t>(tree.nodes.size());
   tree.nodes[node].first_child = first;
   tree.nodes.resize(tree.nodes.size() + 8);
@@ -150,7 +191,7 @@ void OctreeBuilder::split(Tree& tree, std::uint32_t node, int level, glm::ivec3 
     if (desc_.label_inside) {
       tree.labels[first + slot] = child_label(tree, tree.labels[node], cube, cell_cube(level + 1, child), triangles);
     }
-    split(tree, first + static_cast<std::uint32_t>(slot), level + 1, child, lists[static_cast<std::size_t>(slot)]);
+    split(tree, first + static_cast<std::uint32_t>(slot), level + 1, child, bins[slot], scratch);
   }
 }
 
@@ -169,7 +210,9 @@ Tree OctreeBuilder::build() const {
     store(tree, 0, 0, in_root);
     return tree;
   }
-  std::array<List, 8> lists = bin_children(0, glm::ivec3(0), in_root);
+  Bins lists;
+  std::vector<std::uint8_t> masks;
+  bin_children(0, glm::ivec3(0), in_root, lists, masks);
   if (!divides(lists, in_root.size())) {
     store(tree, 0, 0, in_root);
     return tree;
@@ -184,10 +227,17 @@ Tree OctreeBuilder::build() const {
     }
   }
   tbb::parallel_for(0, 8, [&](int slot) {
-    split(parts[slot], 0, 1, child_coords({0, 0, 0}, slot), lists[static_cast<std::size_t>(slot)]);
+    Scratch scratch;
+    split(parts[slot], 0, 1, child_coords({0, 0, 0}, slot), lists[slot], scratch);
   });
+  std::size_t nodes = 9, indices = tree.indices.size();
+  for (const Tree& part : parts) nodes += part.nodes.size() - 1, indices += part.indices.size();
+  tree.nodes.reserve(nodes);
+  tree.indices.reserve(indices);
+  advise_huge_pages(tree.nodes.data(), nodes * sizeof(TriangleOctree::Node));
+  advise_huge_pages(tree.indices.data(), indices * sizeof(std::uint32_t));
   tree.nodes.resize(9);
-  if (desc_.label_inside) tree.labels.resize(9);
+  if (desc_.label_inside) tree.labels.reserve(nodes), tree.labels.resize(9);
   for (int slot = 0; slot < 8; ++slot) splice(tree, 1 + static_cast<std::uint32_t>(slot), std::move(parts[slot]));
   return tree;
 }
@@ -233,7 +283,7 @@ Label OctreeBuilder::root_label() const {
 // them lies inside the parent's cube, so only the parent's triangles can
 // cross it.
 Label OctreeBuilder::child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
-                                 const List& parent_triangles) const {
+                                 Span parent_triangles) const {
   if (tree.unresolved >= desc_.max_unresolved) {  // this subtree's labels are not to be trusted anyway
     ++tree.unresolved;
     return {parent.inside, 0};
