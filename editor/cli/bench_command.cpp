@@ -384,6 +384,12 @@ class TimedGenerator final : public Generator {
     sample_ns_.fetch_add(elapsed_ns(t0), std::memory_order_relaxed);
     return p;
   }
+  // The builder's finest voxels come eight at a time; they count as eight samples.
+  void sample_octet(glm::ivec3 origin, int depth, Payload out[8]) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    inner_.sample_octet(origin, depth, out);
+    sample_ns_.fetch_add(elapsed_ns(t0), std::memory_order_relaxed);
+  }
   Classification classify(VoxelBox box, int depth) const override {
     const auto t0 = std::chrono::steady_clock::now();
     const Classification c = inner_.classify(box, depth);

@@ -235,9 +235,23 @@ class Walker {
         return;
       }
     }
+    if (level + 1 == levels_ && log2 == 1) return sample_octet(node, origin, kids);
     for (std::uint32_t octant = 0; octant < 8; ++octant) {
       glm::ivec3 step(morton_decode(octant));
       build_children(level, node, origin + (step << (log2 - 1)), log2 - 1, kids);
+    }
+  }
+
+  // The eight finest voxels of the 2x2x2 cube at `origin`, leaves of `node`,
+  // in one call (Generator::sample_octet).
+  void sample_octet(glm::ivec3 node, glm::ivec3 origin, PackedNode* kids) {
+    Payload payloads[8];
+    gen_.sample_octet(origin, depth_, payloads);
+    samples_ += 8;
+    if (progress_.unit_log2() == 0) progress_.add_cube(origin, 1);  // a tree of few levels
+    for (int i = 0; i < 8; ++i) {
+      glm::ivec3 sub = origin - node + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+      kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = {payloads[i], OCTARAY_LEAF, 0};
     }
   }
 

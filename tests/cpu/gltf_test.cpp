@@ -454,6 +454,44 @@ TEST(GltfTexture, WrapModesFactorAndVertexColour) {
   }
 }
 
+// The builder takes the finest voxels eight at a time: sample_octet() is
+// exactly sample() at each voxel, where one octree leaf serves the whole
+// 2x2x2 cube and where the octree is finer than the cube (its voxels then
+// go one by one), and with solid fill (which asks about neighbours).
+std::size_t expect_octets_are_samples(const Generator& gen, int depth) {
+  const int n = 1 << depth;
+  std::size_t solid = 0;
+  for (int z = 0; z < n; z += 2)
+    for (int y = 0; y < n; y += 2)
+      for (int x = 0; x < n; x += 2) {
+        Payload out[8];
+        gen.sample_octet({x, y, z}, depth, out);
+        for (int i = 0; i < 8; ++i) {
+          glm::ivec3 v = glm::ivec3(x, y, z) + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+          EXPECT_EQ(out[i], gen.sample(v, depth)) << "voxel " << v.x << "," << v.y << "," << v.z << " depth " << depth;
+          solid += out[i] != k_empty;
+        }
+      }
+  return solid;
+}
+
+TEST(GltfVoxelise, OctetsAreEightSamples) {
+  SoupMesh soup = random_soup(7, 3000);
+  auto gen = load_ok(encode_soup(soup, 7), {.transform = k_identity});
+  ASSERT_TRUE(gen);
+  ASSERT_GE(gen->stats().octree_levels, 5);  // depths below it query inner nodes
+  for (int depth = 1; depth <= 7; ++depth) EXPECT_GT(expect_octets_are_samples(*gen, depth), 0u) << depth;
+  std::filesystem::path path = model_path("spot/spot_textured.glb");
+  if (!std::filesystem::exists(path)) {
+    std::printf("[   NOTE   ] %s is absent: the solid-fill half is not run\n", path.string().c_str());
+    return;
+  }
+  auto filled = load_gltf_generator({.path = path, .solid_fill = true});
+  ASSERT_TRUE(filled.ok()) << filled.error().message;
+  ASSERT_TRUE((*filled)->stats().solid_filled);
+  EXPECT_GT(expect_octets_are_samples(**filled, 6), 0u);
+}
+
 // ---- solid fill ----------------------------------------------------------------
 
 TEST(GltfSolidFill, SpotInteriorMatchesRayCasting) {

@@ -40,6 +40,15 @@ class Generator {
   // Payload of voxel `v` (0 <= v < 2^depth per axis) of a 2^depth grid.
   virtual Payload sample(glm::ivec3 v, int depth) const = 0;
 
+  // The payloads of the 2x2x2 voxels at `origin` (even coordinates, inside
+  // the grid), slot i at origin + (i & 1, i >> 1 & 1, i >> 2 & 1): exactly
+  // what sample() gives for each. The builder asks for the finest voxels
+  // this way, so a generator can share work between neighbours (one lookup,
+  // one filtered candidate list). The default calls sample() eight times.
+  virtual void sample_octet(glm::ivec3 origin, int depth, Payload out[8]) const {
+    for (int i = 0; i < 8; ++i) out[i] = sample(origin + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1), depth);
+  }
+
   // A conservative answer for a whole box: only empty/uniform when it holds
   // for every voxel in it. The default says mixed (the builder then samples).
   virtual Classification classify(VoxelBox box, int depth) const {

@@ -94,6 +94,9 @@ class MeshGenerator final : public Generator {
 
   // Payload of voxel `v` of a 2^depth grid; k_empty outside the grid or for depth outside 0..OCTARAY_MAX_DEPTH.
   Payload sample(glm::ivec3 v, int depth) const override;
+  // The same for a 2x2x2 cube: one octree lookup, and the candidates that
+  // may touch the cube tested against each voxel.
+  void sample_octet(glm::ivec3 origin, int depth, Payload out[8]) const override;
   // Empty where no triangle reaches the box (and, filled, outside the mesh),
   // uniform interior where a filled box is wholly inside, otherwise mixed.
   Classification classify(VoxelBox box, int depth) const override;

@@ -121,6 +121,42 @@ Payload MeshGenerator::sample(glm::ivec3 v, int depth) const {
   return make_payload(surface_color(m.model, *hit), surface_normal(m.model, *hit));
 }
 
+void MeshGenerator::sample_octet(glm::ivec3 origin, int depth, Payload out[8]) const {
+  const Impl& m = *impl_;
+  const glm::ivec3 parent = origin >> 1;
+  TriangleOctree::Cell cell;
+  bool shared = depth >= 1 && depth <= OCTARAY_MAX_DEPTH && !m.fill && ((origin.x | origin.y | origin.z) & 1) == 0 &&
+                in_grid(origin, depth);
+  if (shared) cell = m.octree.locate(depth - 1, parent);
+  // Solid fill asks about neighbours, and an inner node would give each
+  // voxel a finer list: those go voxel by voxel.
+  if (!shared || m.octree.is_inner(cell)) return Generator::sample_octet(origin, depth, out);
+  std::vector<std::uint32_t> unused;  // a leaf's list is returned in place
+  std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, unused);
+  // What may touch the 2x2x2 cube, in ascending order: the widened test
+  // keeps every triangle the exact test finds touching any of its voxels.
+  const Cube cube = import::cell_cube(depth - 1, parent);
+  std::uint32_t near[64];
+  std::vector<std::uint32_t> many;
+  std::size_t count = 0;
+  for (std::uint32_t t : candidates) {
+    if (!import::triangle_may_overlap_cube(m.model.triangles[t], cube)) continue;
+    if (count < std::size(near)) {
+      near[count] = t;
+    } else {
+      if (many.empty()) many.assign(near, near + count);
+      many.push_back(t);
+    }
+    ++count;
+  }
+  std::span<const std::uint32_t> list = many.empty() ? std::span<const std::uint32_t>(near, count) : many;
+  for (int i = 0; i < 8; ++i) {
+    glm::ivec3 v = origin + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+    std::optional<Hit> hit = list.empty() ? std::nullopt : nearest_touching(m.model, list, import::cell_cube(depth, v));
+    out[i] = hit ? make_payload(surface_color(m.model, *hit), surface_normal(m.model, *hit)) : k_empty;
+  }
+}
+
 Classification MeshGenerator::classify(VoxelBox box, int depth) const {
   if (!valid_box(box, depth)) return {};
   const Impl& m = *impl_;
