@@ -191,13 +191,17 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   auto impl = std::make_unique<MeshGenerator::Impl>();
   impl->model = std::move(model);
   MeshStats& stats = impl->model.stats;
-  // A surface build bins the triangles while the weld runs (the two share
-  // nothing); a filled one needs to know first whether the mesh is closed.
+  // A surface bins the triangles while the weld runs (the two share
+  // nothing); a fill needs to know first whether the mesh is closed. A
+  // filled octree splits at 8 triangles, not 12: inside labels are then
+  // decided along shorter paths, among fewer faces. A fill given up falls
+  // back to the very octree (and so the voxels) of a surface load.
+  const std::span<const MeshTriangle> triangles = impl->model.triangles;
   if (desc.solid_fill) {
     stats.closed = import::is_closed(impl->model);
   } else {
     tbb::parallel_invoke([&] { stats.closed = import::is_closed(impl->model); },
-                         [&] { impl->octree = import::TriangleOctree(impl->model.triangles, {}); });
+                         [&] { impl->octree = import::TriangleOctree(triangles, {}); });
   }
   impl->model.vertices = {};  // only the weld needs them
   impl->fill = desc.solid_fill && stats.closed;
@@ -205,23 +209,27 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
     log(LogLevel::warning, source +
                                ": the mesh has boundary edges (it is not closed); solid_fill is ignored and "
                                "only its surface is voxelised");
+    impl->octree = import::TriangleOctree(triangles, {});
+  }
+  impl->interior = make_interior_payload(mean_surface_color(impl->model));
+  if (impl->fill) {
+    impl->octree = import::TriangleOctree(triangles, {.split_above = 8, .label_inside = true});
+    const std::size_t unresolved = impl->octree.unresolved_labels();
+    if (unresolved >= import::TriangleOctree::Desc{}.max_unresolved) {
+      impl->fill = false;
+      impl->octree = import::TriangleOctree(triangles, {});
+      log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
+                                 " inside labels could not be decided robustly (faces that coincide or cross); "
+                                 "solid_fill is ignored and only its surface is voxelised");
+    } else if (unresolved > 0) {
+      log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
+                                 " inside labels could not be decided robustly; the fill may be wrong near them");
+    }
   }
   stats.solid_filled = impl->fill;
-  impl->interior = make_interior_payload(mean_surface_color(impl->model));
-  if (desc.solid_fill) impl->octree = import::TriangleOctree(impl->model.triangles, {.label_inside = impl->fill});
   stats.octree_nodes = static_cast<std::uint32_t>(impl->octree.node_count());
   stats.octree_levels = impl->octree.levels();
   stats.octree_references = impl->octree.reference_count();
-  const std::size_t unresolved = impl->octree.unresolved_labels();
-  if (unresolved >= import::TriangleOctree::Desc{}.max_unresolved) {
-    impl->fill = stats.solid_filled = false;
-    log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
-                               " inside labels could not be decided robustly (faces that coincide or cross); "
-                               "solid_fill is ignored and only its surface is voxelised");
-  } else if (unresolved > 0) {
-    log(LogLevel::warning, source + ": " + std::to_string(unresolved) +
-                               " inside labels could not be decided robustly; the fill may be wrong near them");
-  }
 #if defined(__GLIBC__)
   // The import's transients (the tinygltf model, the weld, the binning
   // lists) leave freed heap that glibc keeps: 57 MB for 810k triangles,

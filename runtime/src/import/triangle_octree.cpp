@@ -8,6 +8,7 @@
 #include <bit>
 #include <glm/vector_relational.hpp>
 #include <numeric>
+#include <optional>
 
 #include "huge_pages.hpp"
 #include "path_parity.hpp"
@@ -64,7 +65,7 @@ class OctreeBuilder {
   bool wants_split(int level, Span triangles) const;
   static void store(Tree& tree, std::uint32_t node, int level, Span triangles);
   void split(Tree& tree, std::uint32_t node, int level, glm::ivec3 coords, Span triangles, Scratch& scratch) const;
-  Label root_label() const;
+  std::optional<Label> root_label() const;
   Label child_label(Tree& tree, Label parent, const Cube& parent_cube, const Cube& child_cube,
                     Span parent_triangles) const;
   static void splice(Tree& into, std::uint32_t node, Tree&& part);
@@ -205,7 +206,12 @@ Tree OctreeBuilder::build() const {
   for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
     if (may_overlap(t, bounds(t), Cube{})) in_root.push_back(t);
   }
-  if (desc_.label_inside) tree.labels.push_back(root_label());
+  if (desc_.label_inside) {
+    // Every label derives from the root's: without it none can be trusted.
+    std::optional<Label> root = root_label();
+    if (!root) tree.unresolved = desc_.max_unresolved;
+    tree.labels.push_back(root.value_or(Label{}));
+  }
   if (!wants_split(0, in_root)) {
     store(tree, 0, 0, in_root);
     return tree;
@@ -265,7 +271,7 @@ void OctreeBuilder::splice(Tree& into, std::uint32_t node, Tree&& part) {
 // The root's reference point is labelled by a path to a point outside the
 // bounding box of every triangle (so surely outside), tested against all
 // triangles, those outside the unit cube included.
-Label OctreeBuilder::root_label() const {
+std::optional<Label> OctreeBuilder::root_label() const {
   glm::dvec3 hi(1.0);
   for (std::uint32_t t = 0; t < triangles_.size(); ++t) hi = glm::max(hi, bounds(t).hi);
   glm::dvec3 outside(hi.x + 1.0, 0.5, 0.5);
@@ -273,10 +279,10 @@ Label OctreeBuilder::root_label() const {
   std::iota(all.begin(), all.end(), 0u);
   for (int k = 0; k < k_probe_points; ++k) {
     if (auto odd = path_parity(probe_point(Cube{}, k), outside, triangles_, all, Cube{})) {
-      return {*odd, static_cast<std::uint8_t>(k)};
+      return Label{*odd, static_cast<std::uint8_t>(k)};
     }
   }
-  return {};
+  return std::nullopt;
 }
 
 // A child's reference point is labelled from its parent's: the path between

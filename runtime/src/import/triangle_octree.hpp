@@ -23,7 +23,10 @@ class TriangleOctree {
  public:
   struct Desc {
     int max_level = 10;           // deepest level (cells 2^-max_level wide)
-    std::size_t split_above = 8;  // a node with more triangles than this splits
+    // A node with more triangles than this splits. 12 rather than 8: the
+    // 810k-triangle dragon loads in 449 ms instead of 738 (half the nodes),
+    // and the build at depth 11 pays 2352 ms instead of 2219 for it.
+    std::size_t split_above = 12;
     bool label_inside = false;    // compute even-odd inside labels (closed meshes only)
     // Labels each of the root's eight subtrees tries to decide (each costs up
     // to 32 x 32 path tests) before it stops trying: faces that coincide or
