@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <bit>
 #include <glm/geometric.hpp>
 #include <iterator>
 #include <optional>
@@ -24,15 +25,27 @@ bool in_grid(glm::ivec3 v, int depth) {
   return v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x < n && v.y < n && v.z < n;
 }
 
-// The triangle touching `cube` whose closest point is nearest its centre.
-// Candidate lists are in ascending index order, so keeping the first of
-// equals breaks ties by index, whatever thread asks.
+// A voxel as the child `slot` of its parent's cube: how every voxel is
+// tested against triangles (import::triangle_touches_children).
+struct VoxelCell {
+  Cube parent;
+  unsigned slot;
+  Cube cube;
+};
+VoxelCell voxel_cell(glm::ivec3 v, int depth) {
+  return {import::cell_cube(depth - 1, v >> 1), static_cast<unsigned>((v.x & 1) | (v.y & 1) << 1 | (v.z & 1) << 2),
+          import::cell_cube(depth, v)};
+}
+
+// The triangle touching the voxel whose closest point is nearest its
+// centre. Candidate lists are in ascending index order, so keeping the
+// first of equals breaks ties by index, whatever thread asks.
 std::optional<Hit> nearest_touching(const import::MeshModel& model, std::span<const std::uint32_t> candidates,
-                                    const Cube& cube) {
+                                    const VoxelCell& voxel) {
   std::optional<Hit> best;
   for (std::uint32_t t : candidates) {
-    if (!import::triangle_overlaps_cube(model.triangles[t], cube)) continue;
-    import::ClosestPoint p = import::closest_point(model.triangles[t], cube.centre);
+    if (!import::triangle_touches_children(model.triangles[t], voxel.parent, 1u << voxel.slot)) continue;
+    import::ClosestPoint p = import::closest_point(model.triangles[t], voxel.cube.centre);
     if (!best || p.distance2 < best->point.distance2) best = Hit{t, p};
   }
   return best;
@@ -74,14 +87,14 @@ glm::vec3 surface_color(const import::MeshModel& model, const Hit& hit) {
 
 // Solid or not, without working out a payload.
 bool solid(const MeshGenerator::Impl& m, glm::ivec3 v, int depth) {
-  Cube cube = import::cell_cube(depth, v);
+  const VoxelCell voxel = voxel_cell(v, depth);
   TriangleOctree::Cell cell = m.octree.locate(depth, v);
   std::vector<std::uint32_t> scratch;
   std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, scratch);
   bool touched = std::any_of(candidates.begin(), candidates.end(), [&](std::uint32_t t) {
-    return import::triangle_overlaps_cube(m.model.triangles[t], cube);
+    return import::triangle_touches_children(m.model.triangles[t], voxel.parent, 1u << voxel.slot) != 0;
   });
-  return touched || (m.fill && m.octree.inside(cell, cube.centre, candidates));
+  return touched || (m.fill && m.octree.inside(cell, voxel.cube.centre, candidates));
 }
 
 // A surface voxel is hidden when all six face neighbours are solid; the grid
@@ -111,12 +124,12 @@ Payload MeshGenerator::interior_payload() const { return impl_->interior; }
 Payload MeshGenerator::sample(glm::ivec3 v, int depth) const {
   if (depth < 0 || depth > OCTARAY_MAX_DEPTH || !in_grid(v, depth)) return k_empty;
   const Impl& m = *impl_;
-  Cube cube = import::cell_cube(depth, v);
+  const VoxelCell voxel = voxel_cell(v, depth);
   TriangleOctree::Cell cell = m.octree.locate(depth, v);
   std::vector<std::uint32_t> scratch;  // allocates only for a query coarser than the octree's leaves
   std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, scratch);
-  std::optional<Hit> hit = nearest_touching(m.model, candidates, cube);
-  if (!hit) return m.fill && m.octree.inside(cell, cube.centre, candidates) ? m.interior : k_empty;
+  std::optional<Hit> hit = nearest_touching(m.model, candidates, voxel);
+  if (!hit) return m.fill && m.octree.inside(cell, voxel.cube.centre, candidates) ? m.interior : k_empty;
   if (m.fill && hidden(m, v, depth)) return m.interior;
   return make_payload(surface_color(m.model, *hit), surface_normal(m.model, *hit));
 }
@@ -133,27 +146,21 @@ void MeshGenerator::sample_octet(glm::ivec3 origin, int depth, Payload out[8]) c
   if (!shared || m.octree.is_inner(cell)) return Generator::sample_octet(origin, depth, out);
   std::vector<std::uint32_t> unused;  // a leaf's list is returned in place
   std::span<const std::uint32_t> candidates = m.octree.triangles_of(cell, unused);
-  // What may touch the 2x2x2 cube, in ascending order: the widened test
-  // keeps every triangle the exact test finds touching any of its voxels.
+  // Each candidate is tested against all eight voxels at once; ascending
+  // order and a strict "nearer" keep the first of equals, as sample() does.
   const Cube cube = import::cell_cube(depth - 1, parent);
-  std::uint32_t near[64];
-  std::vector<std::uint32_t> many;
-  std::size_t count = 0;
+  std::optional<Hit> best[8];
   for (std::uint32_t t : candidates) {
-    if (!import::triangle_may_overlap_cube(m.model.triangles[t], cube)) continue;
-    if (count < std::size(near)) {
-      near[count] = t;
-    } else {
-      if (many.empty()) many.assign(near, near + count);
-      many.push_back(t);
+    unsigned touched = import::triangle_touches_children(m.model.triangles[t], cube);
+    for (; touched != 0; touched &= touched - 1) {
+      const int i = std::countr_zero(touched);
+      const glm::ivec3 v = origin + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+      import::ClosestPoint p = import::closest_point(m.model.triangles[t], import::cell_cube(depth, v).centre);
+      if (!best[i] || p.distance2 < best[i]->point.distance2) best[i] = Hit{t, p};
     }
-    ++count;
   }
-  std::span<const std::uint32_t> list = many.empty() ? std::span<const std::uint32_t>(near, count) : many;
   for (int i = 0; i < 8; ++i) {
-    glm::ivec3 v = origin + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
-    std::optional<Hit> hit = list.empty() ? std::nullopt : nearest_touching(m.model, list, import::cell_cube(depth, v));
-    out[i] = hit ? make_payload(surface_color(m.model, *hit), surface_normal(m.model, *hit)) : k_empty;
+    out[i] = best[i] ? make_payload(surface_color(m.model, *best[i]), surface_normal(m.model, *best[i])) : k_empty;
   }
 }
 

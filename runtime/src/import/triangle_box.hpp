@@ -66,6 +66,65 @@ inline bool triangle_overlaps_cube(const MeshTriangle& t, const Cube& cube) {
   return true;
 }
 
+// The same test for the eight half-size children of `parent` at once: bit
+// s (x | y << 1 | z << 2 of the child) of the result is whether the
+// triangle shares a point with child s's closed cube, for the children in
+// `wanted`. The triangle is projected on the 13 axes once, relative to the
+// parent's centre; a child's projections differ by one shift per axis.
+// The voxeliser asks every voxel this way (one child, or all eight), so a
+// voxel's answer does not depend on how it was asked.
+inline unsigned triangle_touches_children(const MeshTriangle& t, const Cube& parent, unsigned wanted = 0xFFu) {
+  const glm::dvec3 u[3] = {t.corner[0] - parent.centre, t.corner[1] - parent.centre, t.corner[2] - parent.centre};
+  const double h = 0.5 * parent.half, size = parent.half;  // a child's half edge; its cube is [0, size] or [-size, 0]
+  // Box face normals: which side of each centre plane the triangle reaches.
+  unsigned reach = wanted;
+  for (int i = 0; i < 3; ++i) {
+    const double lo = std::min({u[0][i], u[1][i], u[2][i]}), hi = std::max({u[0][i], u[1][i], u[2][i]});
+    const bool low = lo <= 0.0 && hi >= -size, high = hi >= 0.0 && lo <= size;
+    for (unsigned s = 0; s < 8; ++s) {
+      if (!((s >> i & 1u) ? high : low)) reach &= ~(1u << s);
+    }
+  }
+  if (reach == 0) return 0;
+  // Triangle normal: n . u0 against the child's shift n . d and radius.
+  const glm::dvec3 n = glm::cross(u[1] - u[0], u[2] - u[0]);
+  const double pn = glm::dot(n, u[0]), rn = h * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
+  // Axis i x edge: projections e[j] p[k] - e[k] p[j], radius h (|e[j]| + |e[k]|).
+  struct EdgeAxis {
+    double lo, hi, ej, ek, r;
+    int j, k;
+  };
+  EdgeAxis axes[9];
+  for (int edge = 0; edge < 3; ++edge) {
+    const glm::dvec3 e = u[(edge + 1) % 3] - u[edge];
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      const double p0 = e[j] * u[0][k] - e[k] * u[0][j];
+      const double p1 = e[j] * u[1][k] - e[k] * u[1][j];
+      const double p2 = e[j] * u[2][k] - e[k] * u[2][j];
+      axes[edge * 3 + i] = {std::min({p0, p1, p2}), std::max({p0, p1, p2}), h * e[j], h * e[k],
+                            h * (std::abs(e[j]) + std::abs(e[k])), j, k};
+    }
+  }
+  unsigned result = 0;
+  for (unsigned s = 0; s < 8; ++s) {
+    if (!(reach >> s & 1u)) continue;
+    const double sign[3] = {(s & 1u) ? 1.0 : -1.0, (s & 2u) ? 1.0 : -1.0, (s & 4u) ? 1.0 : -1.0};
+    const double shift = h * (sign[0] * n.x + sign[1] * n.y + sign[2] * n.z);
+    if (std::abs(pn - shift) > rn) continue;
+    bool separated = false;
+    for (const EdgeAxis& a : axes) {
+      const double c = sign[a.k] * a.ej - sign[a.j] * a.ek;  // e[j] d[k] - e[k] d[j], d = h sign
+      if (a.lo - c > a.r || a.hi - c < -a.r) {
+        separated = true;
+        break;
+      }
+    }
+    if (!separated) result |= 1u << s;
+  }
+  return result;
+}
+
 // The conservative form: the cube widened by k_overlap_slack.
 inline bool triangle_may_overlap_cube(const MeshTriangle& t, const Cube& cube) {
   return triangle_overlaps_cube(t, {cube.centre, cube.half + k_overlap_slack});
