@@ -75,7 +75,9 @@ Json source_json(const editor::SceneSource& scene, const BuildOptions& opt) {
   if (scene.mesh) {
     source["mesh"] = {{"path", opt.scene}, {"triangles", scene.mesh->triangles}, {"primitives", scene.mesh->primitives},
                       {"closed", scene.mesh->closed}, {"solid_filled", scene.mesh->solid_filled},
-                      {"load_ms", scene.mesh->load_ms}};
+                      {"load_ms", scene.mesh->load_ms}, {"read_ms", scene.mesh->read_ms},
+                      {"bin_ms", scene.mesh->bin_ms}, {"octree_nodes", scene.mesh->octree_nodes},
+                      {"octree_references", scene.mesh->octree_references}};
   } else {
     Json params = Json::object();
     for (const procgen::ParamDesc& p : scene.desc->params) {
@@ -230,7 +232,9 @@ int run_build(const BuildOptions& opt) {
   if (cancel.requested()) return fail(k_cmd, "cancelled", cancel.exit_code());
   if (!svo) return fail(k_cmd, memory_hint(svo.error().message), k_exit_error);
 
-  std::string load = scene->mesh ? fixed(scene->mesh->load_ms, 1) + " ms (parse, decode, bin triangles)" : "-";
+  std::string load = scene->mesh ? fixed(scene->mesh->load_ms, 1) + " ms (read " + fixed(scene->mesh->read_ms, 1) +
+                                       ", bin " + fixed(scene->mesh->bin_ms, 1) + ")"
+                                 : "-";
   return save_and_report(opt, *svo, stats, source_json(*scene, opt), scene->name + "  " + params_text(*scene), load, cancel);
 }
 

@@ -24,8 +24,8 @@
 // buffer before it is read. Unsupported required extensions, sparse
 // accessors, non-finite numbers, node cycles, JSON nested over 128 levels
 // and scenes without triangles are Errors. Cost: loading bins the triangles
-// into an octree (about 1 s and 60 MB for 200k triangles); sample() then
-// tests a handful of triangles.
+// into an octree (about 0.15 s and 60 MB for 200k triangles, 0.5 s and
+// 200 MB for 800k, on 2 cores); sample() then tests a handful of triangles.
 #pragma once
 
 #include <cstdint>
@@ -74,7 +74,9 @@ struct MeshStats {
   std::uint32_t octree_nodes = 0;       // nodes of the triangle binning octree
   int octree_levels = 0;                // its deepest level (0 = the unit cube)
   std::uint64_t octree_references = 0;  // triangle references held by its leaves
-  double load_ms = 0.0;                 // wall time: parse, decode, transform, bin
+  double load_ms = 0.0;                 // wall time: read, parse, decode, transform, bin
+  double read_ms = 0.0;                 // of which: the file read, parsed, decoded and transformed
+  double bin_ms = 0.0;                  // of which: the triangles binned (and welded: is it closed?)
 };
 
 // One triangle in volume space, corners in file order (front face

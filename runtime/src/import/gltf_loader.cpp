@@ -185,12 +185,18 @@ glm::vec3 mean_surface_color(const import::MeshModel& m) {
   return area > 0.0 && std::isfinite(area) ? glm::vec3(sum / area) : glm::vec3(1.0f);
 }
 
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
 Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, const MeshDesc& desc,
                                                       const std::string& source,
                                                       std::chrono::steady_clock::time_point start) {
   auto impl = std::make_unique<MeshGenerator::Impl>();
   impl->model = std::move(model);
   MeshStats& stats = impl->model.stats;
+  stats.read_ms = ms_since(start);
+  const auto binning = std::chrono::steady_clock::now();
   // A surface bins the triangles while the weld runs (the two share
   // nothing); a fill needs to know first whether the mesh is closed. A
   // filled octree splits at 8 triangles, not 12: inside labels are then
@@ -227,6 +233,7 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
     }
   }
   stats.solid_filled = impl->fill;
+  stats.bin_ms = ms_since(binning);
   stats.octree_nodes = static_cast<std::uint32_t>(impl->octree.node_count());
   stats.octree_levels = impl->octree.levels();
   stats.octree_references = impl->octree.reference_count();
@@ -236,7 +243,7 @@ Result<std::unique_ptr<MeshGenerator>> make_generator(import::MeshModel model, c
   // which the build's peak RSS then carried. Hand it back (~1 ms).
   malloc_trim(0);
 #endif
-  stats.load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stats.load_ms = ms_since(start);
   return std::make_unique<MeshGenerator>(std::move(impl));
 }
 
