@@ -3,10 +3,14 @@
 #include "octaray/atomic_file.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
 #include <limits>
 
 #include "image_codec.hpp"
@@ -14,19 +18,52 @@
 namespace octaray {
 namespace {
 
+// The folders the loader searches for what `handle`'s object needs
+// (LD_LIBRARY_PATH, its RUNPATH, the system's), as glibc reports them.
+std::vector<std::string> search_path(void* handle) {
+  std::vector<std::string> dirs;
+  Dl_serinfo size{};
+  if (handle == nullptr || dlinfo(handle, RTLD_DI_SERINFOSIZE, &size) != 0) return dirs;
+  std::unique_ptr<Dl_serinfo, decltype(&std::free)> info(static_cast<Dl_serinfo*>(std::malloc(size.dls_size)), &std::free);
+  if (!info || dlinfo(handle, RTLD_DI_SERINFOSIZE, info.get()) != 0 || dlinfo(handle, RTLD_DI_SERINFO, info.get()) != 0) {
+    return dirs;
+  }
+  for (unsigned i = 0; i < info->dls_cnt; ++i) dirs.emplace_back(info->dls_serpath[i].dls_name);
+  return dirs;
+}
+
 // The codec module, loaded once on first use (image_codec.hpp says why):
 // $OCTARAY_IMAGE_CODEC if set, else liboctaray_oiio.so by the loader's
 // search (the RUNPATH octaray::import adds to what links it, then
-// LD_LIBRARY_PATH and the system's folders).
+// LD_LIBRARY_PATH and the system's folders). The loader picks the RUNPATH
+// of the object that calls dlopen(), which under a sanitizer runtime (it
+// intercepts dlopen) is not ours: then the folders of the program's and
+// this object's search paths are tried in turn.
+void* open_codec(const std::string& file, std::string& why) {
+  if (void* module = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL)) return module;
+  const char* error = dlerror();
+  why = error ? error : file + ": not found";
+  if (file.find('/') != std::string::npos) return nullptr;  // a path: nothing to search
+  std::vector<std::string> dirs = search_path(dlopen(nullptr, RTLD_NOW));
+  Dl_info self{};
+  if (dladdr(reinterpret_cast<void*>(&search_path), &self) != 0 && self.dli_fname != nullptr) {
+    for (std::string& dir : search_path(dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD))) dirs.push_back(std::move(dir));
+  }
+  for (const std::string& dir : dirs) {
+    if (void* module = dlopen((dir + "/" + file).c_str(), RTLD_NOW | RTLD_LOCAL)) return module;
+  }
+  return nullptr;
+}
+
 Result<const import::ImageCodec*> load_codec() {
   const char* override_path = std::getenv("OCTARAY_IMAGE_CODEC");
   std::string file = override_path && *override_path ? override_path : import::k_image_codec_file;
-  void* module = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
-  const char* why = module ? nullptr : dlerror();
+  std::string why;
+  void* module = open_codec(file, why);
   auto* entry = module ? reinterpret_cast<import::ImageCodecEntry*>(dlsym(module, import::k_image_codec_entry)) : nullptr;
   if (!module || !entry) {
     return Error{"image files need octaray's OpenImageIO codec " + file + ", which could not be loaded (" +
-                 (why ? why : "no entry point " + std::string(import::k_image_codec_entry)) +
+                 (module ? "no entry point " + std::string(import::k_image_codec_entry) : why) +
                  "); set OCTARAY_IMAGE_CODEC to its path"};
   }
   const import::ImageCodec* codec = entry();
