@@ -19,7 +19,9 @@ install(TARGETS ${octaray_libraries} EXPORT octarayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS octaray_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/octaray)
+if(TARGET octaray_oiio)
+  install(TARGETS octaray_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/octaray)
+endif()
 # Only the two public include trees; runtime/src and the shaders stay private.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/runtime/include/ ${PROJECT_SOURCE_DIR}/procgen/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}

@@ -45,11 +45,22 @@ target_compile_features(octaray_core PUBLIC cxx_std_20)
 # Debian's OpenImageIO CMake config wants optional tools and OpenCV; pkg-config does not.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Under the sanitizers the codec is linked in instead: LeakSanitizer's exit
+# scan crashed now and then ("Tracer caught signal 11") in processes that
+# had dlopen()ed OpenImageIO's libraries.
+if(OCTARAY_SANITIZE OR OCTARAY_FUZZ)
+  set(OCTARAY_CODEC_ON_DEMAND OFF)
+else()
+  set(OCTARAY_CODEC_ON_DEMAND ON)
+endif()
+set(OCTARAY_CODEC_ON_DEMAND ${OCTARAY_CODEC_ON_DEMAND} PARENT_SCOPE)
 set(OCTARAY_CODEC_DIR ${PROJECT_BINARY_DIR}/lib/octaray)
-add_library(octaray_oiio MODULE src/import/oiio_codec.cpp)
-set_target_properties(octaray_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OCTARAY_CODEC_DIR}
-                                              CXX_VISIBILITY_PRESET hidden)
-target_link_libraries(octaray_oiio PRIVATE PkgConfig::OpenImageIO octaray_options)
+if(OCTARAY_CODEC_ON_DEMAND)
+  add_library(octaray_oiio MODULE src/import/oiio_codec.cpp)
+  set_target_properties(octaray_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OCTARAY_CODEC_DIR}
+                                                CXX_VISIBILITY_PRESET hidden)
+  target_link_libraries(octaray_oiio PRIVATE PkgConfig::OpenImageIO octaray_options)
+endif()
 add_library(octaray_import
   src/import/image_io.cpp
   src/import/accessor_view.cpp
@@ -68,8 +79,14 @@ add_library(octaray::import ALIAS octaray_import)
 target_include_directories(octaray_import PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(octaray_import PUBLIC octaray::core ${CMAKE_DL_LIBS} PRIVATE $<BUILD_INTERFACE:octaray_options>)
-target_link_options(octaray_import INTERFACE $<BUILD_INTERFACE:-Wl,-rpath,${OCTARAY_CODEC_DIR}>)
-add_dependencies(octaray_import octaray_oiio)
+if(OCTARAY_CODEC_ON_DEMAND)
+  target_link_options(octaray_import INTERFACE $<BUILD_INTERFACE:-Wl,-rpath,${OCTARAY_CODEC_DIR}>)
+  add_dependencies(octaray_import octaray_oiio)
+else()
+  target_sources(octaray_import PRIVATE src/import/oiio_codec.cpp)
+  target_link_libraries(octaray_import PRIVATE PkgConfig::OpenImageIO)
+  target_compile_definitions(octaray_import PRIVATE OCTARAY_CODEC_LINKED=1)
+endif()
 
 # ---- octaray::gl: GPU raycaster, GPU stats, headless EGL context -----------
 # GL calls live only in this target. It is part of the runtime, so it shares

@@ -30,12 +30,15 @@ endfunction()
 
 # Image files load OpenImageIO on first use only (runtime/src/import/image_codec.hpp);
 # without its codec module, render says what is missing and writes nothing.
-add_executable(image_codec_on_demand image_codec_on_demand.cpp)
-target_link_libraries(image_codec_on_demand PRIVATE octaray::import octaray_options)
-add_test(NAME cli.image_codec_on_demand COMMAND image_codec_on_demand ${work}/codec_on_demand.png)
-set_tests_properties(cli.image_codec_on_demand PROPERTIES LABELS cli TIMEOUT 60)
-find_program(OCTARAY_ENV env)
-if(OCTARAY_ENV)
+# (Sanitizer builds link the codec in: runtime/CMakeLists.txt says why.)
+if(OCTARAY_CODEC_ON_DEMAND)
+  add_executable(image_codec_on_demand image_codec_on_demand.cpp)
+  target_link_libraries(image_codec_on_demand PRIVATE octaray::import octaray_options)
+  add_test(NAME cli.image_codec_on_demand COMMAND image_codec_on_demand ${work}/codec_on_demand.png)
+  set_tests_properties(cli.image_codec_on_demand PROPERTIES LABELS cli TIMEOUT 60)
+  find_program(OCTARAY_ENV env)
+endif()
+if(OCTARAY_CODEC_ON_DEMAND AND OCTARAY_ENV)
   cli_expect(render_without_codec nonzero
              "${OCTARAY_ENV}|OCTARAY_IMAGE_CODEC=${work}/no_such_codec.so|${cli}|render|sphere|--depth|4|--backend|cpu|--width|16|--height|16|-o|${work}/no_codec.png"
              EXPECT "no_codec.png: image files need octaray's OpenImageIO codec .*could not be loaded" ABSENT ${work}/no_codec.png)

@@ -35,6 +35,11 @@ struct ImageCodec {
 
 // The module's one export.
 extern "C" using ImageCodecEntry = const ImageCodec* ();
+#if OCTARAY_CODEC_LINKED
+}  // namespace octaray::import
+extern "C" const octaray::import::ImageCodec* octaray_image_codec();  // linked in (sanitizer builds)
+namespace octaray::import {
+#endif
 inline constexpr const char* k_image_codec_entry = "octaray_image_codec";
 inline constexpr const char* k_image_codec_file = "liboctaray_oiio.so";
 

@@ -18,6 +18,10 @@
 namespace octaray {
 namespace {
 
+#if OCTARAY_CODEC_LINKED
+// Sanitizer builds link the codec in (runtime/CMakeLists.txt says why).
+Result<const import::ImageCodec*> load_codec() { return octaray_image_codec(); }
+#else
 // The folders the loader searches for what `handle`'s object needs
 // (LD_LIBRARY_PATH, its RUNPATH, the system's), as glibc reports them.
 std::vector<std::string> search_path(void* handle) {
@@ -74,6 +78,8 @@ Result<const import::ImageCodec*> load_codec() {
   }
   return codec;
 }
+
+#endif
 
 const Result<const import::ImageCodec*>& codec() {
   static const Result<const import::ImageCodec*> loaded = load_codec();
