@@ -250,7 +250,7 @@ class Walker {
     samples_ += 8;
     if (progress_.unit_log2() == 0) progress_.add_cube(origin, 1);  // a tree of few levels
     for (int i = 0; i < 8; ++i) {
-      glm::ivec3 sub = origin - node + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+      glm::ivec3 sub = origin - node + octet_offset(i);
       kids[sub.x | sub.y << bits_ | sub.z << 2 * bits_] = {payloads[i], OCTARAY_LEAF, 0};
     }
   }

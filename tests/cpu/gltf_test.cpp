@@ -467,7 +467,7 @@ std::size_t expect_octets_are_samples(const Generator& gen, int depth) {
         Payload out[8];
         gen.sample_octet({x, y, z}, depth, out);
         for (int i = 0; i < 8; ++i) {
-          glm::ivec3 v = glm::ivec3(x, y, z) + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+          glm::ivec3 v = glm::ivec3(x, y, z) + octet_offset(i);
           EXPECT_EQ(out[i], gen.sample(v, depth)) << "voxel " << v.x << "," << v.y << "," << v.z << " depth " << depth;
           solid += out[i] != k_empty;
         }

@@ -33,6 +33,10 @@ struct Classification {
 // see make_interior_payload) for voxels it knows cannot be seen, so the
 // inside of a solid merges into a few large nodes (SDFs do it for every voxel
 // deeper than one voxel below the surface).
+// Slot i (0..7) of a 2x2x2 cube: the voxel's offset from the cube's
+// origin, x in bit 0, y in bit 1, z in bit 2 (Generator::sample_octet).
+inline glm::ivec3 octet_offset(int i) { return {i & 1, i >> 1 & 1, i >> 2 & 1}; }
+
 class Generator {
  public:
   virtual ~Generator() = default;
@@ -41,12 +45,12 @@ class Generator {
   virtual Payload sample(glm::ivec3 v, int depth) const = 0;
 
   // The payloads of the 2x2x2 voxels at `origin` (even coordinates, inside
-  // the grid), slot i at origin + (i & 1, i >> 1 & 1, i >> 2 & 1): exactly
+  // the grid), slot i at origin + octet_offset(i): exactly
   // what sample() gives for each. The builder asks for the finest voxels
   // this way, so a generator can share work between neighbours (one lookup,
   // one filtered candidate list). The default calls sample() eight times.
   virtual void sample_octet(glm::ivec3 origin, int depth, Payload out[8]) const {
-    for (int i = 0; i < 8; ++i) out[i] = sample(origin + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1), depth);
+    for (int i = 0; i < 8; ++i) out[i] = sample(origin + octet_offset(i), depth);
   }
 
   // A conservative answer for a whole box: only empty/uniform when it holds

@@ -154,7 +154,7 @@ void MeshGenerator::sample_octet(glm::ivec3 origin, int depth, Payload out[8]) c
     unsigned touched = import::triangle_touches_children(m.model.triangles[t], cube);
     for (; touched != 0; touched &= touched - 1) {
       const int i = std::countr_zero(touched);
-      const glm::ivec3 v = origin + glm::ivec3(i & 1, i >> 1 & 1, i >> 2 & 1);
+      const glm::ivec3 v = origin + octet_offset(i);
       import::ClosestPoint p = import::closest_point(m.model.triangles[t], import::cell_cube(depth, v).centre);
       if (!best[i] || p.distance2 < best[i]->point.distance2) best[i] = Hit{t, p};
     }
